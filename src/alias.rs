@@ -1,0 +1,1 @@
+//! placeholder: alias (issue 3)

@@ -1,0 +1,9 @@
+//! `naff plot` (placeholder).
+use crate::error::CliError;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {}
+
+pub fn run(_args: Args) -> Result<(), CliError> {
+    Err(CliError::usage("naff plot is not implemented yet"))
+}

@@ -1,0 +1,59 @@
+//! `naff`: a thin command line over the `naff` library.
+//!
+//! Exit codes: 0 on success, 2 on usage errors, 1 on data errors. A broken pipe is not an
+//! error.
+
+mod cmd;
+mod error;
+
+use clap::{Parser, Subcommand};
+
+/// Frequency analysis of time series by Laskar's NAFF method.
+#[derive(Parser, Debug)]
+#[command(name = "naff", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Decompose a CSV time series into quasi-periodic terms.
+    Decompose(cmd::decompose::Args),
+    /// Draw the amplitude spectrum of a series, with its extracted lines, to PNG.
+    Spectrum(cmd::spectrum::Args),
+    /// Plot series against time to PNG.
+    Plot(cmd::plot::Args),
+    /// Recover frequencies above Nyquist from two decompositions with close steps.
+    Alias(cmd::alias::Args),
+    /// Name each term as an integer combination of fundamental frequencies.
+    Identify(cmd::identify::Args),
+    /// Titan's rotation (Noyelles, Lemaître & Vienne 2008).
+    Titan(cmd::titan::Args),
+}
+
+fn main() {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // clap prints help/version to stdout with exit 0, usage errors with exit 2.
+            let _ = e.print();
+            std::process::exit(if e.use_stderr() { 2 } else { 0 });
+        }
+    };
+    let result = match cli.command {
+        Command::Decompose(a) => cmd::decompose::run(a),
+        Command::Spectrum(a) => cmd::spectrum::run(a),
+        Command::Plot(a) => cmd::plot::run(a),
+        Command::Alias(a) => cmd::alias::run(a),
+        Command::Identify(a) => cmd::identify::run(a),
+        Command::Titan(a) => cmd::titan::run(a),
+    };
+    if let Err(e) = result {
+        if e.is_broken_pipe() {
+            std::process::exit(0);
+        }
+        eprintln!("naff: {e}");
+        std::process::exit(e.exit_code());
+    }
+}

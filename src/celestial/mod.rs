@@ -1,0 +1,1 @@
+//! The Titan model (issues 5, 6, 7).

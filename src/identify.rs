@@ -1,0 +1,1 @@
+//! placeholder: identify (issue 3)

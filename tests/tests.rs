@@ -1,0 +1,2 @@
+//! The single integration-test binary. Each area has its own module file.
+mod util;
