@@ -1,0 +1,1 @@
+//! The analytical theory of Sect. 3: Cassini state and free librations.

@@ -1,0 +1,1 @@
+//! Physical and dynamical parameters (paper, Table "Physical and dynamical parameters").
