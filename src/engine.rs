@@ -2,7 +2,15 @@
 
 use crate::error::{Error, Result};
 use crate::series::{Series, MIN_SAMPLES};
+use crate::spectrum::SpectrumPlan;
 use crate::term::Decomposition;
+use crate::window::HannWindow;
+
+/// The most terms a series of `len` samples supports with a window of order `p`: each term
+/// needs its own main lobe, `2(p + 1)` resolution bins wide.
+pub fn max_supported_terms(len: usize, window_order: u32) -> usize {
+    (len / (2 * (window_order as usize + 1))).max(1)
+}
 
 /// When to apply the final least-squares polish (see [`NaffBuilder::polish`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -40,7 +48,7 @@ impl Default for NaffOptions {
             max_refinement_iterations: 20,
             refinement_tolerance: 1e-14,
             phase_origin: None,
-            padding: 4,
+            padding: 2,
             polish: Polish::Auto,
             min_signal_to_noise: 0.0,
         }
@@ -95,7 +103,7 @@ impl NaffBuilder {
         self.options.phase_origin = Some(t_origin);
         self
     }
-    /// Zero-padding factor of the coarse FFT (FFT length ≥ padding·N). By default, 4.
+    /// Zero-padding factor of the coarse FFT (FFT length ≥ padding·N). By default, 2.
     /// Must be in 1..=16.
     pub fn padding(mut self, factor: usize) -> Self {
         self.options.padding = factor;
@@ -190,6 +198,11 @@ impl NaffBuilder {
 pub struct Naff {
     options: NaffOptions,
     n_samples: usize,
+    window: HannWindow,
+    spectrum: SpectrumPlan,
+    /// `Σ w_n² n_c² / (Σ w_n n_c²)²` and `Σ w_n² / N²`: the window's noise gains.
+    frequency_noise_gain: f64,
+    amplitude_noise_gain: f64,
 }
 
 impl Naff {
@@ -205,9 +218,32 @@ impl Naff {
                 min: MIN_SAMPLES,
             });
         }
+        let max = max_supported_terms(n_samples, options.window_order);
+        if options.max_terms > max {
+            return Err(Error::TooManyTerms {
+                requested: options.max_terms,
+                len: n_samples,
+                max,
+            });
+        }
+        let window = HannWindow::new(options.window_order, n_samples);
+        let spectrum = SpectrumPlan::new(n_samples, options.padding);
+        let half = 0.5 * (n_samples as f64 - 1.0);
+        let (mut s_w2n2, mut s_wn2, mut s_w2) = (0.0, 0.0, 0.0);
+        for (n, w) in window.weights().iter().enumerate() {
+            let x2 = (n as f64 - half).powi(2);
+            s_w2n2 += w * w * x2;
+            s_wn2 += w * x2;
+            s_w2 += w * w;
+        }
+        let len = n_samples as f64;
         Ok(Naff {
             options,
             n_samples,
+            window,
+            spectrum,
+            frequency_noise_gain: s_w2n2 / (s_wn2 * s_wn2),
+            amplitude_noise_gain: s_w2 / (len * len),
         })
     }
 
@@ -229,7 +265,17 @@ impl Naff {
                 len: series.len(),
             });
         }
-        todo!("engine under construction")
+        crate::naff_loop::run(self, series)
+    }
+
+    pub(crate) fn window(&self) -> &HannWindow {
+        &self.window
+    }
+    pub(crate) fn spectrum_plan(&self) -> &SpectrumPlan {
+        &self.spectrum
+    }
+    pub(crate) fn noise_gains(&self) -> (f64, f64) {
+        (self.frequency_noise_gain, self.amplitude_noise_gain)
     }
 
     /// Decomposes many series of the planned length, in parallel with rayon when the

@@ -5,6 +5,13 @@
 
 pub mod alias;
 pub mod engine;
+mod naff_loop;
+mod orthogonal;
+mod polish;
+mod refine;
+mod spectrum;
+mod jet;
+pub mod window;
 pub mod error;
 pub mod identify;
 pub mod ode;

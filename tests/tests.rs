@@ -1,2 +1,4 @@
 //! The single integration-test binary. Each area has its own module file.
+mod engine;
+mod signals;
 mod util;

@@ -1,0 +1,317 @@
+//! The coarse search: the strongest peak of the residual's windowed, zero-padded FFT.
+//!
+//! The FFT of the windowed data is taken once (realfft for real input, rustfft for complex
+//! input). When terms are found, the residual spectrum is updated exactly near each term,
+//! by subtracting the closed-form spectra of the terms ([`HannWindow::overlap`]), instead
+//! of redoing the FFT. Far from a term its kernel is below `~1e-6` (see
+//! [`local_update_half_width_bins`]) and is neglected; when a peak is so weak that this
+//! truncation could matter, the spectrum is rebuilt from an FFT of the true residual.
+
+use crate::refine::Component;
+use crate::series::Samples;
+use crate::window::{local_update_half_width_bins, HannWindow};
+use num_complex::Complex64;
+use realfft::{RealFftPlanner, RealToComplex};
+use rustfft::{Fft, FftPlanner};
+use std::f64::consts::TAU;
+use std::sync::Arc;
+
+/// FFT plans for one series length and padding.
+pub(crate) struct SpectrumPlan {
+    fft_len: usize,
+    real: Arc<dyn RealToComplex<f64>>,
+    complex: Arc<dyn Fft<f64>>,
+}
+
+impl SpectrumPlan {
+    pub fn new(len: usize, padding: usize) -> Self {
+        let fft_len = (len * padding).next_power_of_two();
+        Self {
+            fft_len,
+            real: RealFftPlanner::<f64>::new().plan_fft_forward(fft_len),
+            complex: FftPlanner::<f64>::new().plan_fft_forward(fft_len),
+        }
+    }
+    pub fn fft_len(&self) -> usize {
+        self.fft_len
+    }
+}
+
+/// The cached spectrum of one component on the bins near its frequency.
+struct LocalKernel {
+    first_bin: usize,
+    /// Response per unit coefficient: for an exponential one array; for a sinusoid the
+    /// responses of `cos` and of `sin`.
+    unit: Vec<Complex64>,
+    unit_sin: Vec<Complex64>,
+    /// The coefficients already contained in `base`.
+    base: Complex64,
+    base_sin: f64,
+}
+
+/// The residual spectrum during the term search.
+pub(crate) struct CoarseSpectrum {
+    real: bool,
+    fft_len: usize,
+    len: usize,
+    /// Spectrum of the residual at the last FFT, uncentred: `Σ g_n e^{−iω_m n}`.
+    base: Vec<Complex64>,
+    /// Current residual spectrum and its power.
+    current: Vec<Complex64>,
+    power: Vec<f64>,
+    kernels: Vec<LocalKernel>,
+    half_width: usize,
+    /// Largest kernel value just outside the local windows.
+    edge_kernel: f64,
+}
+
+impl CoarseSpectrum {
+    pub fn new(plan: &SpectrumPlan, window: &HannWindow, samples: &Samples) -> Self {
+        let len = window.len();
+        let fft_len = plan.fft_len;
+        let real = matches!(samples, Samples::Real(_));
+        let half_width =
+            local_update_half_width_bins(window.order()) * fft_len.div_ceil(len).max(1);
+        let edge = TAU * (half_width as f64 + 0.5) / fft_len as f64;
+        let edge_kernel = window.overlap(edge).abs().max(window.overlap(edge * 1.01).abs());
+        let mut out = Self {
+            real,
+            fft_len,
+            len,
+            base: Vec::new(),
+            current: Vec::new(),
+            power: Vec::new(),
+            kernels: Vec::new(),
+            half_width,
+            edge_kernel,
+        };
+        let weighted: Vec<Complex64> = match samples {
+            Samples::Real(x) => x
+                .iter()
+                .zip(window.weights())
+                .map(|(x, w)| Complex64::new(x * w / len as f64, 0.0))
+                .collect(),
+            Samples::Complex(z) => z
+                .iter()
+                .zip(window.weights())
+                .map(|(z, w)| z * (w / len as f64))
+                .collect(),
+        };
+        out.rebuild_from(plan, &weighted);
+        out
+    }
+
+    fn n_bins(&self) -> usize {
+        if self.real {
+            self.fft_len / 2 + 1
+        } else {
+            self.fft_len
+        }
+    }
+
+    /// Frequency of bin `m`, rad per sample, in (−π, π].
+    pub fn bin_omega(&self, m: usize) -> f64 {
+        let w = TAU * m as f64 / self.fft_len as f64;
+        if w > std::f64::consts::PI {
+            w - TAU
+        } else {
+            w
+        }
+    }
+
+    /// Spacing of the padded bins, rad per sample.
+    pub fn bin_width(&self) -> f64 {
+        TAU / self.fft_len as f64
+    }
+
+    fn rebuild_from(&mut self, plan: &SpectrumPlan, weighted: &[Complex64]) {
+        if self.real {
+            let mut input = vec![0.0; self.fft_len];
+            for (i, v) in weighted.iter().enumerate() {
+                input[i] = v.re;
+            }
+            let mut output = plan.real.make_output_vec();
+            plan.real
+                .process(&mut input, &mut output)
+                .expect("FFT buffers sized by the plan");
+            self.base = output;
+        } else {
+            let mut buffer = vec![Complex64::new(0.0, 0.0); self.fft_len];
+            buffer[..weighted.len()].copy_from_slice(weighted);
+            plan.complex.process(&mut buffer);
+            self.base = buffer;
+        }
+        self.current = self.base.clone();
+        self.power = self.current.iter().map(|c| c.norm_sqr()).collect();
+        for k in &mut self.kernels {
+            // The base now contains the component with its current coefficients;
+            // `update` records them.
+            k.base = Complex64::new(f64::NAN, f64::NAN);
+        }
+    }
+
+    /// Rebuilds the spectrum from an FFT of the true residual `weights · residual / N`.
+    pub fn rebuild(&mut self, plan: &SpectrumPlan, window: &HannWindow, residual: &[Complex64]) {
+        let weighted: Vec<Complex64> = residual
+            .iter()
+            .zip(window.weights())
+            .map(|(r, w)| r * (w / self.len as f64))
+            .collect();
+        self.rebuild_from(plan, &weighted);
+    }
+
+    /// Registers the cached local spectrum of a new component (appended last).
+    pub fn add_component(&mut self, window: &HannWindow, component: &Component) {
+        let omega = component.omega();
+        let centre = (omega.rem_euclid(TAU) / self.bin_width()).round() as i64;
+        let half = self.half_width as i64;
+        let (lo, hi) = if self.real {
+            ((centre - half).max(0), (centre + half).min(self.n_bins() as i64 - 1))
+        } else {
+            (centre - half, centre + half)
+        };
+        let centre_shift = 0.5 * (self.len as f64 - 1.0);
+        let mut unit = Vec::with_capacity((hi - lo + 1) as usize);
+        let mut unit_sin = Vec::new();
+        for m in lo..=hi {
+            let bin = m.rem_euclid(self.fft_len as i64) as usize;
+            let w = self.bin_omega(bin);
+            // Uncentred spectrum = e^{−iω c} × centred projection.
+            let phase = Complex64::from_polar(1.0, -w * centre_shift);
+            match *component {
+                Component::Exponential { omega, .. } => {
+                    let unit_component = Component::Exponential {
+                        omega,
+                        a: Complex64::new(1.0, 0.0),
+                    };
+                    unit.push(phase * unit_component.projection(window, w).value());
+                }
+                Component::Sinusoid { omega, .. } => {
+                    let c = Component::Sinusoid {
+                        omega,
+                        alpha: 1.0,
+                        beta: 0.0,
+                    };
+                    let s = Component::Sinusoid {
+                        omega,
+                        alpha: 0.0,
+                        beta: 1.0,
+                    };
+                    unit.push(phase * c.projection(window, w).value());
+                    unit_sin.push(phase * s.projection(window, w).value());
+                }
+            }
+        }
+        self.kernels.push(LocalKernel {
+            first_bin: lo.rem_euclid(self.fft_len as i64) as usize,
+            unit,
+            unit_sin,
+            base: Complex64::new(0.0, 0.0),
+            base_sin: 0.0,
+        });
+    }
+
+    /// Marks the current coefficients as contained in the base spectrum (after a rebuild).
+    pub fn mark_rebuilt(&mut self, components: &[Component]) {
+        for (k, c) in self.kernels.iter_mut().zip(components) {
+            let (a, b) = coefficients(c);
+            k.base = a;
+            k.base_sin = b;
+        }
+    }
+
+    /// Updates the residual spectrum for the current coefficients of `components` (the
+    /// same components, in the same order, as registered with `add_component`). Returns
+    /// the bound on the neglected far-field part, in amplitude.
+    pub fn update(&mut self, components: &[Component]) -> f64 {
+        let n_bins = self.n_bins();
+        // Restore the base on every window, then subtract the change of every component.
+        for k in &self.kernels {
+            for i in 0..k.unit.len() {
+                let bin = (k.first_bin + i) % self.fft_len;
+                if bin < n_bins {
+                    self.current[bin] = self.base[bin];
+                }
+            }
+        }
+        let mut leak = 0.0;
+        for (k, c) in self.kernels.iter().zip(components) {
+            let (a, b) = coefficients(c);
+            let da = a - k.base;
+            let db = b - k.base_sin;
+            leak += (da.norm() + db.abs()) * self.edge_kernel;
+            for i in 0..k.unit.len() {
+                let bin = (k.first_bin + i) % self.fft_len;
+                if bin >= n_bins {
+                    continue;
+                }
+                let mut delta = k.unit[i] * da;
+                if !k.unit_sin.is_empty() {
+                    delta += k.unit_sin[i] * db;
+                }
+                self.current[bin] -= delta;
+            }
+        }
+        for k in &self.kernels {
+            for i in 0..k.unit.len() {
+                let bin = (k.first_bin + i) % self.fft_len;
+                if bin < n_bins {
+                    self.power[bin] = self.current[bin].norm_sqr();
+                }
+            }
+        }
+        leak
+    }
+
+    /// The strongest bin: `(bin, |spectrum|)`.
+    pub fn peak(&self) -> (usize, f64) {
+        let mut best = 0;
+        let mut best_power = -1.0;
+        for (m, &p) in self.power.iter().enumerate() {
+            if p > best_power {
+                best_power = p;
+                best = m;
+            }
+        }
+        (best, best_power.max(0.0).sqrt())
+    }
+
+    /// Sub-bin offset of the peak at `m` by a parabola through the log power (in bins).
+    pub fn interpolate(&self, m: usize) -> f64 {
+        let n = self.power.len();
+        if n < 3 {
+            return 0.0;
+        }
+        let (prev, next) = if self.real {
+            if m == 0 || m + 1 >= n {
+                return 0.0;
+            }
+            (m - 1, m + 1)
+        } else {
+            ((m + n - 1) % n, (m + 1) % n)
+        };
+        let floor = f64::MIN_POSITIVE;
+        let (a, b, c) = (
+            self.power[prev].max(floor).ln(),
+            self.power[m].max(floor).ln(),
+            self.power[next].max(floor).ln(),
+        );
+        let denom = a - 2.0 * b + c;
+        if denom >= 0.0 {
+            return 0.0;
+        }
+        (0.5 * (a - c) / denom).clamp(-0.5, 0.5)
+    }
+
+    /// The residual spectrum magnitudes, bin by bin (for plots and diagnostics).
+    pub fn magnitudes(&self) -> Vec<f64> {
+        self.power.iter().map(|p| p.sqrt()).collect()
+    }
+}
+
+fn coefficients(c: &Component) -> (Complex64, f64) {
+    match *c {
+        Component::Exponential { a, .. } => (a, 0.0),
+        Component::Sinusoid { alpha, beta, .. } => (Complex64::new(alpha, 0.0), beta),
+    }
+}
