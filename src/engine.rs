@@ -46,7 +46,7 @@ impl Default for NaffOptions {
             min_relative_amplitude: 1e-10,
             duplicate_tolerance: 0.1,
             max_refinement_iterations: 20,
-            refinement_tolerance: 1e-14,
+            refinement_tolerance: 1e-11,
             phase_origin: None,
             padding: 2,
             polish: Polish::Auto,
@@ -93,7 +93,7 @@ impl NaffBuilder {
         self
     }
     /// Re-refinement has converged when no frequency moves by more than this many
-    /// resolution units `2π/T`. By default, 1e-14. Must be > 0.
+    /// resolution units `2π/T`. By default, 1e-11. Must be > 0.
     pub fn refinement_tolerance(mut self, fraction_of_resolution: f64) -> Self {
         self.options.refinement_tolerance = fraction_of_resolution;
         self

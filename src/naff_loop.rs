@@ -24,6 +24,11 @@ use crate::window::HannWindow;
 use num_complex::Complex64;
 use std::f64::consts::{PI, TAU};
 
+/// Newton tolerance of the first pass (error after it ~1e-12 bins; re-refinement follows).
+const FIRST_PASS_ACCEPT_BINS: f64 = 1e-6;
+/// Newton tolerance of re-refinement and of a first pass without it (machine precision).
+const FINAL_ACCEPT_BINS: f64 = 1e-10;
+
 /// A refined frequency with the data's projection on it.
 #[derive(Debug, Clone, Copy)]
 struct Found {
@@ -61,7 +66,10 @@ impl Basis {
         let (new, previous) = found.split_last().expect("a term to add");
         let w = new.omega;
         if !self.real {
-            let overlaps: Vec<f64> = previous.iter().map(|f| window.overlap(w - f.omega)).collect();
+            let overlaps: Vec<f64> = previous
+                .iter()
+                .map(|f| window.overlap(w - f.omega))
+                .collect();
             return self.main.push(&overlaps, 1.0);
         }
         let cos_overlaps: Vec<f64> = previous
@@ -149,14 +157,18 @@ fn amplitude(c: &Component) -> f64 {
 }
 
 fn residual(series: &Series, components: &[Component]) -> Vec<Complex64> {
-    let model = synthesize(components, series.len());
+    let (model_re, model_im) = synthesize(components, series.len());
     match series.samples() {
         Samples::Real(x) => x
             .iter()
-            .zip(&model)
-            .map(|(x, m)| Complex64::new(x - m.re, 0.0))
+            .zip(&model_re)
+            .map(|(x, m)| Complex64::new(x - m, 0.0))
             .collect(),
-        Samples::Complex(z) => z.iter().zip(&model).map(|(z, m)| z - m).collect(),
+        Samples::Complex(z) => z
+            .iter()
+            .zip(model_re.iter().zip(&model_im))
+            .map(|(z, (r, i))| Complex64::new(z.re - r, z.im - i))
+            .collect(),
     }
 }
 
@@ -177,6 +189,11 @@ pub(crate) fn run(naff: &Naff, series: &Series) -> Result<Decomposition> {
     let mut first_peak = None;
     let mut leak = 0.0;
     let mut stop = StopReason::MaxTerms;
+    let first_accept = if opts.max_refinement_iterations == 0 {
+        FINAL_ACCEPT_BINS
+    } else {
+        FIRST_PASS_ACCEPT_BINS
+    };
 
     while found.len() < opts.max_terms {
         let (mut m, mut peak) = spectrum.peak();
@@ -195,7 +212,7 @@ pub(crate) fn run(naff: &Naff, series: &Series) -> Result<Decomposition> {
         let padded = spectrum.bin_width();
         let start = spectrum.bin_omega(m) + spectrum.interpolate(m) * padded;
         let candidate = if real && m == 0 {
-            refine_near_zero(&projector, window, &components, bin)
+            refine_near_zero(&projector, window, &components, bin, first_accept)
         } else {
             let r = maximize(
                 &projector,
@@ -206,6 +223,7 @@ pub(crate) fn run(naff: &Naff, series: &Series) -> Result<Decomposition> {
                     start,
                     lower: (start - 1.5 * padded).max(lowest),
                     upper: (start + 1.5 * padded).min(highest),
+                    accept_bins: first_accept,
                 },
             );
             Found {
@@ -248,7 +266,15 @@ pub(crate) fn run(naff: &Naff, series: &Series) -> Result<Decomposition> {
         leak = spectrum.update(&components);
     }
 
-    let refinement = rerefine(naff, &projector, window, real, bin, &mut found, &mut components);
+    let refinement = rerefine(
+        naff,
+        &projector,
+        window,
+        real,
+        bin,
+        &mut found,
+        &mut components,
+    );
 
     let mut residual_samples = residual(series, &components);
     let mut polished = false;
@@ -277,6 +303,7 @@ fn refine_near_zero(
     window: &HannWindow,
     components: &[Component],
     bin: f64,
+    first_accept: f64,
 ) -> Found {
     let phi0 = projector.project(0.0).value();
     let model0 = model_projection(window, components, 0.0).value();
@@ -290,6 +317,7 @@ fn refine_near_zero(
             start: 0.5 * bin,
             lower: 0.02 * bin,
             upper: 2.0 * bin,
+            accept_bins: first_accept,
         },
     );
     if line.energy > constant_energy * (1.0 + 1e-9) {
@@ -354,6 +382,7 @@ fn rerefine(
                     start: f.omega,
                     lower: (f.omega - 0.5 * bin).max(lowest),
                     upper: (f.omega + 0.5 * bin).min(highest),
+                    accept_bins: FINAL_ACCEPT_BINS,
                 },
             );
             max_shift = max_shift.max((r.omega - f.omega).abs());

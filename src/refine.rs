@@ -44,24 +44,10 @@ pub(crate) struct Projector {
     len: usize,
     half: f64,
     block: usize,
-    /// `g_n = w_n f_n / N`, `n_c g_n`, `n_c² g_n` (real parts).
-    re: [Vec<f64>; 3],
+    /// `g_n = w_n f_n / N` (real parts).
+    re: Vec<f64>,
     /// Imaginary parts, for complex input.
-    im: Option<[Vec<f64>; 3]>,
-}
-
-fn moments(g: Vec<f64>, half: f64) -> [Vec<f64>; 3] {
-    let g1: Vec<f64> = g
-        .iter()
-        .enumerate()
-        .map(|(n, v)| v * (n as f64 - half))
-        .collect();
-    let g2: Vec<f64> = g1
-        .iter()
-        .enumerate()
-        .map(|(n, v)| v * (n as f64 - half))
-        .collect();
-    [g, g1, g2]
+    im: Option<Vec<f64>>,
 }
 
 impl Projector {
@@ -72,26 +58,19 @@ impl Projector {
         let inv = 1.0 / len as f64;
         let (re, im) = match samples {
             Samples::Real(x) => (
-                moments(
-                    x.iter().zip(weights).map(|(x, w)| x * w * inv).collect(),
-                    half,
-                ),
+                x.iter().zip(weights).map(|(x, w)| x * w * inv).collect(),
                 None,
             ),
             Samples::Complex(z) => (
-                moments(
-                    z.iter().zip(weights).map(|(z, w)| z.re * w * inv).collect(),
-                    half,
-                ),
-                Some(moments(
-                    z.iter().zip(weights).map(|(z, w)| z.im * w * inv).collect(),
-                    half,
-                )),
+                z.iter().zip(weights).map(|(z, w)| z.re * w * inv).collect(),
+                Some(z.iter().zip(weights).map(|(z, w)| z.im * w * inv).collect()),
             ),
         };
         // Phasors are anchor × table with both factors from sin_cos, so no error accumulates;
         // a block near √N balances the two tables.
-        let block = ((len as f64).sqrt() as usize).next_power_of_two().clamp(16, 4096);
+        let block = ((len as f64).sqrt() as usize)
+            .next_power_of_two()
+            .clamp(16, 4096);
         Self {
             len,
             half,
@@ -118,29 +97,14 @@ impl Projector {
             let end = (start + b).min(self.len);
             let (s, c) = (omega * (start as f64 - self.half)).sin_cos();
             let anchor = (c, -s);
-            let part = match &self.im {
-                None => accumulate_real(
-                    anchor,
-                    &table_re[..end - start],
-                    &table_im[..end - start],
-                    [
-                        &self.re[0][start..end],
-                        &self.re[1][start..end],
-                        &self.re[2][start..end],
-                    ],
-                ),
-                Some(im) => accumulate_complex(
-                    anchor,
-                    &table_re[..end - start],
-                    &table_im[..end - start],
-                    [
-                        &self.re[0][start..end],
-                        &self.re[1][start..end],
-                        &self.re[2][start..end],
-                    ],
-                    [&im[0][start..end], &im[1][start..end], &im[2][start..end]],
-                ),
-            };
+            let part = accumulate(
+                anchor,
+                start as f64 - self.half,
+                &table_re[..end - start],
+                &table_im[..end - start],
+                &self.re[start..end],
+                self.im.as_ref().map(|im| &im[start..end]),
+            );
             for k in 0..3 {
                 sums[k][0] += part[k][0];
                 sums[k][1] += part[k][1];
@@ -155,136 +119,206 @@ impl Projector {
     }
 }
 
+/// Width of the accumulator arrays; the compiler maps them onto SIMD registers.
 const LANES: usize = 4;
 
-/// One block of `Σ g_k e_n` for real `g`, with `e_n = anchor · table_j`.
+/// `a·b + c`, fused or not: the fused form only where the CPU has FMA, since otherwise
+/// `f64::mul_add` is a slow library call.
+trait MulAdd {
+    fn madd(a: f64, b: f64, c: f64) -> f64;
+}
+struct Fused;
+struct Unfused;
+impl MulAdd for Fused {
+    #[inline(always)]
+    fn madd(a: f64, b: f64, c: f64) -> f64 {
+        a.mul_add(b, c)
+    }
+}
+impl MulAdd for Unfused {
+    #[inline(always)]
+    fn madd(a: f64, b: f64, c: f64) -> f64 {
+        a * b + c
+    }
+}
+
 #[inline(always)]
-fn accumulate_real_body(
+fn lanes(x: &[f64], at: usize) -> &[f64; LANES] {
+    x[at..at + LANES].try_into().expect("a full chunk")
+}
+
+/// One block of `Σ_n n_c^k g_n e_n` (k = 0, 1, 2) with `e_n = anchor · table_j` and
+/// `n_c = first_index + j`; `gi` is `None` for real data. Returns `[re, im]` per k.
+/// The powers of `n_c` are formed on the fly: the loop then streams only `g` from memory.
+#[inline(always)]
+fn accumulate_body<M: MulAdd>(
     anchor: (f64, f64),
+    first_index: f64,
     tr: &[f64],
     ti: &[f64],
-    g: [&[f64]; 3],
+    gr: &[f64],
+    gi: Option<&[f64]>,
 ) -> [[f64; 2]; 3] {
     let (ar, ai) = anchor;
-    let mut acc = [[[0.0f64; LANES]; 2]; 3];
     let n = tr.len();
-    let chunks = n / LANES;
-    for c in 0..chunks {
-        let o = c * LANES;
+    let full = n / LANES * LANES;
+    let mut acc_re = [[0.0f64; LANES]; 3];
+    let mut acc_im = [[0.0f64; LANES]; 3];
+    let mut index = [0.0f64; LANES];
+    for (l, x) in index.iter_mut().enumerate() {
+        *x = first_index + l as f64;
+    }
+    let zeros = [0.0f64; LANES];
+    let mut at = 0;
+    while at < full {
+        let (t_re, t_im) = (lanes(tr, at), lanes(ti, at));
+        let g_re = lanes(gr, at);
+        let g_im = match gi {
+            Some(gi) => lanes(gi, at),
+            None => &zeros,
+        };
+        let mut pr = [0.0; LANES];
+        let mut pi = [0.0; LANES];
         for l in 0..LANES {
-            let j = o + l;
-            let er = ar * tr[j] - ai * ti[j];
-            let ei = ar * ti[j] + ai * tr[j];
-            for k in 0..3 {
-                acc[k][0][l] += g[k][j] * er;
-                acc[k][1][l] += g[k][j] * ei;
-            }
+            let er = M::madd(ar, t_re[l], -ai * t_im[l]);
+            let ei = M::madd(ar, t_im[l], ai * t_re[l]);
+            pr[l] = M::madd(g_re[l], er, -g_im[l] * ei);
+            pi[l] = M::madd(g_re[l], ei, g_im[l] * er);
         }
+        for l in 0..LANES {
+            let (x, qr, qi) = (index[l], index[l] * pr[l], index[l] * pi[l]);
+            acc_re[0][l] += pr[l];
+            acc_im[0][l] += pi[l];
+            acc_re[1][l] += qr;
+            acc_im[1][l] += qi;
+            acc_re[2][l] = M::madd(x, qr, acc_re[2][l]);
+            acc_im[2][l] = M::madd(x, qi, acc_im[2][l]);
+            index[l] += LANES as f64;
+        }
+        at += LANES;
     }
     let mut out = [[0.0; 2]; 3];
-    for j in chunks * LANES..n {
+    for j in full..n {
         let er = ar * tr[j] - ai * ti[j];
         let ei = ar * ti[j] + ai * tr[j];
-        for k in 0..3 {
-            out[k][0] += g[k][j] * er;
-            out[k][1] += g[k][j] * ei;
-        }
+        let (g_re, g_im) = (gr[j], gi.map_or(0.0, |gi| gi[j]));
+        let (pr, pi) = (g_re * er - g_im * ei, g_re * ei + g_im * er);
+        let x = first_index + j as f64;
+        out[0][0] += pr;
+        out[0][1] += pi;
+        out[1][0] += x * pr;
+        out[1][1] += x * pi;
+        out[2][0] += x * x * pr;
+        out[2][1] += x * x * pi;
     }
     for k in 0..3 {
-        for p in 0..2 {
-            out[k][p] += acc[k][p].iter().sum::<f64>();
+        out[k][0] += acc_re[k].iter().sum::<f64>();
+        out[k][1] += acc_im[k].iter().sum::<f64>();
+    }
+    out
+}
+
+/// The same sums with AVX2 + FMA intrinsics, four samples per register.
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn accumulate_avx2_fma(
+    anchor: (f64, f64),
+    first_index: f64,
+    tr: &[f64],
+    ti: &[f64],
+    gr: &[f64],
+    gi: Option<&[f64]>,
+) -> [[f64; 2]; 3] {
+    use std::arch::x86_64::*;
+    let n = tr.len();
+    assert!(ti.len() == n && gr.len() == n && gi.is_none_or(|g| g.len() == n));
+    let full = n / 4 * 4;
+    let ar = _mm256_set1_pd(anchor.0);
+    let ai = _mm256_set1_pd(anchor.1);
+    let step = _mm256_set1_pd(4.0);
+    let mut x = _mm256_setr_pd(
+        first_index,
+        first_index + 1.0,
+        first_index + 2.0,
+        first_index + 3.0,
+    );
+    let zero = _mm256_setzero_pd();
+    let (mut s0r, mut s0i, mut s1r, mut s1i, mut s2r, mut s2i) =
+        (zero, zero, zero, zero, zero, zero);
+    let mut at = 0;
+    while at < full {
+        // SAFETY: at + 4 <= full <= n for every slice (asserted above).
+        let t_re = _mm256_loadu_pd(tr.as_ptr().add(at));
+        let t_im = _mm256_loadu_pd(ti.as_ptr().add(at));
+        let g_re = _mm256_loadu_pd(gr.as_ptr().add(at));
+        let er = _mm256_fmsub_pd(ar, t_re, _mm256_mul_pd(ai, t_im));
+        let ei = _mm256_fmadd_pd(ar, t_im, _mm256_mul_pd(ai, t_re));
+        let (pr, pi) = match gi {
+            Some(gi) => {
+                let g_im = _mm256_loadu_pd(gi.as_ptr().add(at));
+                (
+                    _mm256_fmsub_pd(g_re, er, _mm256_mul_pd(g_im, ei)),
+                    _mm256_fmadd_pd(g_re, ei, _mm256_mul_pd(g_im, er)),
+                )
+            }
+            None => (_mm256_mul_pd(g_re, er), _mm256_mul_pd(g_re, ei)),
+        };
+        let qr = _mm256_mul_pd(x, pr);
+        let qi = _mm256_mul_pd(x, pi);
+        s0r = _mm256_add_pd(s0r, pr);
+        s0i = _mm256_add_pd(s0i, pi);
+        s1r = _mm256_add_pd(s1r, qr);
+        s1i = _mm256_add_pd(s1i, qi);
+        s2r = _mm256_fmadd_pd(x, qr, s2r);
+        s2i = _mm256_fmadd_pd(x, qi, s2i);
+        x = _mm256_add_pd(x, step);
+        at += 4;
+    }
+    let sum = |v: __m256d| -> f64 {
+        let mut lanes = [0.0f64; 4];
+        _mm256_storeu_pd(lanes.as_mut_ptr(), v);
+        lanes.iter().sum()
+    };
+    let mut out = [
+        [sum(s0r), sum(s0i)],
+        [sum(s1r), sum(s1i)],
+        [sum(s2r), sum(s2i)],
+    ];
+    if full < n {
+        let tail = accumulate_body::<Unfused>(
+            anchor,
+            first_index + full as f64,
+            &tr[full..],
+            &ti[full..],
+            &gr[full..],
+            gi.map(|g| &g[full..]),
+        );
+        for k in 0..3 {
+            out[k][0] += tail[k][0];
+            out[k][1] += tail[k][1];
         }
     }
     out
 }
 
-/// One block of `Σ g_k e_n` for complex `g = gr + i gi`.
-#[inline(always)]
-fn accumulate_complex_body(
+/// Dispatches to the widest kernel the CPU supports (checked once, then cached by std).
+fn accumulate(
     anchor: (f64, f64),
+    first_index: f64,
     tr: &[f64],
     ti: &[f64],
-    gr: [&[f64]; 3],
-    gi: [&[f64]; 3],
-) -> [[f64; 2]; 3] {
-    let (ar, ai) = anchor;
-    let mut acc = [[[0.0f64; LANES]; 2]; 3];
-    let n = tr.len();
-    let chunks = n / LANES;
-    for c in 0..chunks {
-        let o = c * LANES;
-        for l in 0..LANES {
-            let j = o + l;
-            let er = ar * tr[j] - ai * ti[j];
-            let ei = ar * ti[j] + ai * tr[j];
-            for k in 0..3 {
-                acc[k][0][l] += gr[k][j] * er - gi[k][j] * ei;
-                acc[k][1][l] += gr[k][j] * ei + gi[k][j] * er;
-            }
-        }
-    }
-    let mut out = [[0.0; 2]; 3];
-    for j in chunks * LANES..n {
-        let er = ar * tr[j] - ai * ti[j];
-        let ei = ar * ti[j] + ai * tr[j];
-        for k in 0..3 {
-            out[k][0] += gr[k][j] * er - gi[k][j] * ei;
-            out[k][1] += gr[k][j] * ei + gi[k][j] * er;
-        }
-    }
-    for k in 0..3 {
-        for p in 0..2 {
-            out[k][p] += acc[k][p].iter().sum::<f64>();
-        }
-    }
-    out
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn accumulate_real_avx2(
-    anchor: (f64, f64),
-    tr: &[f64],
-    ti: &[f64],
-    g: [&[f64]; 3],
-) -> [[f64; 2]; 3] {
-    accumulate_real_body(anchor, tr, ti, g)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn accumulate_complex_avx2(
-    anchor: (f64, f64),
-    tr: &[f64],
-    ti: &[f64],
-    gr: [&[f64]; 3],
-    gi: [&[f64]; 3],
-) -> [[f64; 2]; 3] {
-    accumulate_complex_body(anchor, tr, ti, gr, gi)
-}
-
-fn accumulate_real(anchor: (f64, f64), tr: &[f64], ti: &[f64], g: [&[f64]; 3]) -> [[f64; 2]; 3] {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
-        return unsafe { accumulate_real_avx2(anchor, tr, ti, g) };
-    }
-    accumulate_real_body(anchor, tr, ti, g)
-}
-
-fn accumulate_complex(
-    anchor: (f64, f64),
-    tr: &[f64],
-    ti: &[f64],
-    gr: [&[f64]; 3],
-    gi: [&[f64]; 3],
+    gr: &[f64],
+    gi: Option<&[f64]>,
 ) -> [[f64; 2]; 3] {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
-        return unsafe { accumulate_complex_avx2(anchor, tr, ti, gr, gi) };
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+        return unsafe { accumulate_avx2_fma(anchor, first_index, tr, ti, gr, gi) };
     }
-    accumulate_complex_body(anchor, tr, ti, gr, gi)
+    accumulate_body::<Unfused>(anchor, first_index, tr, ti, gr, gi)
 }
 
 /// A term of the current model, in internal units (rad per sample, centred time).
@@ -300,6 +334,18 @@ impl Component {
     pub fn omega(&self) -> f64 {
         match *self {
             Component::Exponential { omega, .. } | Component::Sinusoid { omega, .. } => omega,
+        }
+    }
+
+    /// `⟨component, e^{iνt}⟩_χ` at `ν`, closed form (value only).
+    pub fn projection_value(&self, window: &HannWindow, nu: f64) -> Complex64 {
+        match *self {
+            Component::Exponential { omega, a } => a * window.overlap(nu - omega),
+            Component::Sinusoid { omega, alpha, beta } => {
+                let minus = window.overlap(nu - omega);
+                let plus = window.overlap(nu + omega);
+                Complex64::new(0.5 * alpha * (minus + plus), -0.5 * beta * (minus - plus))
+            }
         }
     }
 
@@ -376,6 +422,10 @@ pub(crate) struct Bracket {
     pub start: f64,
     pub lower: f64,
     pub upper: f64,
+    /// Stop when a Newton step is below this many resolution bins. Newton converges
+    /// quadratically, so the error after a step of `s` bins is `O(s²)`: 1e-10 gives
+    /// machine precision; the first pass may stop earlier because re-refinement follows.
+    pub accept_bins: f64,
 }
 
 /// Finds the maximum of `E` in `bracket` by safeguarded Newton on `E'`.
@@ -387,7 +437,7 @@ pub(crate) fn maximize(
     bracket: Bracket,
 ) -> Refined {
     let bin = TAU / window.len() as f64;
-    let accept = 1e-10 * bin;
+    let accept = bracket.accept_bins * bin;
     let max_step = 0.25 * bin;
     let mut omega = bracket.start.clamp(bracket.lower, bracket.upper);
     let mut last = None;
@@ -421,13 +471,18 @@ pub(crate) fn maximize(
     last.expect("at least one iteration")
 }
 
-/// `Σ components(n)` at every sample, as complex values (real input: imaginary part 0).
-/// Phasors are anchor × table, both from `sin_cos`, so the error does not grow with N.
-pub(crate) fn synthesize(components: &[Component], len: usize) -> Vec<Complex64> {
+/// `Σ components(n)` at every sample, as (real parts, imaginary parts); for sinusoids
+/// only the real part is filled. Phasors are anchor × table, both from `sin_cos`, so the
+/// error does not grow with N.
+pub(crate) fn synthesize(components: &[Component], len: usize) -> (Vec<f64>, Vec<f64>) {
     let half = 0.5 * (len as f64 - 1.0);
-    let block = ((len as f64).sqrt() as usize).next_power_of_two().clamp(16, 4096);
-    let mut out = vec![Complex64::new(0.0, 0.0); len];
-    let mut table = vec![Complex64::new(0.0, 0.0); block];
+    let block = ((len as f64).sqrt() as usize)
+        .next_power_of_two()
+        .clamp(16, 4096);
+    let mut out_re = vec![0.0; len];
+    let mut out_im = vec![0.0; len];
+    let mut table_re = vec![0.0; block];
+    let mut table_im = vec![0.0; block];
     for c in components {
         let (omega, coefficient, real) = match *c {
             Component::Exponential { omega, a } => (omega, a, false),
@@ -436,23 +491,35 @@ pub(crate) fn synthesize(components: &[Component], len: usize) -> Vec<Complex64>
                 (omega, Complex64::new(alpha, -beta), true)
             }
         };
-        for (j, t) in table.iter_mut().enumerate() {
-            *t = Complex64::from_polar(1.0, omega * j as f64);
+        for j in 0..block {
+            let (s, c) = (omega * j as f64).sin_cos();
+            table_re[j] = c;
+            table_im[j] = s;
         }
         let mut start = 0;
         while start < len {
             let end = (start + block).min(len);
-            let anchor = coefficient * Complex64::from_polar(1.0, omega * (start as f64 - half));
-            for (o, t) in out[start..end].iter_mut().zip(&table) {
-                let v = anchor * t;
-                if real {
-                    o.re += v.re;
-                } else {
-                    *o += v;
+            let a = coefficient * Complex64::from_polar(1.0, omega * (start as f64 - half));
+            let (ar, ai) = (a.re, a.im);
+            let m = end - start;
+            for ((o, tr), ti) in out_re[start..end]
+                .iter_mut()
+                .zip(&table_re[..m])
+                .zip(&table_im[..m])
+            {
+                *o += ar * tr - ai * ti;
+            }
+            if !real {
+                for ((o, tr), ti) in out_im[start..end]
+                    .iter_mut()
+                    .zip(&table_re[..m])
+                    .zip(&table_im[..m])
+                {
+                    *o += ar * ti + ai * tr;
                 }
             }
             start = end;
         }
     }
-    out
+    (out_re, out_im)
 }

@@ -63,7 +63,12 @@ pub(crate) struct CoarseSpectrum {
     half_width: usize,
     /// Largest kernel value just outside the local windows.
     edge_kernel: f64,
+    /// `(power, bin)` of the strongest bin of each block of `PEAK_BLOCK` bins.
+    block_peaks: Vec<(f64, usize)>,
 }
+
+/// Bins per block of the peak index: a peak search rescans only the blocks that changed.
+const PEAK_BLOCK: usize = 256;
 
 impl CoarseSpectrum {
     pub fn new(plan: &SpectrumPlan, window: &HannWindow, samples: &Samples) -> Self {
@@ -73,7 +78,10 @@ impl CoarseSpectrum {
         let half_width =
             local_update_half_width_bins(window.order()) * fft_len.div_ceil(len).max(1);
         let edge = TAU * (half_width as f64 + 0.5) / fft_len as f64;
-        let edge_kernel = window.overlap(edge).abs().max(window.overlap(edge * 1.01).abs());
+        let edge_kernel = window
+            .overlap(edge)
+            .abs()
+            .max(window.overlap(edge * 1.01).abs());
         let mut out = Self {
             real,
             fft_len,
@@ -84,6 +92,7 @@ impl CoarseSpectrum {
             kernels: Vec::new(),
             half_width,
             edge_kernel,
+            block_peaks: Vec::new(),
         };
         let weighted: Vec<Complex64> = match samples {
             Samples::Real(x) => x
@@ -143,6 +152,9 @@ impl CoarseSpectrum {
         }
         self.current = self.base.clone();
         self.power = self.current.iter().map(|c| c.norm_sqr()).collect();
+        self.block_peaks = (0..self.power.len().div_ceil(PEAK_BLOCK))
+            .map(|b| self.block_peak(b))
+            .collect();
         for k in &mut self.kernels {
             // The base now contains the component with its current coefficients;
             // `update` records them.
@@ -166,7 +178,10 @@ impl CoarseSpectrum {
         let centre = (omega.rem_euclid(TAU) / self.bin_width()).round() as i64;
         let half = self.half_width as i64;
         let (lo, hi) = if self.real {
-            ((centre - half).max(0), (centre + half).min(self.n_bins() as i64 - 1))
+            (
+                (centre - half).max(0),
+                (centre + half).min(self.n_bins() as i64 - 1),
+            )
         } else {
             (centre - half, centre + half)
         };
@@ -184,7 +199,7 @@ impl CoarseSpectrum {
                         omega,
                         a: Complex64::new(1.0, 0.0),
                     };
-                    unit.push(phase * unit_component.projection(window, w).value());
+                    unit.push(phase * unit_component.projection_value(window, w));
                 }
                 Component::Sinusoid { omega, .. } => {
                     let c = Component::Sinusoid {
@@ -197,8 +212,8 @@ impl CoarseSpectrum {
                         alpha: 0.0,
                         beta: 1.0,
                     };
-                    unit.push(phase * c.projection(window, w).value());
-                    unit_sin.push(phase * s.projection(window, w).value());
+                    unit.push(phase * c.projection_value(window, w));
+                    unit_sin.push(phase * s.projection_value(window, w));
                 }
             }
         }
@@ -252,28 +267,43 @@ impl CoarseSpectrum {
                 self.current[bin] -= delta;
             }
         }
+        let mut dirty = vec![false; self.block_peaks.len()];
         for k in &self.kernels {
             for i in 0..k.unit.len() {
                 let bin = (k.first_bin + i) % self.fft_len;
                 if bin < n_bins {
                     self.power[bin] = self.current[bin].norm_sqr();
+                    dirty[bin / PEAK_BLOCK] = true;
                 }
+            }
+        }
+        for (b, d) in dirty.iter().enumerate() {
+            if *d {
+                self.block_peaks[b] = self.block_peak(b);
             }
         }
         leak
     }
 
-    /// The strongest bin: `(bin, |spectrum|)`.
-    pub fn peak(&self) -> (usize, f64) {
-        let mut best = 0;
-        let mut best_power = -1.0;
-        for (m, &p) in self.power.iter().enumerate() {
-            if p > best_power {
-                best_power = p;
-                best = m;
+    fn block_peak(&self, block: usize) -> (f64, usize) {
+        let start = block * PEAK_BLOCK;
+        let end = (start + PEAK_BLOCK).min(self.power.len());
+        let mut best = (-1.0, start);
+        for (m, &p) in self.power[start..end].iter().enumerate() {
+            if p > best.0 {
+                best = (p, start + m);
             }
         }
-        (best, best_power.max(0.0).sqrt())
+        best
+    }
+
+    /// The strongest bin: `(bin, |spectrum|)`.
+    pub fn peak(&self) -> (usize, f64) {
+        let best = self
+            .block_peaks
+            .iter()
+            .fold((-1.0, 0), |best, &b| if b.0 > best.0 { b } else { best });
+        (best.1, best.0.max(0.0).sqrt())
     }
 
     /// Sub-bin offset of the peak at `m` by a parabola through the log power (in bins).

@@ -48,7 +48,10 @@ impl HannWindow {
     /// # Panics
     /// If `len < 2·p + 2` (the engine validates lengths before planning).
     pub fn new(order: u32, len: usize) -> Self {
-        assert!(len >= 2 * order as usize + 2, "window longer than the series");
+        assert!(
+            len >= 2 * order as usize + 2,
+            "window longer than the series"
+        );
         let p = order;
         let central = binomial(2 * p, p);
         let harmonics: Vec<f64> = (0..=p).map(|m| binomial(2 * p, p + m) / central).collect();
@@ -108,7 +111,13 @@ impl HannWindow {
     /// `G(Δ)`: the windowed overlap `(1/N) Σ w_n e^{iΔ n_c}` of two unit exponentials whose
     /// frequencies differ by `Δ` rad per sample. Real and even; `G(0) = 1`.
     pub fn overlap(&self, delta: f64) -> f64 {
-        self.overlap_jet(Jet::constant(delta)).v
+        let bin = TAU / self.len as f64;
+        let mut g = self.harmonics[0] * self.dirichlet_value(delta);
+        for (m, h) in self.harmonics.iter().enumerate().skip(1) {
+            let shift = m as f64 * bin;
+            g += h * (self.dirichlet_value(delta + shift) + self.dirichlet_value(delta - shift));
+        }
+        g
     }
 
     /// `G` and its first two derivatives composed with `delta` (chain rule).
@@ -125,6 +134,25 @@ impl HannWindow {
             g.d1 * delta.d1,
             g.d2 * delta.d1 * delta.d1 + g.d1 * delta.d2,
         )
+    }
+
+    /// `D(θ)` alone (see [`Self::dirichlet`]).
+    fn dirichlet_value(&self, theta: f64) -> f64 {
+        let n = self.len as f64;
+        let turns = (theta / TAU).round();
+        let reduced = theta - turns * TAU;
+        let flip = self.len % 2 == 0 && (turns as i64) % 2 != 0;
+        let d = if (0.5 * n * reduced).abs() < 1.0 {
+            let x2 = reduced * reduced;
+            self.taylor.iter().rev().fold(0.0, |acc, c| acc * x2 + c)
+        } else {
+            (0.5 * n * reduced).sin() / (n * (0.5 * reduced).sin())
+        };
+        if flip {
+            -d
+        } else {
+            d
+        }
     }
 
     /// `D(θ) = (1/N) Σ e^{iθ n_c} = sin(Nθ/2)/(N sin(θ/2))` with its derivatives in θ.
@@ -210,9 +238,16 @@ mod tests {
                 let jet = w.overlap_jet(Jet::variable(delta));
                 let (g, g1, g2) = direct_overlap(&w, delta);
                 let scale = len as f64;
-                assert!((jet.v - g).abs() < 1e-13, "p={p} bins={bins}: {} vs {g}", jet.v);
+                assert!(
+                    (jet.v - g).abs() < 1e-13,
+                    "p={p} bins={bins}: {} vs {g}",
+                    jet.v
+                );
                 assert!((jet.d1 - g1).abs() < 1e-13 * scale, "p={p} bins={bins} d1");
-                assert!((jet.d2 - g2).abs() < 1e-13 * scale * scale, "p={p} bins={bins} d2");
+                assert!(
+                    (jet.d2 - g2).abs() < 1e-13 * scale * scale,
+                    "p={p} bins={bins} d2"
+                );
             }
         }
     }
