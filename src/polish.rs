@@ -1,12 +1,201 @@
-//! The final least-squares polish (placeholder until implemented).
-use crate::refine::Component;
-use crate::series::Series;
-use num_complex::Complex64;
+//! The final least-squares polish.
+//!
+//! A window trades statistical efficiency for low leakage: with white noise the Hann
+//! (p = 1) frequency estimate has about 1.6× the Cramér–Rao standard deviation. Once every
+//! significant line is in the model, the leakage argument is gone, and an unweighted
+//! (rectangular) nonlinear least-squares fit of all terms jointly is the maximum-likelihood
+//! estimate for white Gaussian noise, which reaches the bound. The fit is Gauss–Newton on
+//! `(Re a_j, Im a_j, ω_j)`, with the normal matrix in closed form from the Dirichlet kernel
+//! `D` and its derivatives (`Σ_n n_c^m e^{iΔ n_c} = N (−i)^m D^{(m)}(Δ)`), so each
+//! iteration costs one O(N) data projection per term.
+//!
+//! It is applied automatically only when the residual is white (see [`is_white`]) and above
+//! round-off: with unmodelled lines left in the data, a rectangular fit would let their
+//! leakage bias the result, and the windowed estimate is the better one. It applies to
+//! complex input.
 
-pub(crate) fn is_white(_residual: &[Complex64]) -> bool {
-    false
+use crate::jet::Jet;
+use crate::refine::{Component, Projector};
+use crate::series::Series;
+use crate::window::HannWindow;
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+use rustfft::FftPlanner;
+use std::f64::consts::TAU;
+
+/// Gauss–Newton iterations at most.
+const MAX_ITERATIONS: usize = 40;
+/// Terms whose amplitude is below this multiple of its standard error keep their
+/// frequency: a line buried in the noise has no frequency to polish.
+const MIN_SIGNAL_TO_NOISE: f64 = 10.0;
+/// Margin above `ln M` for the largest normalised periodogram ordinate of white noise.
+const WHITENESS_MARGIN: f64 = 12.0;
+
+/// True when the periodogram of `residual` has no ordinate that white noise would be
+/// unlikely to produce: the largest Hann-windowed power over the mean is below
+/// `ln M + 12` (exponentially distributed ordinates: false alarm ≈ 6e-6).
+pub(crate) fn is_white(residual: &[Complex64]) -> bool {
+    let len = residual.len();
+    let fft_len = len.next_power_of_two();
+    let window = HannWindow::new(1, len);
+    let mut buffer = vec![Complex64::new(0.0, 0.0); fft_len];
+    for ((b, r), w) in buffer.iter_mut().zip(residual).zip(window.weights()) {
+        *b = r * w;
+    }
+    FftPlanner::<f64>::new()
+        .plan_fft_forward(fft_len)
+        .process(&mut buffer);
+    let power: Vec<f64> = buffer.iter().map(|c| c.norm_sqr()).collect();
+    let mean = power.iter().sum::<f64>() / fft_len as f64;
+    let max = power.iter().cloned().fold(0.0, f64::max);
+    mean > 0.0 && max / mean < (fft_len as f64).ln() + WHITENESS_MARGIN
 }
 
-pub(crate) fn least_squares(_series: &Series, _components: &[Component]) -> Option<Vec<Component>> {
+/// Which columns of the Jacobian a term contributes.
+#[derive(Clone, Copy)]
+struct Unknowns {
+    first: usize,
+    with_frequency: bool,
+}
+
+/// Jointly refits all complex terms by unweighted least squares; `None` when the fit does
+/// not converge or would move a frequency by more than half a resolution bin.
+pub(crate) fn least_squares(series: &Series, components: &[Component]) -> Option<Vec<Component>> {
+    let len = series.len();
+    let rectangular = HannWindow::new(0, len);
+    let projector = Projector::new(rectangular.weights(), series.samples());
+    let bin = TAU / len as f64;
+    let mut terms: Vec<(f64, Complex64)> = components
+        .iter()
+        .map(|c| match *c {
+            Component::Exponential { omega, a } => Some((omega, a)),
+            Component::Sinusoid { .. } => None,
+        })
+        .collect::<Option<_>>()?;
+    if terms.is_empty() {
+        return None;
+    }
+    let start: Vec<f64> = terms.iter().map(|t| t.0).collect();
+
+    // Noise level from the windowed fit's residual, for the significance of each line.
+    let residual_var = {
+        let (re, im) = crate::refine::synthesize(components, len);
+        match series.samples() {
+            crate::series::Samples::Complex(z) => {
+                z.iter()
+                    .zip(re.iter().zip(&im))
+                    .map(|(z, (r, i))| (z.re - r).powi(2) + (z.im - i).powi(2))
+                    .sum::<f64>()
+                    / len as f64
+            }
+            crate::series::Samples::Real(_) => return None,
+        }
+    };
+    let amplitude_sigma = (0.5 * residual_var / len as f64).sqrt();
+    let mut layout = Vec::with_capacity(terms.len());
+    let mut unknowns = 0;
+    for (_, a) in &terms {
+        let with_frequency = a.norm() > MIN_SIGNAL_TO_NOISE * amplitude_sigma;
+        layout.push(Unknowns {
+            first: unknowns,
+            with_frequency,
+        });
+        unknowns += if with_frequency { 3 } else { 2 };
+    }
+
+    for _ in 0..MAX_ITERATIONS {
+        // Right-hand side: J^H r / N, with r = f − model.
+        let data: Vec<crate::refine::ComplexJet> =
+            terms.iter().map(|t| projector.project(t.0)).collect();
+        let mut normal = DMatrix::<f64>::zeros(unknowns, unknowns);
+        let mut rhs = DVector::<f64>::zeros(unknowns);
+        for (j, &(wj, aj)) in terms.iter().enumerate() {
+            // Σ_n n_c^m e^{−iω_j n_c} r_n / N for m = 0, 1.
+            let mut r0 = data[j].value();
+            // (1/N) Σ n_c f e^{−iωn_c} = i φ'(ω).
+            let mut r1 = Complex64::new(-data[j].im.d1, data[j].re.d1);
+            let mut blocks = Vec::with_capacity(terms.len());
+            for &(wk, ak) in &terms {
+                let d = rectangular.overlap_jet(Jet::variable(wk - wj));
+                // R_0 = D, R_1 = −i D', R_2 = −D'' at Δ = ω_k − ω_j.
+                let r_0 = Complex64::new(d.v, 0.0);
+                let r_1 = Complex64::new(0.0, -d.d1);
+                let r_2 = Complex64::new(-d.d2, 0.0);
+                r0 -= ak * r_0;
+                r1 -= ak * r_1;
+                blocks.push((r_0, r_1, r_2));
+            }
+            let cols_j = columns(aj);
+            let lj = layout[j];
+            for (c, (coef, power)) in cols_j.iter().enumerate() {
+                if c == 2 && !lj.with_frequency {
+                    continue;
+                }
+                let row = lj.first + c;
+                let r = if *power == 0 { r0 } else { r1 };
+                rhs[row] = (coef.conj() * r).re;
+                for (k, &(_, ak)) in terms.iter().enumerate() {
+                    let lk = layout[k];
+                    let (r_0, r_1, r_2) = blocks[k];
+                    for (d, (coef_k, power_k)) in columns(ak).iter().enumerate() {
+                        if d == 2 && !lk.with_frequency {
+                            continue;
+                        }
+                        let kernel = match power + power_k {
+                            0 => r_0,
+                            1 => r_1,
+                            _ => r_2,
+                        };
+                        normal[(row, lk.first + d)] = (coef.conj() * coef_k * kernel).re;
+                    }
+                }
+            }
+        }
+        let step = normal.lu().solve(&rhs)?;
+        // Converged when every frequency step is negligible against its own statistical
+        // error (Gauss–Newton converges only linearly when the residual is noise).
+        let mut converged = true;
+        for (t, l) in terms.iter_mut().zip(&layout) {
+            t.1 += Complex64::new(step[l.first], step[l.first + 1]);
+            if l.with_frequency {
+                let dw = step[l.first + 2];
+                t.0 += dw;
+                let sigma = frequency_sigma(residual_var, t.1.norm(), len);
+                converged &= dw.abs() < (1e-4 * sigma).max(1e-10 * bin);
+            }
+        }
+        if terms
+            .iter()
+            .zip(&start)
+            .any(|(t, w0)| (t.0 - w0).abs() > 0.5 * bin || !t.0.is_finite())
+        {
+            return None;
+        }
+        if converged {
+            return Some(
+                terms
+                    .into_iter()
+                    .map(|(omega, a)| Component::Exponential { omega, a })
+                    .collect(),
+            );
+        }
+    }
     None
+}
+
+/// Cramér–Rao standard deviation (rad per sample) of the frequency of a line of amplitude
+/// `a` in complex white noise of variance `var` over `len` samples: `√(6 var / (a² N³))`.
+fn frequency_sigma(var: f64, a: f64, len: usize) -> f64 {
+    let n = len as f64;
+    (6.0 * var / (a * a * n * (n * n - 1.0))).sqrt()
+}
+
+/// The three Jacobian columns of a term `a e^{iω n_c}` as (coefficient, power of n_c):
+/// `∂/∂Re a = e`, `∂/∂Im a = i e`, `∂/∂ω = i a n_c e`.
+fn columns(a: Complex64) -> [(Complex64, u32); 3] {
+    [
+        (Complex64::new(1.0, 0.0), 0),
+        (Complex64::new(0.0, 1.0), 0),
+        (Complex64::new(0.0, 1.0) * a, 1),
+    ]
 }

@@ -85,3 +85,60 @@ fn real_cosine_series() {
     }
     let _ = TAU;
 }
+
+/// Monte Carlo over white-noise realisations: returns (RMS frequency error of the strongest
+/// line / Cramér–Rao bound, mean reported σ / observed RMS), both in rad per sample.
+fn noisy_efficiency(polish: naff::Polish, trials: usize, len: usize) -> (f64, f64) {
+    let lines = ten_terms();
+    let clean = complex_signal(&lines, len);
+    // 40 dB below the strongest line: E|ε|² = 1e-4 |a_0|².
+    let noise_var = 1e-4 * lines[0].amplitude.powi(2);
+    let sd = (0.5 * noise_var).sqrt();
+    let naff = Naff::builder()
+        .max_terms(lines.len())
+        .polish(polish)
+        .build(len)
+        .unwrap();
+    let mut rng = SplitMix(0x5eed);
+    let mut sum_sq = 0.0;
+    let mut sum_sigma = 0.0;
+    let truth = TAU * lines[0].cycles;
+    for _ in 0..trials {
+        let z: Vec<naff::Complex64> = clean
+            .iter()
+            .map(|c| c + naff::Complex64::new(sd * rng.normal(), sd * rng.normal()))
+            .collect();
+        let d = naff
+            .decompose(&Series::complex(z, 1.0, 0.0).unwrap())
+            .unwrap();
+        let t = d
+            .terms
+            .iter()
+            .min_by(|a, b| (a.frequency - truth).abs().total_cmp(&(b.frequency - truth).abs()))
+            .unwrap();
+        sum_sq += (t.frequency - truth).powi(2);
+        sum_sigma += t.frequency_sigma;
+    }
+    let rms = (sum_sq / trials as f64).sqrt();
+    let n = len as f64;
+    let crb = (6.0 * noise_var / (lines[0].amplitude.powi(2) * n * (n * n - 1.0))).sqrt();
+    (rms / crb, sum_sigma / trials as f64 / rms)
+}
+
+#[test]
+fn noisy_strongest_line_reaches_the_cramer_rao_bound() {
+    let (ratio, sigma_ratio) = noisy_efficiency(naff::Polish::Auto, 200, 4096);
+    eprintln!("auto: RMS/CRB = {ratio:.3}, reported σ / observed = {sigma_ratio:.3}");
+    assert!(ratio < 1.2, "RMS error {ratio:.3} × CRB");
+    assert!((0.5..2.0).contains(&sigma_ratio), "σ ratio {sigma_ratio:.3}");
+}
+
+#[test]
+fn windowed_estimate_without_polish_is_within_the_window_loss() {
+    let (ratio, sigma_ratio) = noisy_efficiency(naff::Polish::Off, 200, 4096);
+    eprintln!("off: RMS/CRB = {ratio:.3}, reported σ / observed = {sigma_ratio:.3}");
+    // Hann (p = 1) costs efficiency in noise: the linearised variance ratio
+    // Σw²n²·Σn² / (Σwn²)² is 2.6 for N = 4096, i.e. 1.61× the bound in RMS.
+    assert!((1.45..1.8).contains(&ratio), "RMS error {ratio:.3} × CRB");
+    assert!((0.5..2.0).contains(&sigma_ratio), "σ ratio {sigma_ratio:.3}");
+}
