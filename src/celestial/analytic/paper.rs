@@ -1,0 +1,454 @@
+//! The closed forms of the paper (Sect. 3 and Appendices A and B), the "paper formulas"
+//! route.
+//!
+//! Appendix B is implemented twice, selected by [`AppendixB`]:
+//! * [`AppendixB::AsPrinted`]: exactly as printed, which reproduces Tables `tab:muga`,
+//!   `tab:decoupl` and `tab:frek`;
+//! * [`AppendixB::Corrected`]: with the errors found by comparing each coefficient with
+//!   the exact Hessian of the averaged Hamiltonian (see `exact.rs`):
+//!   1. eq. (gsigrho), γσρ: the b3 term must be `2 b3 sin²K*`, not `b3 sin²K*`
+//!      (∂²/∂σ∂ρ of b3 sin²K cos(2σ+2ρ) is −4 b3 sin²K, and γσρ is half of it over 2);
+//!   2. eqs. (msigsig), (gqq), (mqq): the free-rotation parts (the ½ of μσσ and the
+//!      ½ (γ1 ± γ2)/(1 ∓ γ1 ± γ2) of γqq and μqq) come from the kinetic energy T, which
+//!      in eq. (hamilton) does not carry the factor (1 + δs); dividing 𝒩 by n(1 + δs) in
+//!      eq. (N) therefore divides them by (1 + δs). The paper omits that division.
+//!      Also the free-rotation part of γqq, μqq is proportional to P* (T = n P ρq²/… in
+//!      eq. Tandomod), which the paper drops; it matters only when P* ≠ 1 (Ω̇ ≠ 0).
+
+use super::AnalyticError;
+use crate::celestial::constants::{HamiltonianCoefficients, SatelliteParameters};
+use serde::Serialize;
+use std::f64::consts::PI;
+
+/// Which form of Appendix B to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AppendixB {
+    /// As printed in the paper (reproduces its tables).
+    AsPrinted,
+    /// With the paper's errors corrected (agrees with the exact Hessian).
+    Corrected,
+}
+
+/// The coefficients a_i and b_i of eq. (hamsimp), Appendix A, Table `tab:ab`, as functions
+/// of γ = sin(I/2) (the right-hand forms of eqs. a1…b5).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct OrbitCoefficients {
+    pub a1: f64,
+    pub a2: f64,
+    pub a3: f64,
+    pub b1: f64,
+    pub b2: f64,
+    pub b3: f64,
+    pub b4: f64,
+    pub b5: f64,
+}
+
+impl OrbitCoefficients {
+    /// Appendix A, eqs. (a1)–(b5), from γ = sin(I/2).
+    pub fn from_sin_half_inclination(gamma: f64) -> Self {
+        let g2 = gamma * gamma;
+        let root = (1.0 - g2).sqrt();
+        Self {
+            a1: -0.5 + 3.0 * g2 - 3.0 * g2 * g2,
+            a2: 2.0 * gamma * root * (1.0 - 2.0 * g2),
+            a3: 0.5 * g2 * (1.0 - g2),
+            b1: 0.25 * (1.0 - g2) * (1.0 - g2),
+            b2: gamma * (1.0 - g2) * root,
+            b3: 1.5 * g2 * (1.0 - g2),
+            b4: gamma * g2 * root,
+            b5: 0.25 * g2 * g2,
+        }
+    }
+
+    /// Appendix A, the left-hand (trigonometric) forms of eqs. (a1)–(b5), from I. Used as
+    /// a check of the γ forms.
+    pub fn from_inclination(inclination_rad: f64) -> Self {
+        let (s, c) = inclination_rad.sin_cos();
+        let s2 = (2.0 * inclination_rad).sin();
+        Self {
+            a1: 0.5 * s * s - 0.25 * (1.0 + c * c),
+            a2: 0.5 * s2,
+            a3: s * s / 8.0,
+            b1: (1.0 + 2.0 * c + c * c) / 16.0,
+            b2: (2.0 * s + s2) / 8.0,
+            b3: 3.0 / 8.0 * s * s,
+            b4: (2.0 * s - s2) / 8.0,
+            b5: (1.0 - 2.0 * c + c * c) / 16.0,
+        }
+    }
+
+    /// Δ(K) of eq. (gd).
+    pub fn delta_of_k(&self, c: &HamiltonianCoefficients, k_rad: f64) -> f64 {
+        let (s, co) = k_rad.sin_cos();
+        let (s2, c2) = (2.0 * k_rad).sin_cos();
+        c.delta1 * (self.a1 * s2 + self.a2 * c2 + 2.0 * self.a3 * s2)
+            + c.delta2
+                * (-2.0 * self.b1 * s * (1.0 + co)
+                    + self.b2 * (co + c2)
+                    + self.b3 * s2
+                    + self.b4 * (co - c2)
+                    + 2.0 * self.b5 * s * (1.0 - co))
+    }
+
+    /// dΔ/dK, for Newton's method.
+    fn delta_derivative(&self, c: &HamiltonianCoefficients, k_rad: f64) -> f64 {
+        let (s, co) = k_rad.sin_cos();
+        let (s2, c2) = (2.0 * k_rad).sin_cos();
+        c.delta1 * (2.0 * (self.a1 + 2.0 * self.a3) * c2 - 2.0 * self.a2 * s2)
+            + c.delta2
+                * (-2.0 * self.b1 * (co + c2)
+                    + self.b2 * (-s - 2.0 * s2)
+                    + 2.0 * self.b3 * c2
+                    + self.b4 * (-s + 2.0 * s2)
+                    + 2.0 * self.b5 * (co - c2))
+    }
+}
+
+/// The Cassini state (σ = ρ = 0, no wobble): the solution of E1 = E2 = 0.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Equilibrium {
+    /// K*, the obliquity of the angular momentum on the planet's equator, rad (eq. Kstar).
+    pub k_star_rad: f64,
+    /// P* = G/(nC) (eq. Pstar).
+    pub p_star: f64,
+    /// R* = P*(1 − cos K*) = 2 P* sin²(K*/2) (eq. Rstar).
+    pub r_star: f64,
+    /// The approximation of eq. (hs): K* ≈ (δ1 + δ2)/(δ1 + δ2 − Ω̇/n) I.
+    pub k_hs_rad: f64,
+    /// The orbital inclination I = 2 asin γ, rad.
+    pub inclination_rad: f64,
+    /// Every root K ∈ (0, π) of E1 = E2 = 0 found (the Cassini states), rad, ascending.
+    pub all_roots_k_rad: Vec<f64>,
+}
+
+/// Solves E1 = 0, E2 = 0 (eqs. dhsdp2, dhsdr2 with Δ of eq. gd) for any node rate.
+///
+/// Eliminating Δ between E1 and E2 gives P = 1 − (Ω̇/n)(1 − cos K) exactly, which leaves
+/// one equation in K:  f(K) = Ω̇ P(K) sin K + (1 + δs) n Δ(K) = 0.
+/// All sign changes of f on a fine grid of (0, π) are bracketed and refined (bisection,
+/// then Newton polishing); the root returned as K* is the one closest to the estimate of
+/// eq. (hs) (the Cassini state 1 continued from K = I at Ω̇ = 0), or to I when (hs) is
+/// singular (δ1 + δ2 = Ω̇/n).
+pub fn solve_equilibrium(
+    parameters: &SatelliteParameters,
+    coefficients: &HamiltonianCoefficients,
+    orbit: &OrbitCoefficients,
+) -> Result<Equilibrium, AnalyticError> {
+    let n = coefficients.n_rad_per_year;
+    let node_rate = parameters.node_rate_rad_per_year;
+    let inclination_rad = parameters.inclination_rad();
+    let one_ds = 1.0 + coefficients.delta_s;
+    let p_of_k = |k: f64| 1.0 - node_rate / n * 2.0 * (0.5 * k).sin().powi(2);
+    let f = |k: f64| node_rate * p_of_k(k) * k.sin() + one_ds * n * orbit.delta_of_k(coefficients, k);
+    let df = |k: f64| {
+        let dp = -node_rate / n * k.sin();
+        node_rate * (dp * k.sin() + p_of_k(k) * k.cos())
+            + one_ds * n * orbit.delta_derivative(coefficients, k)
+    };
+
+    // Grid: fine near 0 (where Titan-like states sit), uniform elsewhere.
+    const GRID: usize = 4000;
+    let mut nodes: Vec<f64> = (1..GRID)
+        .map(|i| PI * (i as f64 / GRID as f64).powi(2))
+        .collect();
+    // Make sure the analytic root K = I at Ω̇ = 0 (and the (hs) estimate) are grid nodes,
+    // so a root sitting exactly on them is not lost between two zero values.
+    let d12 = coefficients.delta1 + coefficients.delta2;
+    let k_hs_rad = d12 / (d12 - node_rate / n) * inclination_rad;
+    nodes.push(inclination_rad);
+    nodes.sort_by(|a, b| a.total_cmp(b));
+    let mut roots = Vec::new();
+    let mut previous: Option<(f64, f64)> = None;
+    for &k in &nodes {
+        let fk = f(k);
+        if fk == 0.0 {
+            roots.push(k);
+            previous = Some((k, fk));
+            continue;
+        }
+        if let Some((k0, f0)) = previous {
+            if f0 != 0.0 && f0.signum() != fk.signum() {
+                roots.push(refine_root(&f, k0, k, f0));
+            }
+        }
+        previous = Some((k, fk));
+    }
+    if roots.is_empty() {
+        return Err(AnalyticError::NoEquilibrium {
+            node_rate_rad_per_year: node_rate,
+        });
+    }
+    // Newton polish (quadratic convergence from a bracketed root, guarded).
+    for root in roots.iter_mut() {
+        for _ in 0..3 {
+            let d = df(*root);
+            if d == 0.0 {
+                break;
+            }
+            let step = f(*root) / d;
+            if !step.is_finite() || step.abs() > 1e-8 * root.abs().max(1e-300) {
+                break;
+            }
+            *root -= step;
+        }
+    }
+    roots.dedup_by(|a, b| (*a - *b).abs() <= 1e-14 * b.abs());
+    let target = if k_hs_rad.is_finite() && k_hs_rad > 0.0 && k_hs_rad < PI {
+        k_hs_rad
+    } else {
+        inclination_rad
+    };
+    let k_star_rad = *roots
+        .iter()
+        .min_by(|a, b| (*a - target).abs().total_cmp(&(*b - target).abs()))
+        .expect("roots is not empty");
+    let p_star = p_of_k(k_star_rad);
+    let r_star = 2.0 * p_star * (0.5 * k_star_rad).sin().powi(2);
+    Ok(Equilibrium {
+        k_star_rad,
+        p_star,
+        r_star,
+        k_hs_rad,
+        inclination_rad,
+        all_roots_k_rad: roots,
+    })
+}
+
+/// Bisection on a sign change down to adjacent floating-point numbers.
+fn refine_root(f: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, mut f_lo: f64) -> f64 {
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        let f_mid = f(mid);
+        if f_mid == 0.0 {
+            return mid;
+        }
+        if f_mid.signum() == f_lo.signum() {
+            lo = mid;
+            f_lo = f_mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The coefficients of the quadratic Hamiltonian 𝒩/(n(1+δs)) of eq. (N), Table `tab:muga`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct QuadraticCoefficients {
+    pub gamma_sigma_sigma: f64,
+    pub gamma_sigma_rho: f64,
+    pub gamma_rho_rho: f64,
+    pub gamma_qq: f64,
+    pub mu_sigma_sigma: f64,
+    pub mu_sigma_rho: f64,
+    pub mu_rho_rho: f64,
+    pub mu_qq: f64,
+}
+
+impl QuadraticCoefficients {
+    /// Appendix B, eqs. (gsigsig)–(mqq), as printed or corrected (see the module doc).
+    pub fn appendix_b(
+        coefficients: &HamiltonianCoefficients,
+        orbit: &OrbitCoefficients,
+        equilibrium: &Equilibrium,
+        form: AppendixB,
+    ) -> Self {
+        let (d1, d2) = (coefficients.delta1, coefficients.delta2);
+        let (g1, g2) = (coefficients.gamma1, coefficients.gamma2);
+        let OrbitCoefficients {
+            a1,
+            a2,
+            a3,
+            b1,
+            b2,
+            b3,
+            b4,
+            b5,
+        } = *orbit;
+        let k = equilibrium.k_star_rad;
+        let p2 = equilibrium.p_star * equilibrium.p_star;
+        let (s, c) = k.sin_cos();
+        let one_m_c = 2.0 * (0.5 * k).sin().powi(2); // 1 − cos K*, without cancellation
+        let s2k = (2.0 * k).sin();
+        let c2k = (2.0 * k).cos();
+        let (b3_in_sigma_rho, kinetic_scale, kinetic_p) = match form {
+            AppendixB::AsPrinted => (1.0, 1.0, 1.0),
+            AppendixB::Corrected => (2.0, 1.0 / (1.0 + coefficients.delta_s), equilibrium.p_star),
+        };
+
+        // eq. (gsigsig)
+        let gamma_sigma_sigma = -2.0
+            * d2
+            * (b1 * (1.0 + c).powi(2)
+                + b2 * s * (1.0 + c)
+                + b3 * s * s
+                + b4 * s * one_m_c
+                + b5 * one_m_c * one_m_c);
+        // eq. (gsigrho); printed with b3 where 2 b3 is right (see module doc).
+        let gamma_sigma_rho = -d2
+            * (b2 * s * (1.0 + c)
+                + b3_in_sigma_rho * b3 * s * s
+                + 3.0 * b4 * s * one_m_c
+                + 4.0 * b5 * one_m_c * one_m_c);
+        // eq. (grhorho)
+        let gamma_rho_rho = -(d1 * (0.25 * a2 * s2k + 4.0 * a3 * s * s)
+            + d2 * (0.5 * b2 * s * (1.0 + c)
+                + 2.0 * b3 * s * s
+                + 4.5 * b4 * s * one_m_c
+                + 8.0 * b5 * one_m_c * one_m_c));
+        // eq. (gqq)
+        let i = equilibrium.inclination_rad;
+        let gamma_qq = kinetic_scale * kinetic_p * 0.5 * (g1 + g2) / (1.0 - g1 - g2)
+            - (d1 + d2)
+                * (0.25 * (k - i).cos() + 7.0 / 16.0 * (2.0 * (k - i)).cos() + 5.0 / 16.0);
+        // eq. (msigsig)
+        let mu_sigma_sigma = kinetic_scale * 0.5
+            + d1 / p2
+                * ((a1 + 2.0 * a3) * one_m_c * (3.0 * c - 1.0)
+                    + 0.5 * a2 * s / (1.0 + c).powi(2)
+                        * (6.0 * c.powi(3) + 4.0 * c * c - 5.0 * c - 2.0))
+            + d2 / p2
+                * (b1 * (3.0 * c + 1.0) * (-one_m_c)
+                    + 1.5 * b2 * s * c2k / (1.0 + c)
+                    + b3 * one_m_c * (3.0 * c - 1.0)
+                    + 0.5 * b4 * one_m_c / (1.0 + c) * s * (1.0 + 8.0 * c + 6.0 * c * c)
+                    + 3.0 * b5);
+        // eq. (msigrho)
+        let mu_sigma_rho = d1 / p2
+            * ((a1 + 2.0 * a3) * (1.0 - 2.0 * c)
+                + 0.5 * a2 * (1.0 + 4.0 * c - 2.0 * c * c - 4.0 * c.powi(3)) / (s * (1.0 + c)))
+            + d2 / p2
+                * (2.0 * b1 * c - b2 * (4.0 * c * c - c - 2.0) / (2.0 * s)
+                    - b3 * (2.0 * c - 1.0)
+                    + 0.5 * b4 * c / s * (-one_m_c) / (c + 1.0) * (4.0 * c + 5.0)
+                    - 2.0 * b5 * s * s / (1.0 + c));
+        // eq. (mrhorho)
+        let s3 = s.powi(3);
+        let mu_rho_rho = -d1 / p2 * (a1 + 0.5 * a2 * (3.0 * c - 2.0 * c.powi(3)) / s3 + 2.0 * a3)
+            + d2 / p2
+                * (b1 + 0.5 * b2 * (2.0 * c.powi(3) - 3.0 * c - 1.0) / s3
+                    - b3
+                    - 0.5 * b4 * (1.0 - 3.0 * c + 2.0 * c.powi(3)) / s3
+                    + b5);
+        // eq. (mqq)
+        let mu_qq = kinetic_scale * kinetic_p * 0.5 * (g1 - g2) / (1.0 - g1 + g2);
+        Self {
+            gamma_sigma_sigma,
+            gamma_sigma_rho,
+            gamma_rho_rho,
+            gamma_qq,
+            mu_sigma_sigma,
+            mu_sigma_rho,
+            mu_rho_rho,
+            mu_qq,
+        }
+    }
+
+    /// The coefficients as (name, value) in the order of Table `tab:muga`.
+    pub fn named(&self) -> [(&'static str, f64); 8] {
+        [
+            ("gamma_sigma_sigma", self.gamma_sigma_sigma),
+            ("gamma_sigma_rho", self.gamma_sigma_rho),
+            ("gamma_rho_rho", self.gamma_rho_rho),
+            ("gamma_qq", self.gamma_qq),
+            ("mu_sigma_sigma", self.mu_sigma_sigma),
+            ("mu_sigma_rho", self.mu_sigma_rho),
+            ("mu_rho_rho", self.mu_rho_rho),
+            ("mu_qq", self.mu_qq),
+        ]
+    }
+}
+
+/// The untangled Hamiltonian of eq. (nuntang), Table `tab:decoupl`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Decoupling {
+    pub zeta: [f64; 3],
+    pub psi: [f64; 3],
+    pub alpha: f64,
+    pub beta: f64,
+}
+
+impl Decoupling {
+    /// α and β that cancel both cross terms x1 x2 and y1 y2 of 𝒩 in the variables of
+    /// Sect. 3.2, then ζ_i, ψ_i of eqs. (zeta1)–(psi3).
+    ///
+    /// Substituting ξσ = x1 − β x2, ξρ = α x1 + (1 − αβ) x2, ησ = (1 − αβ) y1 − α y2,
+    /// ηρ = β y1 + y2 into eq. (N), the cross terms vanish when
+    ///   F(α, β) = −β γσσ + (1 − 2αβ) γσρ + α(1 − αβ) γρρ = 0,
+    ///   G(α, β) = −α(1 − αβ) μσσ + (1 − 2αβ) μσρ + β μρρ = 0.
+    /// Solved by Newton's method from α = β = 0 (the solution is O(γσρ/γσσ, μσρ/μσσ)).
+    pub fn new(q: &QuadraticCoefficients) -> Result<Self, AnalyticError> {
+        let (gss, gsr, grr) = (q.gamma_sigma_sigma, q.gamma_sigma_rho, q.gamma_rho_rho);
+        let (mss, msr, mrr) = (q.mu_sigma_sigma, q.mu_sigma_rho, q.mu_rho_rho);
+        let residual = |a: f64, b: f64| {
+            (
+                -b * gss + (1.0 - 2.0 * a * b) * gsr + a * (1.0 - a * b) * grr,
+                -a * (1.0 - a * b) * mss + (1.0 - 2.0 * a * b) * msr + b * mrr,
+            )
+        };
+        let (mut alpha, mut beta) = (0.0_f64, 0.0_f64);
+        // Newton converges quadratically in a few steps; a fixed count avoids a relative
+        // step test, which α (a strongly cancelling quantity) may never pass in f64.
+        for _ in 0..20 {
+            let (f, g) = residual(alpha, beta);
+            // Jacobian of (F, G) in (α, β).
+            let fa = -2.0 * beta * gsr + (1.0 - 2.0 * alpha * beta) * grr;
+            let fb = -gss - 2.0 * alpha * gsr - alpha * alpha * grr;
+            let ga = -(1.0 - 2.0 * alpha * beta) * mss - 2.0 * beta * msr;
+            let gb = alpha * alpha * mss - 2.0 * alpha * msr + mrr;
+            let det = fa * gb - fb * ga;
+            if det == 0.0 || !det.is_finite() {
+                break;
+            }
+            alpha -= (f * gb - fb * g) / det;
+            beta -= (fa * g - f * ga) / det;
+        }
+        let (f, g) = residual(alpha, beta);
+        let f_scale = gss * beta.abs() + gsr.abs() + grr * alpha.abs();
+        let g_scale = mss * alpha.abs() + msr.abs() + mrr * beta.abs();
+        if !(f.abs() <= 1e-12 * f_scale && g.abs() <= 1e-12 * g_scale) {
+            return Err(AnalyticError::Decoupling { alpha, beta });
+        }
+        let omab = 1.0 - alpha * beta;
+        let zeta = [
+            gss + 2.0 * gsr * alpha + grr * alpha * alpha,
+            gss * beta * beta - 2.0 * beta * omab * gsr + grr * omab * omab,
+            q.gamma_qq,
+        ];
+        let psi = [
+            mss * omab * omab + 2.0 * beta * omab * msr + beta * beta * mrr,
+            alpha * alpha * mss - 2.0 * alpha * msr + mrr,
+            q.mu_qq,
+        ];
+        Ok(Self {
+            zeta,
+            psi,
+            alpha,
+            beta,
+        })
+    }
+}
+
+/// ω_u, ω_v, ω_w of eqs. (omegu)–(omegw): ω_i = 2 n sqrt(ψ_i ζ_i) (1 + δs), rad/yr.
+pub fn frequencies_rad_per_year(
+    coefficients: &HamiltonianCoefficients,
+    decoupling: &Decoupling,
+) -> Result<[f64; 3], AnalyticError> {
+    let scale = 2.0 * coefficients.n_rad_per_year * (1.0 + coefficients.delta_s);
+    let mut out = [0.0; 3];
+    for (i, o) in out.iter_mut().enumerate() {
+        let product = decoupling.psi[i] * decoupling.zeta[i];
+        if !(product > 0.0) {
+            return Err(AnalyticError::Unstable {
+                mode: ["u", "v", "w"][i],
+                value: product,
+            });
+        }
+        *o = scale * product.sqrt();
+    }
+    Ok(out)
+}
