@@ -82,14 +82,24 @@ impl AveragedHamiltonian {
     /// T − nP + Ω̇R: the free rotation and the terms of the time-dependent change of
     /// variables.
     pub fn kinetic<S: Scalar>(&self, p: S, r: S, xi: S, eta: S) -> S {
+        self.kinetic_rigid(p, r) + self.kinetic_wobble(p, xi, eta)
+    }
+
+    /// n P²/2 − nP + Ω̇R: the part of [`Self::kinetic`] without wobble.
+    pub fn kinetic_rigid<S: Scalar>(&self, p: S, r: S) -> S {
+        let c = S::constant;
+        let n = c(self.n_rad_per_year);
+        n * p * p * c(0.5) - n * p + c(self.node_rate_rad_per_year) * r
+    }
+
+    /// n (4P − ξq² − ηq²)/8 [ξq² (C/A − 1) + ηq² (C/B − 1)]: the wobble part of T.
+    pub fn kinetic_wobble<S: Scalar>(&self, p: S, xi: S, eta: S) -> S {
         let c = S::constant;
         let n = c(self.n_rad_per_year);
         let rq2 = xi * xi + eta * eta;
-        n * p * p * c(0.5)
-            + n * (c(4.0) * p - rq2) * c(0.125)
-                * (xi * xi * c(self.free_xi) + eta * eta * c(self.free_eta))
-            - n * p
-            + c(self.node_rate_rad_per_year) * r
+        n * (c(4.0) * p - rq2)
+            * c(0.125)
+            * (xi * xi * c(self.free_xi) + eta * eta * c(self.free_eta))
     }
 
     /// The λ-averaged perturbation n(1 + δs)⟨δ1(x² + y²) + δ2(x² − y²)⟩ (minus the constant
@@ -200,8 +210,8 @@ impl AveragedHamiltonian {
     /// The Hessian at the critical point z by 8th-order central finite differences in the
     /// chart y = (σ, ρ, ξq, P, K, ηq), mapped to (P, R) by the chain rule (including the
     /// gradient term, which vanishes at an exact critical point). `steps` are the steps in
-    /// y. The kinetic and the potential parts are differenced separately so that the
-    /// large kinetic energy does not absorb the potential's low-order bits.
+    /// y. The rigid kinetic part, the wobble part and the potential are differenced
+    /// separately so that the large n P²/2 does not absorb the others' low-order bits.
     pub fn hessian_finite_differences(
         &self,
         z: [f64; NVARS],
@@ -212,10 +222,11 @@ impl AveragedHamiltonian {
         // K from R/P = 2 sin²(K/2), without the cancellation of acos(1 − R/P).
         let k0 = 2.0 * (0.5 * r0 / p0).sqrt().asin();
         let y0 = [z[SIGMA], z[RHO], z[XI_Q], p0, k0, z[ETA_Q]];
-        let kinetic = |y: &[f64; NVARS]| {
+        let rigid = |y: &[f64; NVARS]| {
             let r = 2.0 * y[P] * (0.5 * y[R]).sin().powi(2);
-            self.kinetic(y[P], r, y[XI_Q], y[ETA_Q])
+            self.kinetic_rigid(y[P], r)
         };
+        let wobble = |y: &[f64; NVARS]| self.kinetic_wobble(y[P], y[XI_Q], y[ETA_Q]);
         let potential = |y: &[f64; NVARS]| {
             self.potential(
                 y[SIGMA],
@@ -229,7 +240,7 @@ impl AveragedHamiltonian {
         };
         let mut hess_y = [[0.0; NVARS]; NVARS];
         let mut grad_y = [0.0; NVARS];
-        for f in [&kinetic as &dyn Fn(&[f64; NVARS]) -> f64, &potential] {
+        for f in [&rigid as &dyn Fn(&[f64; NVARS]) -> f64, &wobble, &potential] {
             let g = fd_gradient(f, y0, steps);
             let h = fd_hessian(f, y0, steps);
             for i in 0..NVARS {
@@ -276,7 +287,13 @@ impl AveragedHamiltonian {
 /// 8th-order central first-derivative weights for offsets 1..=4 (antisymmetric).
 const D1: [f64; 4] = [4.0 / 5.0, -1.0 / 5.0, 4.0 / 105.0, -1.0 / 280.0];
 /// 8th-order central second-derivative weights for offsets 0..=4 (symmetric).
-const D2: [f64; 5] = [-205.0 / 72.0, 8.0 / 5.0, -1.0 / 5.0, 8.0 / 315.0, -1.0 / 560.0];
+const D2: [f64; 5] = [
+    -205.0 / 72.0,
+    8.0 / 5.0,
+    -1.0 / 5.0,
+    8.0 / 315.0,
+    -1.0 / 560.0,
+];
 
 fn fd_gradient(
     f: &dyn Fn(&[f64; NVARS]) -> f64,
@@ -307,13 +324,15 @@ fn fd_hessian(
     let mut out = [[0.0; NVARS]; NVARS];
     let f0 = f(&y0);
     for i in 0..NVARS {
-        let mut sum = D2[0] * f0;
+        // Differences from f0 first: the weights sum to zero only up to round-off, which
+        // times a large f0 would swamp a small curvature.
+        let mut sum = 0.0;
         for (k, w) in D2.iter().enumerate().skip(1) {
             let mut yp = y0;
             yp[i] += k as f64 * h[i];
             let mut ym = y0;
             ym[i] -= k as f64 * h[i];
-            sum += w * (f(&yp) + f(&ym));
+            sum += w * ((f(&yp) - f0) + (f(&ym) - f0));
         }
         out[i][i] = sum / (h[i] * h[i]);
         for j in (i + 1)..NVARS {
@@ -327,7 +346,9 @@ fn fd_hessian(
                         y[j] += sb * db;
                         f(&y)
                     };
-                    sum += wa * wb * (eval(1.0, 1.0) - eval(1.0, -1.0) - eval(-1.0, 1.0) + eval(-1.0, -1.0));
+                    sum += wa
+                        * wb
+                        * (eval(1.0, 1.0) - eval(1.0, -1.0) - eval(-1.0, 1.0) + eval(-1.0, -1.0));
                 }
             }
             out[i][j] = sum / (h[i] * h[j]);
@@ -354,10 +375,13 @@ pub struct EigenModes {
 ///
 /// When S has no q–p block (true here: H is even in the angles about the Cassini
 /// state), the linearised flow is q̈ = −S_pp S_qq q, so ω² are the eigenvalues of
-/// S_pp S_qq, computed as those of the symmetric Lᵀ S_qq L with S_pp = L Lᵀ (Cholesky),
-/// which keeps the small ω_v accurate. A mode is labelled w when its eigenvector lies
-/// mainly on ξq, and u/v are the faster/slower of the other two. Equivalent to the
-/// eigenvalues ±iω of 𝕁 S.
+/// S_pp S_qq. When S_pp is definite (flipping the sign of both blocks if needed, which
+/// leaves the product unchanged), they are computed as those of the symmetric
+/// Lᵀ S_qq L with ±S_pp = L Lᵀ (Cholesky), which keeps the small ω_v accurate, and each
+/// mode is labelled by its eigenvector: w has the largest ξq component, then u the larger
+/// σ share of the other two. Otherwise the eigenvalues of S_pp S_qq are taken directly
+/// and labelled by closeness to the uncoupled estimates sqrt(S_σσ S_PP), sqrt(S_ρρ S_RR),
+/// sqrt(S_ξξ S_ηη). Equivalent to the eigenvalues ±iω of 𝕁 S.
 pub fn eigen_modes(hessian: &[[f64; NVARS]; NVARS]) -> Result<EigenModes, AnalyticError> {
     let q = [SIGMA, RHO, XI_Q];
     let p = [P, R, ETA_Q];
@@ -376,12 +400,16 @@ pub fn eigen_modes(hessian: &[[f64; NVARS]; NVARS]) -> Result<EigenModes, Analyt
             }
         }
     }
-    let s_qq = Matrix3::from_fn(|a, b| hessian[q[a]][q[b]]);
-    let s_pp = Matrix3::from_fn(|a, b| hessian[p[a]][p[b]]);
-    let chol = s_pp.cholesky().ok_or(AnalyticError::Unstable {
-        mode: "momenta block",
-        value: s_pp.determinant(),
-    })?;
+    let mut s_qq = Matrix3::from_fn(|a, b| hessian[q[a]][q[b]]);
+    let mut s_pp = Matrix3::from_fn(|a, b| hessian[p[a]][p[b]]);
+    if s_pp[(0, 0)] < 0.0 {
+        s_qq = -s_qq;
+        s_pp = -s_pp;
+    }
+    let product = s_pp * s_qq;
+    let Some(chol) = s_pp.cholesky() else {
+        return general_modes(&product, hessian);
+    };
     let l = chol.l();
     let m = l.transpose() * s_qq * l;
     let m = (m + m.transpose()) * 0.5;
@@ -391,28 +419,75 @@ pub fn eigen_modes(hessian: &[[f64; NVARS]; NVARS]) -> Result<EigenModes, Analyt
         .transpose()
         .try_inverse()
         .expect("Cholesky factor of a positive-definite matrix is invertible");
-    let mut modes: Vec<(f64, f64)> = Vec::with_capacity(3); // (ω², weight on ξq)
+    let mut modes: Vec<(f64, [f64; 3])> = Vec::with_capacity(3); // (ω², |q| shares)
     for k in 0..3 {
         let w2 = eig.eigenvalues[k];
-        if !(w2 > 0.0) {
+        if w2.is_nan() || w2 <= 0.0 {
             return Err(AnalyticError::Unstable {
                 mode: "libration",
                 value: w2,
             });
         }
         let qv = l_t_inv * eig.eigenvectors.column(k);
-        let weight = qv[2].abs() / qv.norm();
-        modes.push((w2, weight));
+        let norm = qv.norm();
+        modes.push((
+            w2,
+            [qv[0].abs() / norm, qv[1].abs() / norm, qv[2].abs() / norm],
+        ));
     }
     let w_index = (0..3)
-        .max_by(|&a, &b| modes[a].1.total_cmp(&modes[b].1))
+        .max_by(|&a, &b| modes[a].1[2].total_cmp(&modes[b].1[2]))
         .expect("three modes");
-    let mut others: Vec<f64> = (0..3)
-        .filter(|&k| k != w_index)
-        .map(|k| modes[k].0.sqrt())
-        .collect();
-    others.sort_by(|a, b| b.total_cmp(a));
+    let rest: Vec<usize> = (0..3).filter(|&k| k != w_index).collect();
+    let (u_index, v_index) = if modes[rest[0]].1[0] >= modes[rest[1]].1[0] {
+        (rest[0], rest[1])
+    } else {
+        (rest[1], rest[0])
+    };
     Ok(EigenModes {
-        frequencies_rad_per_year: [others[0], others[1], modes[w_index].0.sqrt()],
+        frequencies_rad_per_year: [
+            modes[u_index].0.sqrt(),
+            modes[v_index].0.sqrt(),
+            modes[w_index].0.sqrt(),
+        ],
+    })
+}
+
+/// The indefinite case of [`eigen_modes`].
+fn general_modes(
+    product: &Matrix3<f64>,
+    hessian: &[[f64; NVARS]; NVARS],
+) -> Result<EigenModes, AnalyticError> {
+    let eigenvalues = product.complex_eigenvalues();
+    let mut omegas = Vec::with_capacity(3);
+    for e in eigenvalues.iter() {
+        if e.re.is_nan() || e.re <= 0.0 || e.im.abs() > 1e-9 * e.re {
+            return Err(AnalyticError::Unstable {
+                mode: "libration",
+                value: e.re,
+            });
+        }
+        omegas.push(e.re.sqrt());
+    }
+    let estimates = [
+        (hessian[SIGMA][SIGMA] * hessian[P][P]).abs().sqrt(),
+        (hessian[RHO][RHO] * hessian[R][R]).abs().sqrt(),
+        (hessian[XI_Q][XI_Q] * hessian[ETA_Q][ETA_Q]).abs().sqrt(),
+    ];
+    let mut out = [0.0; 3];
+    let mut free: Vec<f64> = omegas;
+    for (slot, estimate) in out.iter_mut().zip(estimates) {
+        let best = (0..free.len())
+            .min_by(|&a, &b| {
+                (free[a] / estimate)
+                    .ln()
+                    .abs()
+                    .total_cmp(&(free[b] / estimate).ln().abs())
+            })
+            .expect("one frequency per mode");
+        *slot = free.remove(best);
+    }
+    Ok(EigenModes {
+        frequencies_rad_per_year: out,
     })
 }

@@ -143,7 +143,14 @@ impl ExactRoute {
         equilibrium: &Equilibrium,
     ) -> Result<Self, AnalyticError> {
         let hamiltonian = AveragedHamiltonian::new(parameters, coefficients);
-        let z0 = [0.0, 0.0, 0.0, equilibrium.p_star, equilibrium.r_star, 0.0];
+        let z0 = [
+            0.0,
+            equilibrium.rho_star_rad,
+            0.0,
+            equilibrium.p_star,
+            equilibrium.r_star,
+            0.0,
+        ];
         let d = hamiltonian.derivatives_ad(z0);
         let max_gradient = d.gradient.iter().fold(0.0_f64, |m, g| m.max(g.abs()));
         let hessian = d.hessian;
@@ -159,8 +166,7 @@ impl ExactRoute {
             mu_rho_rho: hessian[R][R] / scale,
             mu_qq: hessian[ETA_Q][ETA_Q] / scale,
         };
-        let frequencies =
-            Modes::from_array(exact::eigen_modes(&hessian)?.frequencies_rad_per_year);
+        let frequencies = Modes::from_array(exact::eigen_modes(&hessian)?.frequencies_rad_per_year);
         let fd = hamiltonian.hessian_finite_differences(z0, exact::DEFAULT_FD_STEPS);
         let frequencies_fd = Modes::from_array(exact::eigen_modes(&fd)?.frequencies_rad_per_year);
         Ok(Self {

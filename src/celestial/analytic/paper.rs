@@ -62,19 +62,23 @@ impl OrbitCoefficients {
     }
 
     /// Appendix A, the left-hand (trigonometric) forms of eqs. (a1)–(b5), from I. Used as
-    /// a check of the γ forms.
+    /// a check of the γ forms. b1, b4 and b5 are rewritten with 1 ± cos I as
+    /// 2 cos²(I/2), 2 sin²(I/2) (algebraically identical), because (1 − 2 cos I + cos²I)
+    /// loses half the digits in f64.
     pub fn from_inclination(inclination_rad: f64) -> Self {
         let (s, c) = inclination_rad.sin_cos();
         let s2 = (2.0 * inclination_rad).sin();
+        let one_minus_c = 2.0 * (0.5 * inclination_rad).sin().powi(2);
+        let one_plus_c = 2.0 * (0.5 * inclination_rad).cos().powi(2);
         Self {
             a1: 0.5 * s * s - 0.25 * (1.0 + c * c),
             a2: 0.5 * s2,
             a3: s * s / 8.0,
-            b1: (1.0 + 2.0 * c + c * c) / 16.0,
+            b1: one_plus_c * one_plus_c / 16.0,
             b2: (2.0 * s + s2) / 8.0,
             b3: 3.0 / 8.0 * s * s,
-            b4: (2.0 * s - s2) / 8.0,
-            b5: (1.0 - 2.0 * c + c * c) / 16.0,
+            b4: s * one_minus_c / 4.0,
+            b5: one_minus_c * one_minus_c / 16.0,
         }
     }
 
@@ -109,7 +113,11 @@ impl OrbitCoefficients {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Equilibrium {
     /// K*, the obliquity of the angular momentum on the planet's equator, rad (eq. Kstar).
+    /// Negative K* is the Cassini state on the other side of the orbit normal: the same
+    /// geometry as |K*| with ρ* = π (eq. hamsimp is invariant under (K, ρ) → (−K, ρ + π)).
     pub k_star_rad: f64,
+    /// ρ* = 0 for K* ≥ 0, π for K* < 0, rad.
+    pub rho_star_rad: f64,
     /// P* = G/(nC) (eq. Pstar).
     pub p_star: f64,
     /// R* = P*(1 − cos K*) = 2 P* sin²(K*/2) (eq. Rstar).
@@ -118,7 +126,7 @@ pub struct Equilibrium {
     pub k_hs_rad: f64,
     /// The orbital inclination I = 2 asin γ, rad.
     pub inclination_rad: f64,
-    /// Every root K ∈ (0, π) of E1 = E2 = 0 found (the Cassini states), rad, ascending.
+    /// Every root K ∈ (−π, π) of E1 = E2 = 0 found (the Cassini states), rad, ascending.
     pub all_roots_k_rad: Vec<f64>,
 }
 
@@ -126,10 +134,10 @@ pub struct Equilibrium {
 ///
 /// Eliminating Δ between E1 and E2 gives P = 1 − (Ω̇/n)(1 − cos K) exactly, which leaves
 /// one equation in K:  f(K) = Ω̇ P(K) sin K + (1 + δs) n Δ(K) = 0.
-/// All sign changes of f on a fine grid of (0, π) are bracketed and refined (bisection,
+/// All sign changes of f on a fine grid of (−π, π) are bracketed and refined (bisection,
 /// then Newton polishing); the root returned as K* is the one closest to the estimate of
 /// eq. (hs) (the Cassini state 1 continued from K = I at Ω̇ = 0), or to I when (hs) is
-/// singular (δ1 + δ2 = Ω̇/n).
+/// singular (δ1 + δ2 = Ω̇/n) or outside (−π, π).
 pub fn solve_equilibrium(
     parameters: &SatelliteParameters,
     coefficients: &HamiltonianCoefficients,
@@ -140,7 +148,8 @@ pub fn solve_equilibrium(
     let inclination_rad = parameters.inclination_rad();
     let one_ds = 1.0 + coefficients.delta_s;
     let p_of_k = |k: f64| 1.0 - node_rate / n * 2.0 * (0.5 * k).sin().powi(2);
-    let f = |k: f64| node_rate * p_of_k(k) * k.sin() + one_ds * n * orbit.delta_of_k(coefficients, k);
+    let f =
+        |k: f64| node_rate * p_of_k(k) * k.sin() + one_ds * n * orbit.delta_of_k(coefficients, k);
     let df = |k: f64| {
         let dp = -node_rate / n * k.sin();
         node_rate * (dp * k.sin() + p_of_k(k) * k.cos())
@@ -150,7 +159,10 @@ pub fn solve_equilibrium(
     // Grid: fine near 0 (where Titan-like states sit), uniform elsewhere.
     const GRID: usize = 4000;
     let mut nodes: Vec<f64> = (1..GRID)
-        .map(|i| PI * (i as f64 / GRID as f64).powi(2))
+        .flat_map(|i| {
+            let k = PI * (i as f64 / GRID as f64).powi(2);
+            [k, -k]
+        })
         .collect();
     // Make sure the analytic root K = I at Ω̇ = 0 (and the (hs) estimate) are grid nodes,
     // so a root sitting exactly on them is not lost between two zero values.
@@ -194,7 +206,7 @@ pub fn solve_equilibrium(
         }
     }
     roots.dedup_by(|a, b| (*a - *b).abs() <= 1e-14 * b.abs());
-    let target = if k_hs_rad.is_finite() && k_hs_rad > 0.0 && k_hs_rad < PI {
+    let target = if k_hs_rad.is_finite() && k_hs_rad.abs() < PI {
         k_hs_rad
     } else {
         inclination_rad
@@ -207,6 +219,7 @@ pub fn solve_equilibrium(
     let r_star = 2.0 * p_star * (0.5 * k_star_rad).sin().powi(2);
     Ok(Equilibrium {
         k_star_rad,
+        rho_star_rad: if k_star_rad < 0.0 { PI } else { 0.0 },
         p_star,
         r_star,
         k_hs_rad,
@@ -303,8 +316,7 @@ impl QuadraticCoefficients {
         // eq. (gqq)
         let i = equilibrium.inclination_rad;
         let gamma_qq = kinetic_scale * kinetic_p * 0.5 * (g1 + g2) / (1.0 - g1 - g2)
-            - (d1 + d2)
-                * (0.25 * (k - i).cos() + 7.0 / 16.0 * (2.0 * (k - i)).cos() + 5.0 / 16.0);
+            - (d1 + d2) * (0.25 * (k - i).cos() + 7.0 / 16.0 * (2.0 * (k - i)).cos() + 5.0 / 16.0);
         // eq. (msigsig)
         let mu_sigma_sigma = kinetic_scale * 0.5
             + d1 / p2
@@ -322,8 +334,7 @@ impl QuadraticCoefficients {
             * ((a1 + 2.0 * a3) * (1.0 - 2.0 * c)
                 + 0.5 * a2 * (1.0 + 4.0 * c - 2.0 * c * c - 4.0 * c.powi(3)) / (s * (1.0 + c)))
             + d2 / p2
-                * (2.0 * b1 * c - b2 * (4.0 * c * c - c - 2.0) / (2.0 * s)
-                    - b3 * (2.0 * c - 1.0)
+                * (2.0 * b1 * c - b2 * (4.0 * c * c - c - 2.0) / (2.0 * s) - b3 * (2.0 * c - 1.0)
                     + 0.5 * b4 * c / s * (-one_m_c) / (c + 1.0) * (4.0 * c + 5.0)
                     - 2.0 * b5 * s * s / (1.0 + c));
         // eq. (mrhorho)
@@ -442,7 +453,7 @@ pub fn frequencies_rad_per_year(
     let mut out = [0.0; 3];
     for (i, o) in out.iter_mut().enumerate() {
         let product = decoupling.psi[i] * decoupling.zeta[i];
-        if !(product > 0.0) {
+        if product.is_nan() || product <= 0.0 {
             return Err(AnalyticError::Unstable {
                 mode: ["u", "v", "w"][i],
                 value: product,

@@ -152,6 +152,7 @@ impl Mul for Dual2 {
 
 impl Div for Dual2 {
     type Output = Self;
+    #[allow(clippy::suspicious_arithmetic_impl)] // a / b = a · (1/b)
     fn div(self, rhs: Self) -> Self {
         self * rhs.recip()
     }

@@ -107,7 +107,12 @@ fn quadratic_json(q: &QuadraticCoefficients) -> Value {
     v
 }
 
-fn printed_or_none(case: PaperCase, wanted: PaperCase, table: &[Printed], i: usize) -> Option<Printed> {
+fn printed_or_none(
+    case: PaperCase,
+    wanted: PaperCase,
+    table: &[Printed],
+    i: usize,
+) -> Option<Printed> {
     (case == wanted).then(|| table[i])
 }
 
@@ -286,7 +291,11 @@ fn print_table(out: &mut impl Write, t: &AnalyticTheory, tables: &Tables) -> std
                 Some(pr) => (
                     pr.text.to_owned(),
                     format!("{:.2e}", rel(r.computed, pr.value())),
-                    if pr.is_reproduced_by(r.computed) { "yes" } else { "NO" },
+                    if pr.is_reproduced_by(r.computed) {
+                        "yes"
+                    } else {
+                        "NO"
+                    },
                 ),
                 None => ("-".to_owned(), "-".to_owned(), ""),
             };
@@ -302,17 +311,30 @@ fn print_table(out: &mut impl Write, t: &AnalyticTheory, tables: &Tables) -> std
         }
     }
     writeln!(out)?;
-    writeln!(out, "Free librations: paper formulas vs exact (Hessian of the averaged Hamiltonian)")?;
+    writeln!(
+        out,
+        "Free librations: paper formulas vs exact (Hessian of the averaged Hamiltonian)"
+    )?;
     writeln!(
         out,
         "  {:<5} {:>20} {:>20} {:>11} {:>20} {:>20} {:>11} {:>11}",
-        "mode", "T paper formulas (y)", "T exact (y)", "rel diff", "omega paper (rad/y)", "omega exact (rad/y)", "rel diff", "FD check"
+        "mode",
+        "T paper formulas (y)",
+        "T exact (y)",
+        "rel diff",
+        "omega paper (rad/y)",
+        "omega exact (rad/y)",
+        "rel diff",
+        "FD check"
     )?;
     let pp = t.paper_formulas.periods_years.to_array();
     let xp = t.exact.periods_years.to_array();
     let pf = t.paper_formulas.frequencies_rad_per_year.to_array();
     let xf = t.exact.frequencies_rad_per_year.to_array();
-    let ff = t.exact.frequencies_finite_differences_rad_per_year.to_array();
+    let ff = t
+        .exact
+        .frequencies_finite_differences_rad_per_year
+        .to_array();
     let cf = t.corrected_formulas.frequencies_rad_per_year.to_array();
     for (i, m) in ["u", "v", "w"].iter().enumerate() {
         writeln!(
@@ -335,7 +357,10 @@ fn print_table(out: &mut impl Write, t: &AnalyticTheory, tables: &Tables) -> std
         rel(cf[1], xf[1]),
         rel(cf[2], xf[2])
     )?;
-    writeln!(out, "  (FD check: finite-difference Hessian vs automatic differentiation, relative.)")?;
+    writeln!(
+        out,
+        "  (FD check: finite-difference Hessian vs automatic differentiation, relative.)"
+    )?;
     Ok(())
 }
 
@@ -396,8 +421,9 @@ fn build_json(t: &AnalyticTheory, tables: &Tables) -> Value {
 
 pub fn run(args: Args) -> Result<(), CliError> {
     let mut parameters = match &args.params {
-        Some(path) => SatelliteParameters::from_toml_file(path)
-            .map_err(|e| CliError::data(e.to_string()))?,
+        Some(path) => {
+            SatelliteParameters::from_toml_file(path).map_err(|e| CliError::data(e.to_string()))?
+        }
         None => SatelliteParameters::titan_2008(),
     };
     if let Some(c) = args.c_mr2 {
