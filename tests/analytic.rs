@@ -470,3 +470,49 @@ fn cli_rejects_a_bad_parameter_value_with_its_name() {
         "{stderr}"
     );
 }
+
+/// With the corrections of `paper.rs`, Appendix B equals the exact Hessian for any
+/// inclination and node rate tried (including the ρ* = π Cassini state at Ω̇ = −0.05).
+#[test]
+fn corrected_appendix_b_equals_exact_for_other_inclinations_and_node_rates() {
+    for gamma in [5.6024e-3, 0.1, 0.3] {
+        for node_rate in [0.0, -0.05, 0.2, 10.0] {
+            let mut p = SatelliteParameters::titan_2008();
+            p.sin_half_inclination = gamma;
+            p.node_rate_rad_per_year = node_rate;
+            let t = AnalyticTheory::new(&p).unwrap();
+            let case = format!("sin(I/2) {gamma}, node rate {node_rate}");
+            let c = t.corrected_formulas.quadratic.named();
+            let x = t.exact.quadratic.named();
+            for ((name, a), (_, b)) in c.iter().zip(x) {
+                assert!(
+                    rel(*a, b).abs() < 1e-10,
+                    "{case}: {name} corrected {a:e}, exact {b:e}"
+                );
+            }
+            let cf = t.corrected_formulas.frequencies_rad_per_year.to_array();
+            let xf = t.exact.frequencies_rad_per_year.to_array();
+            for (a, b) in cf.iter().zip(xf) {
+                assert!(
+                    rel(*a, b).abs() < 1e-11,
+                    "{case}: corrected {a:e}, exact {b:e}"
+                );
+            }
+        }
+    }
+}
+
+/// The b4 and b5 terms of eq. (msigsig) are wrong: invisible for Titan, but at
+/// sin(I/2) = 0.1 the printed μσσ, even after the (1 + δs) fix, is 1.8e-8 off the exact.
+#[test]
+fn mu_sigma_sigma_b4_b5_errors_show_at_large_inclination() {
+    for (gamma, lower, upper) in [(5.6024e-3, 0.0, 1e-12), (0.1, 1e-8, 3e-8)] {
+        let mut p = SatelliteParameters::titan_2008();
+        p.sin_half_inclination = gamma;
+        let t = AnalyticTheory::new(&p).unwrap();
+        let ds = t.coefficients.delta_s;
+        let kinetic_fixed = t.paper_formulas.quadratic.mu_sigma_sigma - 0.5 * ds / (1.0 + ds);
+        let off = rel(kinetic_fixed, t.exact.quadratic.mu_sigma_sigma).abs();
+        assert!(off >= lower && off < upper, "sin(I/2) {gamma}: {off:e}");
+    }
+}

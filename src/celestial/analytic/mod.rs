@@ -12,19 +12,37 @@
 //!   automatic differentiation, and the eigenfrequencies of the linearised flow; checked by
 //!   finite differences in another chart.
 //!
-//! # What is wrong in Appendix B (measured for Titan, C/MR² = 0.31; see `tests/analytic.rs`)
+//! # What is wrong in Appendix B
 //! Each coefficient of eq. (N) was compared with the exact Hessian (divided by
-//! 2n(1 + δs)). γσσ, γρρ, μσρ and μρρ agree to round-off. The others do not:
-//! * γσρ (eq. gsigrho): relative error 4.7e-5; the b3 term must be 2 b3 sin²K*.
-//! * μσσ (eq. msigsig): relative error 9.2e-5 = δs; its ½ (from nP²/2) must be ½/(1 + δs).
-//! * γqq (eq. gqq): relative error 2.3e-5; its free-rotation part must be divided by
-//!   (1 + δs) (the perturbative part −(δ1 + δ2)(…) is right).
-//! * μqq (eq. mqq): relative error 9.2e-5 = δs; same cause.
+//! 2n(1 + δs)), and each a_i, b_i term of μσσ, μσρ, μρρ with ½ ∂²/∂P², ∂²/∂P∂R, ∂²/∂R²
+//! of its term of eq. (hamsimp). γσσ, γρρ, μσρ and μρρ are right. The others:
+//! * γσρ (eq. gsigrho): the b3 term must be 2 b3 sin²K*. Titan: 4.7e-5 relative on γσρ.
+//! * μσσ (eq. msigsig): its ½ (from nP²/2) must be ½/(1 + δs), because only the
+//!   perturbation carries (1 + δs) in eq. (hamilton) and eq. (N) divides all of 𝒩 by
+//!   n(1 + δs). Titan: −9.25e-5 = −δs relative. Also its b4 term needs (1 + cos K*)² in
+//!   the denominator and its b5 term is 3 b5 (1 − cos K*)², not 3 b5 (negligible for
+//!   Titan; 1.8e-8 relative on μσσ at sin(I/2) = 0.1).
+//! * γqq, μqq (eqs. gqq, mqq): their free-rotation parts need the same 1/(1 + δs), and a
+//!   factor P*; away from K* = I their perturbative parts need 1/P*, and μqq misses
+//!   (δ1 − δ2)(sin²ε/2 − (1 − cos ε)²/8)/P*, ε = K* − I (derived in `paper.rs`). Titan:
+//!   −2.3e-5 (γqq) and −9.25e-5 (μqq) relative.
 //!
-//! With these corrections the formulas agree with the exact route to round-off. The
-//! effect on the periods (paper formulas vs exact): T_u −4.6e-5, T_v −2.5e-9 (through γσρ
-//! only), T_w −5.8e-5 relative (2.09451 vs 2.09460, 167.36642435 vs 167.36642476,
-//! 306.624 vs 306.642 years).
+//! [`AppendixB::Corrected`] agrees with the exact route to ~1e-13 for Titan, for
+//! sin(I/2) up to 0.3 and node rates from −0.05 to 10 rad/yr (see `tests/analytic.rs`).
+//! On Titan's periods the paper's errors amount to (exact − paper)/paper = +4.62e-5 (T_u,
+//! 2.0945080 → 2.0946048 y), +2.46e-9 (T_v, through γσρ only) and +5.78e-5 (T_w,
+//! 306.62399 → 306.64172 y).
+//!
+//! # Values of the paper that cannot be reproduced
+//! * R* = 6.2773771522e-5: 2 sin²(K*/2) with K* = I gives 6.2773771520e-5; the paper's
+//!   value is what the *rounded* K* = 1.1204858615e-2 gives.
+//! * α (Table decoupl) = −6.1404734778e-9, ours −6.1404738519e-9 (6.1e-8 relative): α is
+//!   a 2e4-fold cancellation, dα/α ≈ 6.4e4 dK*/K*, so the paper's α corresponds to its K*
+//!   being 9.5e-13 relative off I (a root-finder tolerance).
+//! * Table frekdr (C/MR² = 0.35): each printed period equals the paper-formula period
+//!   times the same factor 1 + 1.3483e-4 for u, v and w. No change of C/MR², J2 or C22
+//!   can scale all three alike (ω_u goes as their square root, ω_v and ω_w linearly); a
+//!   mean motion (or time unit) 1.35e-4 off would. The cause is not identified.
 
 pub mod exact;
 pub mod paper;

@@ -14,6 +14,12 @@
 //!      eq. (N) therefore divides them by (1 + δs). The paper omits that division.
 //!      Also the free-rotation part of γqq, μqq is proportional to P* (T = n P ρq²/… in
 //!      eq. Tandomod), which the paper drops; it matters only when P* ≠ 1 (Ω̇ ≠ 0).
+//!   3. eq. (msigsig), μσσ: the b4 term must have (1 + cos K*)² in the denominator, not
+//!      (1 + cos K*), and the b5 term is 3 b5 (1 − cos K*)², not 3 b5 (found term by term
+//!      against ½ ∂²/∂P²; invisible for Titan, 2e-8 relative on μσσ at sin(I/2) = 0.1).
+//!   4. eqs. (gqq), (mqq) away from K* = I (Ω̇ ≠ 0): the perturbative part of γqq needs a
+//!      factor 1/P*, and μqq misses the perturbative term (δ1 − δ2)(sin²ε/2 −
+//!      (1 − cos ε)²/8)/P*, ε = K* − I (derived in the code below; zero for Titan).
 
 use super::AnalyticError;
 use crate::celestial::constants::{HamiltonianCoefficients, SatelliteParameters};
@@ -313,11 +319,29 @@ impl QuadraticCoefficients {
                 + 2.0 * b3 * s * s
                 + 4.5 * b4 * s * one_m_c
                 + 8.0 * b5 * one_m_c * one_m_c));
-        // eq. (gqq)
+        // eq. (gqq). Its perturbative part is −(δ1 + δ2)(m1 − m3)/P* with m_i = ⟨d_i²⟩ the
+        // λ-averages of Saturn's direction d in the wobble-free body frame at the Cassini
+        // state: d = (cos²λ + cos ε sin²λ, (cos ε − 1) sinλ cosλ, −sin ε sinλ), ε = K* − I,
+        // so m1 = (3 + 2cos ε + 3cos²ε)/8, m2 = (1 − cos ε)²/8, m3 = sin²ε/2; the paper's
+        // cos ε/4 + 7/16 cos 2ε + 5/16 is exactly m1 − m3. The corrected form adds 1/P*.
         let i = equilibrium.inclination_rad;
+        let eps = k - i;
+        let (sin_eps, cos_eps) = eps.sin_cos();
+        let one_m_cos_eps = 2.0 * (0.5 * eps).sin().powi(2);
+        let (pert_p, include_mu_qq_perturbation) = match form {
+            AppendixB::AsPrinted => (1.0, false),
+            AppendixB::Corrected => (1.0 / equilibrium.p_star, true),
+        };
         let gamma_qq = kinetic_scale * kinetic_p * 0.5 * (g1 + g2) / (1.0 - g1 - g2)
-            - (d1 + d2) * (0.25 * (k - i).cos() + 7.0 / 16.0 * (2.0 * (k - i)).cos() + 5.0 / 16.0);
-        // eq. (msigsig)
+            - pert_p * (d1 + d2) * (0.25 * cos_eps + 7.0 / 16.0 * (2.0 * eps).cos() + 5.0 / 16.0);
+        // eq. (msigsig). Corrected: ½ ∂²/∂P² of b4 sinK(1 − cosK) and b5 (1 − cosK)² at
+        // fixed R (cos K = 1 − R/P) are (1 − c) s (1 + 8c + 6c²)/(2(1 + c)²) and
+        // 3(1 − c)² over P²; the paper prints (1 + c) for (1 + c)² and 3 b5 for
+        // 3 b5 (1 − c)². Both are negligible for Titan (b4, b5 ~ γ³, γ⁴) but not for large I.
+        let (b4_power, b5_factor) = match form {
+            AppendixB::AsPrinted => (1, 1.0),
+            AppendixB::Corrected => (2, one_m_c * one_m_c),
+        };
         let mu_sigma_sigma = kinetic_scale * 0.5
             + d1 / p2
                 * ((a1 + 2.0 * a3) * one_m_c * (3.0 * c - 1.0)
@@ -327,8 +351,10 @@ impl QuadraticCoefficients {
                 * (b1 * (3.0 * c + 1.0) * (-one_m_c)
                     + 1.5 * b2 * s * c2k / (1.0 + c)
                     + b3 * one_m_c * (3.0 * c - 1.0)
-                    + 0.5 * b4 * one_m_c / (1.0 + c) * s * (1.0 + 8.0 * c + 6.0 * c * c)
-                    + 3.0 * b5);
+                    + 0.5 * b4 * one_m_c / (1.0 + c).powi(b4_power)
+                        * s
+                        * (1.0 + 8.0 * c + 6.0 * c * c)
+                    + 3.0 * b5 * b5_factor);
         // eq. (msigrho)
         let mu_sigma_rho = d1 / p2
             * ((a1 + 2.0 * a3) * (1.0 - 2.0 * c)
@@ -345,8 +371,16 @@ impl QuadraticCoefficients {
                     - b3
                     - 0.5 * b4 * (1.0 - 3.0 * c + 2.0 * c.powi(3)) / s3
                     + b5);
-        // eq. (mqq)
-        let mu_qq = kinetic_scale * kinetic_p * 0.5 * (g1 - g2) / (1.0 - g1 + g2);
+        // eq. (mqq). The paper has the free-rotation part only; the perturbation adds
+        // (δ1 − δ2)(m3 − m2)/P* (same m_i as for γqq), which vanishes at K* = I.
+        let mu_qq_perturbation = if include_mu_qq_perturbation {
+            (d1 - d2) * (0.5 * sin_eps * sin_eps - one_m_cos_eps * one_m_cos_eps / 8.0)
+                / equilibrium.p_star
+        } else {
+            0.0
+        };
+        let mu_qq =
+            kinetic_scale * kinetic_p * 0.5 * (g1 - g2) / (1.0 - g1 + g2) + mu_qq_perturbation;
         Self {
             gamma_sigma_sigma,
             gamma_sigma_rho,
