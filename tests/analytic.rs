@@ -484,9 +484,11 @@ fn corrected_appendix_b_equals_exact_for_other_inclinations_and_node_rates() {
             let case = format!("sin(I/2) {gamma}, node rate {node_rate}");
             let c = t.corrected_formulas.quadratic.named();
             let x = t.exact.quadratic.named();
+            // 1e-9: at Ω̇ = 10 rad/yr γρρ is 6e-11, a 1e-5 remnant of O(δ) terms, so the
+            // AD Hessian's round-off shows at 1.5e-10 relative.
             for ((name, a), (_, b)) in c.iter().zip(x) {
                 assert!(
-                    rel(*a, b).abs() < 1e-10,
+                    rel(*a, b).abs() < 1e-9,
                     "{case}: {name} corrected {a:e}, exact {b:e}"
                 );
             }
