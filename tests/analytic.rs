@@ -484,8 +484,9 @@ fn corrected_appendix_b_equals_exact_for_other_inclinations_and_node_rates() {
             let case = format!("sin(I/2) {gamma}, node rate {node_rate}");
             let c = t.corrected_formulas.quadratic.named();
             let x = t.exact.quadratic.named();
-            // 1e-9: at Ω̇ = 10 rad/yr γρρ is 6e-11, a 1e-5 remnant of O(δ) terms, so the
-            // AD Hessian's round-off shows at 1.5e-10 relative.
+            // 1e-9: at Ω̇ = 10 rad/yr γρρ is 6e-11, while the averaged potential it is the
+            // curvature of is O(δ) = 1e-2, so the AD Hessian's round-off shows at 1.5e-10
+            // relative on γρρ and 7e-11 on ω_v (the closed forms have no such cancellation).
             for ((name, a), (_, b)) in c.iter().zip(x) {
                 assert!(
                     rel(*a, b).abs() < 1e-9,
@@ -496,7 +497,7 @@ fn corrected_appendix_b_equals_exact_for_other_inclinations_and_node_rates() {
             let xf = t.exact.frequencies_rad_per_year.to_array();
             for (a, b) in cf.iter().zip(xf) {
                 assert!(
-                    rel(*a, b).abs() < 1e-11,
+                    rel(*a, b).abs() < 1e-9,
                     "{case}: corrected {a:e}, exact {b:e}"
                 );
             }
