@@ -519,3 +519,20 @@ fn mu_sigma_sigma_b4_b5_errors_show_at_large_inclination() {
         assert!(off >= lower && off < upper, "sin(I/2) {gamma}: {off:e}");
     }
 }
+
+/// Regression: the untangling's convergence check used signed scales, so it rejected
+/// states where γρρ and μρρ are negative (Ω̇ = −0.3 rad/yr: ρ* = π, μρρ = −355).
+#[test]
+fn decoupling_accepts_negative_rho_curvatures() {
+    for node_rate in [-0.3, -1.0, -30.0] {
+        let mut p = SatelliteParameters::titan_2008();
+        p.node_rate_rad_per_year = node_rate;
+        let t = AnalyticTheory::new(&p).unwrap();
+        assert!(t.corrected_formulas.quadratic.mu_rho_rho < 0.0);
+        let cf = t.corrected_formulas.frequencies_rad_per_year.to_array();
+        let xf = t.exact.frequencies_rad_per_year.to_array();
+        for (a, b) in cf.iter().zip(xf) {
+            assert!(rel(*a, b).abs() < 1e-9, "Ω̇ {node_rate}: {a:e} vs {b:e}");
+        }
+    }
+}

@@ -453,8 +453,8 @@ impl Decoupling {
             beta -= (fa * g - f * ga) / det;
         }
         let (f, g) = residual(alpha, beta);
-        let f_scale = gss * beta.abs() + gsr.abs() + grr * alpha.abs();
-        let g_scale = mss * alpha.abs() + msr.abs() + mrr * beta.abs();
+        let f_scale = (gss * beta).abs() + gsr.abs() + (grr * alpha).abs();
+        let g_scale = (mss * alpha).abs() + msr.abs() + (mrr * beta).abs();
         if !(f.abs() <= 1e-12 * f_scale && g.abs() <= 1e-12 * g_scale) {
             return Err(AnalyticError::Decoupling { alpha, beta });
         }
