@@ -536,3 +536,34 @@ fn decoupling_accepts_negative_rho_curvatures() {
         }
     }
 }
+
+/// The exact route against an independent implementation at 40 digits (Python/mpmath,
+/// `fixtures/titan/exact_periods_mpmath.py`, output recorded in fixtures/README.md).
+#[test]
+#[allow(clippy::excessive_precision)] // the reference as printed, 20 digits
+fn exact_route_matches_the_40_digit_mpmath_reference() {
+    let references = [
+        (
+            0.31,
+            [
+                2.0946048187319751227,
+                167.36642476322315022,
+                306.64171543416618989,
+            ],
+        ),
+        (
+            0.35,
+            [
+                2.2256418221306799009,
+                188.96209247460678251,
+                346.20982673241484659,
+            ],
+        ),
+    ];
+    for (c_over_mr2, reference) in references {
+        let periods = titan(c_over_mr2).exact.periods_years.to_array();
+        for (p, r) in periods.iter().zip(reference) {
+            assert!(rel(*p, r).abs() < 1e-12, "C/MR2 {c_over_mr2}: {p} vs {r}");
+        }
+    }
+}
