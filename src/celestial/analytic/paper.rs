@@ -162,7 +162,7 @@ pub fn solve_equilibrium(
             + one_ds * n * orbit.delta_derivative(coefficients, k)
     };
 
-    // Grid: fine near 0 (where Titan-like states sit), uniform elsewhere.
+    // Grid with quadratic spacing: fine near K = 0, where Titan-like states sit.
     const GRID: usize = 4000;
     let mut nodes: Vec<f64> = (1..GRID)
         .flat_map(|i| {
@@ -170,8 +170,7 @@ pub fn solve_equilibrium(
             [k, -k]
         })
         .collect();
-    // Make sure the analytic root K = I at Ω̇ = 0 (and the (hs) estimate) are grid nodes,
-    // so a root sitting exactly on them is not lost between two zero values.
+    // Make the analytic root K = I at Ω̇ = 0 a grid node, so that it is found exactly.
     let d12 = coefficients.delta1 + coefficients.delta2;
     let k_hs_rad = d12 / (d12 - node_rate / n) * inclination_rad;
     nodes.push(inclination_rad);
@@ -192,11 +191,6 @@ pub fn solve_equilibrium(
         }
         previous = Some((k, fk));
     }
-    if roots.is_empty() {
-        return Err(AnalyticError::NoEquilibrium {
-            node_rate_rad_per_year: node_rate,
-        });
-    }
     // Newton polish (quadratic convergence from a bracketed root, guarded).
     for root in roots.iter_mut() {
         for _ in 0..3 {
@@ -212,6 +206,13 @@ pub fn solve_equilibrium(
         }
     }
     roots.dedup_by(|a, b| (*a - *b).abs() <= 1e-14 * b.abs());
+    // P = G/(nC) must be positive (it is not for large K when Ω̇/n is large).
+    roots.retain(|&k| p_of_k(k) > 0.0);
+    if roots.is_empty() {
+        return Err(AnalyticError::NoEquilibrium {
+            node_rate_rad_per_year: node_rate,
+        });
+    }
     let target = if k_hs_rad.is_finite() && k_hs_rad.abs() < PI {
         k_hs_rad
     } else {
