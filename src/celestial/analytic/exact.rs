@@ -491,3 +491,37 @@ fn general_modes(
         frequencies_rad_per_year: out,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The stencils are 8th order: halving the step divides the error by about 2^8.
+    #[test]
+    fn finite_difference_stencils_are_eighth_order() {
+        let f = |y: &[f64; NVARS]| (y[0]).sin() * (2.0 * y[1]).cos() + y[3].exp() * y[4];
+        let y0 = [0.3, -0.2, 0.0, 0.1, 0.7, 0.0];
+        // Exact ∂²f/∂y0², ∂²f/∂y0∂y1, ∂²f/∂y3∂y4.
+        let exact = [
+            -(0.3f64).sin() * (-0.4f64).cos(),
+            -2.0 * (0.3f64).cos() * (-0.4f64).sin(),
+            (0.1f64).exp(),
+        ];
+        let errors = |h: f64| {
+            let hess = fd_hessian(&f, y0, [h; NVARS]);
+            [
+                hess[0][0] - exact[0],
+                hess[0][1] - exact[1],
+                hess[3][4] - exact[2],
+            ]
+        };
+        let (coarse, fine) = (errors(0.2), errors(0.1));
+        for (c, f) in coarse.iter().zip(fine) {
+            let ratio = (c / f).abs();
+            assert!(
+                (150.0..400.0).contains(&ratio),
+                "error ratio {ratio} (coarse {c:e}, fine {f:e})"
+            );
+        }
+    }
+}
