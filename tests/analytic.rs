@@ -567,3 +567,73 @@ fn exact_route_matches_the_40_digit_mpmath_reference() {
         }
     }
 }
+
+/// Rotation R3(φ) of the paper (eq. r3), applied to a vector.
+fn r3(phi: f64, v: [f64; 3]) -> [f64; 3] {
+    let (s, c) = phi.sin_cos();
+    [c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]]
+}
+
+/// Rotation R1(φ) of the paper (eq. r1), applied to a vector.
+fn r1(phi: f64, v: [f64; 3]) -> [f64; 3] {
+    let (s, c) = phi.sin_cos();
+    [v[0], c * v[1] - s * v[2], s * v[1] + c * v[2]]
+}
+
+/// The wobbling potential and free rotation of `AveragedHamiltonian` against a direct
+/// transcription of the paper: Andoyer angles (l, J, g, K, h) recovered from the modified
+/// variables, the five rotations of eq. (passage), and T of eq. (Tando) from A, B, C.
+#[test]
+fn hamiltonian_matches_the_euler_angle_transcription_with_wobble() {
+    let t = titan(0.31);
+    let c = &t.coefficients;
+    let h = AveragedHamiltonian::new(&t.parameters, c);
+    let n = c.n_rad_per_year;
+    let inc = t.equilibrium.inclination_rad;
+    let a_over_c = 1.0 - c.gamma1 - c.gamma2;
+    let b_over_c = 1.0 - c.gamma1 + c.gamma2;
+    let states: [(f64, f64, f64, f64, f64, f64); 3] = [
+        (0.2, -0.3, 0.05, -0.08, 1.02, 3e-3),
+        (-1.1, 0.4, -0.3, 0.2, 0.95, 0.1),
+        (2.5, 1.7, 0.01, 0.4, 1.3, 0.02),
+    ];
+    for (sigma, rho, xi, eta, p, r) in states {
+        let cos_k = 1.0 - r / p;
+        let k = cos_k.acos();
+        let rq2 = xi * xi + eta * eta;
+        let j = (1.0 - rq2 / (2.0 * p)).acos();
+        let l = -xi.atan2(eta); // q = −l, ξq = √(2Q) sin q, ηq = √(2Q) cos q
+        let hh = -rho; // ρ = r + Ω6 with Ω6 = 0 and r = −h
+        let mut acc = 0.0;
+        let samples = 64;
+        for i in 0..samples {
+            let lambda = std::f64::consts::TAU * i as f64 / samples as f64;
+            let pp = sigma + lambda - std::f64::consts::PI;
+            let g = pp - l - hh;
+            let xi0 = [
+                -lambda.cos(),
+                -inc.cos() * lambda.sin(),
+                -inc.sin() * lambda.sin(),
+            ];
+            let v = r3(-l, r1(-j, r3(-g, r1(-k, r3(-hh, xi0)))));
+            acc += c.delta1 * (v[0] * v[0] + v[1] * v[1]) + c.delta2 * (v[0] * v[0] - v[1] * v[1]);
+        }
+        let direct_potential = n * (1.0 + c.delta_s) * acc / samples as f64;
+        let code_potential = h.potential(sigma, rho, xi, eta, p, cos_k, k.sin());
+        // The code drops the constant n(1 + δs)δ1 (x² + y² = 1 − z²).
+        let dropped = n * (1.0 + c.delta_s) * c.delta1;
+        assert!(
+            (direct_potential - dropped - code_potential).abs() < 1e-15,
+            "{direct_potential:e} − {dropped:e} vs {code_potential:e}"
+        );
+        // Eq. (Tando) over nC, with G = nCP, L = G cos J.
+        let (sl, cl) = l.sin_cos();
+        let tando = n * p * p / 2.0
+            * (j.cos().powi(2) + j.sin().powi(2) * (sl * sl / a_over_c + cl * cl / b_over_c));
+        let code_kinetic = h.kinetic(p, r, xi, eta) + n * p; // kinetic() includes −nP
+        assert!(
+            rel(code_kinetic, tando).abs() < 1e-14,
+            "{code_kinetic} vs {tando}"
+        );
+    }
+}
