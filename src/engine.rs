@@ -28,6 +28,9 @@ pub enum Polish {
 pub struct NaffOptions {
     pub(crate) window_order: u32,
     pub(crate) max_terms: usize,
+    /// Whether `max_terms` was set explicitly (then exceeding the data is an error;
+    /// the default is clamped to what the data support).
+    pub(crate) max_terms_explicit: bool,
     pub(crate) min_relative_amplitude: f64,
     pub(crate) duplicate_tolerance: f64,
     pub(crate) max_refinement_iterations: usize,
@@ -43,6 +46,7 @@ impl Default for NaffOptions {
         Self {
             window_order: 1,
             max_terms: 20,
+            max_terms_explicit: false,
             min_relative_amplitude: 1e-10,
             duplicate_tolerance: 0.1,
             max_refinement_iterations: 20,
@@ -69,9 +73,12 @@ impl NaffBuilder {
         self.options.window_order = p;
         self
     }
-    /// Maximum number of terms to extract. By default, 20. Must be ≥ 1.
+    /// Maximum number of terms to extract. By default, 20 (or fewer if the series cannot
+    /// support 20, see [`max_supported_terms`]). Must be ≥ 1; a larger value than the
+    /// series supports is an error.
     pub fn max_terms(mut self, k: usize) -> Self {
         self.options.max_terms = k;
+        self.options.max_terms_explicit = true;
         self
     }
     /// Stop when the next amplitude is below this fraction of the strongest one.
@@ -211,7 +218,7 @@ impl Naff {
         NaffBuilder::default()
     }
 
-    fn plan(options: NaffOptions, n_samples: usize) -> Result<Naff> {
+    fn plan(mut options: NaffOptions, n_samples: usize) -> Result<Naff> {
         if n_samples < MIN_SAMPLES {
             return Err(Error::SeriesTooShort {
                 len: n_samples,
@@ -219,6 +226,9 @@ impl Naff {
             });
         }
         let max = max_supported_terms(n_samples, options.window_order);
+        if !options.max_terms_explicit {
+            options.max_terms = options.max_terms.min(max);
+        }
         if options.max_terms > max {
             return Err(Error::TooManyTerms {
                 requested: options.max_terms,

@@ -201,11 +201,10 @@ pub(crate) fn run(naff: &Naff, series: &Series) -> Result<Decomposition> {
             // The far fields neglected by the local updates could fake this peak.
             spectrum.rebuild(naff.spectrum_plan(), window, &residual(series, &components));
             spectrum.mark_rebuilt(&components);
-            leak = 0.0;
             (m, peak) = spectrum.peak();
         }
         let first = *first_peak.get_or_insert(peak);
-        if !(peak > 1e-15 * first) || peak == 0.0 {
+        if peak.is_nan() || peak <= 1e-15 * first || peak == 0.0 {
             stop = StopReason::ResidualExhausted;
             break;
         }
@@ -257,7 +256,6 @@ pub(crate) fn run(naff: &Naff, series: &Series) -> Result<Decomposition> {
                 floor,
             };
             found.pop();
-            basis = Basis::rebuild(window, real, &found).expect("was independent before");
             break;
         }
         strongest = strongest.max(new_amplitude);

@@ -38,10 +38,6 @@ impl GramSchmidt {
         Self::default()
     }
 
-    pub fn len(&self) -> usize {
-        self.rows.len()
-    }
-
     /// Appends a basis function with overlaps `⟨e_new, e_j⟩` with the previous ones and
     /// squared norm `⟨e_new, e_new⟩`.
     pub fn push(&mut self, overlaps: &[f64], norm_sqr: f64) -> Result<(), Degenerate> {
@@ -59,7 +55,7 @@ impl GramSchmidt {
             rest -= l * l;
             row.push(l);
         }
-        if !(rest > DEPENDENCE_FLOOR * norm_sqr) {
+        if rest.is_nan() || rest <= DEPENDENCE_FLOOR * norm_sqr {
             return Err(Degenerate {
                 relative_norm_sqr: rest / norm_sqr,
             });
@@ -80,19 +76,17 @@ impl GramSchmidt {
         // Forward: projections on the orthonormal functions.
         let mut y = vec![Complex64::new(0.0, 0.0); k];
         for i in 0..k {
-            let mut s = projections[i];
-            for j in 0..i {
-                s -= y[j] * self.rows[i][j];
-            }
-            y[i] = s / self.rows[i][i];
+            let row = &self.rows[i];
+            let s = projections[i] - (0..i).map(|j| y[j] * row[j]).sum::<Complex64>();
+            y[i] = s / row[i];
         }
         // Backward: amplitudes of the original functions.
         let mut a = vec![Complex64::new(0.0, 0.0); k];
         for i in (0..k).rev() {
-            let mut s = y[i];
-            for j in i + 1..k {
-                s -= a[j] * self.rows[j][i];
-            }
+            let s = y[i]
+                - (i + 1..k)
+                    .map(|j| a[j] * self.rows[j][i])
+                    .sum::<Complex64>();
             a[i] = s / self.rows[i][i];
         }
         a

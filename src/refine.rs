@@ -122,24 +122,10 @@ impl Projector {
 /// Width of the accumulator arrays; the compiler maps them onto SIMD registers.
 const LANES: usize = 4;
 
-/// `a·b + c`, fused or not: the fused form only where the CPU has FMA, since otherwise
-/// `f64::mul_add` is a slow library call.
-trait MulAdd {
-    fn madd(a: f64, b: f64, c: f64) -> f64;
-}
-struct Fused;
-struct Unfused;
-impl MulAdd for Fused {
-    #[inline(always)]
-    fn madd(a: f64, b: f64, c: f64) -> f64 {
-        a.mul_add(b, c)
-    }
-}
-impl MulAdd for Unfused {
-    #[inline(always)]
-    fn madd(a: f64, b: f64, c: f64) -> f64 {
-        a * b + c
-    }
+/// `a·b + c` (not fused: `f64::mul_add` is a slow library call without FMA hardware).
+#[inline(always)]
+fn madd(a: f64, b: f64, c: f64) -> f64 {
+    a * b + c
 }
 
 #[inline(always)]
@@ -151,7 +137,7 @@ fn lanes(x: &[f64], at: usize) -> &[f64; LANES] {
 /// `n_c = first_index + j`; `gi` is `None` for real data. Returns `[re, im]` per k.
 /// The powers of `n_c` are formed on the fly: the loop then streams only `g` from memory.
 #[inline(always)]
-fn accumulate_body<M: MulAdd>(
+fn accumulate_body(
     anchor: (f64, f64),
     first_index: f64,
     tr: &[f64],
@@ -180,10 +166,10 @@ fn accumulate_body<M: MulAdd>(
         let mut pr = [0.0; LANES];
         let mut pi = [0.0; LANES];
         for l in 0..LANES {
-            let er = M::madd(ar, t_re[l], -ai * t_im[l]);
-            let ei = M::madd(ar, t_im[l], ai * t_re[l]);
-            pr[l] = M::madd(g_re[l], er, -g_im[l] * ei);
-            pi[l] = M::madd(g_re[l], ei, g_im[l] * er);
+            let er = madd(ar, t_re[l], -ai * t_im[l]);
+            let ei = madd(ar, t_im[l], ai * t_re[l]);
+            pr[l] = madd(g_re[l], er, -g_im[l] * ei);
+            pi[l] = madd(g_re[l], ei, g_im[l] * er);
         }
         for l in 0..LANES {
             let (x, qr, qi) = (index[l], index[l] * pr[l], index[l] * pi[l]);
@@ -191,8 +177,8 @@ fn accumulate_body<M: MulAdd>(
             acc_im[0][l] += pi[l];
             acc_re[1][l] += qr;
             acc_im[1][l] += qi;
-            acc_re[2][l] = M::madd(x, qr, acc_re[2][l]);
-            acc_im[2][l] = M::madd(x, qi, acc_im[2][l]);
+            acc_re[2][l] = madd(x, qr, acc_re[2][l]);
+            acc_im[2][l] = madd(x, qi, acc_im[2][l]);
             index[l] += LANES as f64;
         }
         at += LANES;
@@ -288,7 +274,7 @@ unsafe fn accumulate_avx2_fma(
         [sum(s2r), sum(s2i)],
     ];
     if full < n {
-        let tail = accumulate_body::<Unfused>(
+        let tail = accumulate_body(
             anchor,
             first_index + full as f64,
             &tr[full..],
@@ -318,7 +304,7 @@ fn accumulate(
         // SAFETY: the CPU supports AVX2 and FMA (checked just above).
         return unsafe { accumulate_avx2_fma(anchor, first_index, tr, ti, gr, gi) };
     }
-    accumulate_body::<Unfused>(anchor, first_index, tr, ti, gr, gi)
+    accumulate_body(anchor, first_index, tr, ti, gr, gi)
 }
 
 /// A term of the current model, in internal units (rad per sample, centred time).

@@ -32,9 +32,6 @@ impl SpectrumPlan {
             complex: FftPlanner::<f64>::new().plan_fft_forward(fft_len),
         }
     }
-    pub fn fft_len(&self) -> usize {
-        self.fft_len
-    }
 }
 
 /// The cached spectrum of one component on the bins near its frequency.
@@ -331,11 +328,6 @@ impl CoarseSpectrum {
             return 0.0;
         }
         (0.5 * (a - c) / denom).clamp(-0.5, 0.5)
-    }
-
-    /// The residual spectrum magnitudes, bin by bin (for plots and diagnostics).
-    pub fn magnitudes(&self) -> Vec<f64> {
-        self.power.iter().map(|p| p.sqrt()).collect()
     }
 }
 

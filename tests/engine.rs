@@ -114,7 +114,11 @@ fn noisy_efficiency(polish: naff::Polish, trials: usize, len: usize) -> (f64, f6
         let t = d
             .terms
             .iter()
-            .min_by(|a, b| (a.frequency - truth).abs().total_cmp(&(b.frequency - truth).abs()))
+            .min_by(|a, b| {
+                (a.frequency - truth)
+                    .abs()
+                    .total_cmp(&(b.frequency - truth).abs())
+            })
             .unwrap();
         sum_sq += (t.frequency - truth).powi(2);
         sum_sigma += t.frequency_sigma;
@@ -130,7 +134,10 @@ fn noisy_strongest_line_reaches_the_cramer_rao_bound() {
     let (ratio, sigma_ratio) = noisy_efficiency(naff::Polish::Auto, 200, 4096);
     eprintln!("auto: RMS/CRB = {ratio:.3}, reported σ / observed = {sigma_ratio:.3}");
     assert!(ratio < 1.2, "RMS error {ratio:.3} × CRB");
-    assert!((0.5..2.0).contains(&sigma_ratio), "σ ratio {sigma_ratio:.3}");
+    assert!(
+        (0.5..2.0).contains(&sigma_ratio),
+        "σ ratio {sigma_ratio:.3}"
+    );
 }
 
 #[test]
@@ -140,5 +147,105 @@ fn windowed_estimate_without_polish_is_within_the_window_loss() {
     // Hann (p = 1) costs efficiency in noise: the linearised variance ratio
     // Σw²n²·Σn² / (Σwn²)² is 2.6 for N = 4096, i.e. 1.61× the bound in RMS.
     assert!((1.45..1.8).contains(&ratio), "RMS error {ratio:.3} × CRB");
-    assert!((0.5..2.0).contains(&sigma_ratio), "σ ratio {sigma_ratio:.3}");
+    assert!(
+        (0.5..2.0).contains(&sigma_ratio),
+        "σ ratio {sigma_ratio:.3}"
+    );
+}
+
+#[test]
+fn plan_is_send_and_sync() {
+    fn assert_send_sync<T: Send + Sync>() {}
+    assert_send_sync::<Naff>();
+    assert_send_sync::<naff::Decomposition>();
+}
+
+#[test]
+fn bad_input_gives_structured_errors() {
+    use naff::Error;
+    let nan = Series::real(vec![0.0, 1.0, f64::NAN].repeat(10), 1.0, 0.0);
+    assert!(
+        matches!(nan, Err(Error::NonFinite { index: 2, .. })),
+        "{nan:?}"
+    );
+    let inf = Series::complex(vec![naff::Complex64::new(0.0, f64::INFINITY); 32], 1.0, 0.0);
+    assert!(matches!(inf, Err(Error::NonFinite { index: 0, .. })));
+    for dt in [0.0, -1.0, f64::NAN] {
+        let r = Series::real(vec![0.0; 32], dt, 0.0);
+        assert!(matches!(r, Err(Error::InvalidTimeStep { .. })), "dt={dt}");
+    }
+    assert!(matches!(
+        Series::real(vec![1.0; 3], 1.0, 0.0),
+        Err(Error::SeriesTooShort { len: 3, min: 16 })
+    ));
+    assert!(matches!(
+        Naff::builder().max_terms(100).build(64),
+        Err(Error::TooManyTerms {
+            requested: 100,
+            len: 64,
+            max: 16
+        })
+    ));
+    assert!(matches!(
+        Naff::builder().max_terms(0).build(64),
+        Err(Error::InvalidOption {
+            name: "max_terms",
+            ..
+        })
+    ));
+    assert!(matches!(
+        Naff::builder().window_order(40).build(64),
+        Err(Error::InvalidOption {
+            name: "window_order",
+            ..
+        })
+    ));
+    let naff = Naff::builder().build(64).unwrap();
+    let other = Series::real(vec![1.0; 65], 1.0, 0.0).unwrap();
+    assert!(matches!(
+        naff.decompose(&other),
+        Err(Error::LengthMismatch {
+            planned: 64,
+            len: 65
+        })
+    ));
+}
+
+#[test]
+fn a_zero_series_has_no_terms() {
+    let d = naff::decompose(
+        &Series::real(vec![0.0; 256], 1.0, 0.0).unwrap(),
+        Naff::builder(),
+    )
+    .unwrap();
+    assert!(d.terms.is_empty());
+    assert_eq!(d.stop_reason, naff::StopReason::ResidualExhausted);
+}
+
+#[test]
+fn phases_refer_to_the_requested_origin_and_time_axis() {
+    // x(t) = 2 cos(ν t + φ) sampled from t0 = -4500 with dt = 0.13, phase at t = 0.
+    let (nu, phi, t0, dt) = (0.731, 0.4, -4500.0, 0.13);
+    let len = 8192;
+    let x: Vec<f64> = (0..len)
+        .map(|n| 2.0 * (nu * (t0 + n as f64 * dt) + phi).cos())
+        .collect();
+    let series = Series::real(x, dt, t0).unwrap();
+    let d = naff::decompose(&series, Naff::builder().max_terms(1)).unwrap();
+    let t = d.terms[0];
+    assert!((t.frequency - nu).abs() < 1e-12, "{}", t.frequency);
+    assert!((t.amplitude - 2.0).abs() < 1e-10);
+    assert!(
+        naff::term::wrap_phase(t.phase - phi).abs() < 1e-8,
+        "{}",
+        t.phase
+    );
+    // Referred to t = t0 instead, the phase is ν t0 + φ.
+    let d0 = naff::decompose(&series, Naff::builder().max_terms(1).phase_origin(t0)).unwrap();
+    let expected = naff::term::wrap_phase(nu * t0 + phi);
+    assert!(naff::term::wrap_phase(d0.terms[0].phase - expected).abs() < 1e-8);
+    // And as a sine series the phase is shifted by π/2.
+    assert!(
+        naff::term::wrap_phase(t.sine_phase() - (phi + std::f64::consts::FRAC_PI_2)).abs() < 1e-8
+    );
 }
