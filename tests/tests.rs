@@ -1,2 +1,5 @@
 //! The single integration-test binary. Each area has its own module file.
 mod util;
+
+mod ephemeris;
+mod ode;

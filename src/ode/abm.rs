@@ -1,0 +1,258 @@
+//! Constant-step Adams–Bashforth–Moulton in PECE form.
+//!
+//! Source: Hairer, Nørsett & Wanner, *Solving ODE I*, Sect. III.1 (predictor–corrector
+//! "PECE" mode, p. 360 of the 2nd ed.): predict with Adams–Bashforth of order k, evaluate,
+//! correct with Adams–Moulton of order k, evaluate. The pair has order k.
+
+use super::coefficients::{adams_bashforth, adams_moulton, MAX_ORDER, MIN_ORDER};
+use super::starter::{gragg_bulirsch_stoer_step, StarterOptions};
+use super::{OdeError, OdeSystem};
+
+/// Options of [`Abm`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AbmOptions {
+    /// Order k of both the predictor and the corrector. By default, 10.
+    pub order: usize,
+    /// How the first k−1 steps are made. By default, [`StarterOptions::default`]
+    /// (Gragg–Bulirsch–Stoer of order 16, two extrapolated steps per Adams step).
+    pub starter: StarterOptions,
+    /// Kahan-compensated accumulation of `y` (cuts the round-off random walk of long
+    /// runs). By default, `true`.
+    pub compensated: bool,
+}
+
+impl Default for AbmOptions {
+    fn default() -> Self {
+        AbmOptions {
+            order: 10,
+            starter: StarterOptions::default(),
+            compensated: true,
+        }
+    }
+}
+
+/// A constant-step Adams–Bashforth–Moulton integrator bound to one system.
+///
+/// Time after `n` steps is `t0 + n·h` (computed from the step count, so it does not
+/// accumulate round-off). [`Abm::step`] does not allocate.
+#[derive(Debug, Clone)]
+pub struct Abm<S: OdeSystem> {
+    system: S,
+    dim: usize,
+    order: usize,
+    t0: f64,
+    h: f64,
+    steps: u64,
+    y: Vec<f64>,
+    compensation: Vec<f64>,
+    compensated: bool,
+    /// Ring of the last `order` derivatives: slot `(newest + order - j) % order` is f_{n-j}.
+    history: Vec<f64>,
+    newest: usize,
+    predictor: Vec<f64>,
+    corrector: Vec<f64>,
+    y_predicted: Vec<f64>,
+    f_new: Vec<f64>,
+    increment: Vec<f64>,
+}
+
+impl<S: OdeSystem> Abm<S> {
+    /// Plans the integrator and fills its history: derives the coefficients exactly,
+    /// makes `order − 1` self-starting steps, so that [`Abm::time`] is `t0 + (order−1)·h`
+    /// on return.
+    ///
+    /// `h < 0` integrates backward.
+    pub fn new(
+        mut system: S,
+        t0: f64,
+        y0: &[f64],
+        h: f64,
+        options: AbmOptions,
+    ) -> Result<Self, OdeError> {
+        if !h.is_finite() || h == 0.0 {
+            return Err(OdeError::InvalidStep { h });
+        }
+        if !t0.is_finite() {
+            return Err(OdeError::InvalidStartTime { t0 });
+        }
+        let dim = system.dimension();
+        if y0.len() != dim {
+            return Err(OdeError::DimensionMismatch {
+                len: y0.len(),
+                dimension: dim,
+            });
+        }
+        if let Some((index, &value)) = y0.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(OdeError::NonFiniteState { index, value });
+        }
+        let order = options.order;
+        if !(MIN_ORDER..=MAX_ORDER).contains(&order) {
+            return Err(OdeError::UnsupportedOrder {
+                order,
+                min: MIN_ORDER,
+                max: MAX_ORDER,
+            });
+        }
+        options.starter.validate()?;
+        let predictor = adams_bashforth(order).iter().map(|r| r.to_f64()).collect();
+        let corrector = adams_moulton(order).iter().map(|r| r.to_f64()).collect();
+
+        let mut history = vec![0.0; order * dim];
+        let mut y = y0.to_vec();
+        let mut f = vec![0.0; dim];
+        let sub_h = h / options.starter.substeps as f64;
+        for n in 0..order {
+            let t = t0 + n as f64 * h;
+            if n > 0 {
+                for s in 0..options.starter.substeps {
+                    let ts = t - h + s as f64 * sub_h;
+                    gragg_bulirsch_stoer_step(
+                        &mut system,
+                        ts,
+                        &mut y,
+                        sub_h,
+                        options.starter.extrapolation_rows,
+                    );
+                }
+            }
+            system.derivatives(t, &y, &mut f);
+            if let Some(index) = f.iter().position(|v| !v.is_finite()) {
+                return Err(OdeError::NonFiniteDerivative { index, t });
+            }
+            history[n * dim..(n + 1) * dim].copy_from_slice(&f);
+        }
+        Ok(Abm {
+            system,
+            dim,
+            order,
+            t0,
+            h,
+            steps: (order - 1) as u64,
+            y,
+            compensation: vec![0.0; dim],
+            compensated: options.compensated,
+            history,
+            newest: order - 1,
+            predictor,
+            corrector,
+            y_predicted: vec![0.0; dim],
+            f_new: vec![0.0; dim],
+            increment: vec![0.0; dim],
+        })
+    }
+
+    /// One PECE step: `y_{n+1}`, and `f(t_{n+1}, y_{n+1})` enters the history.
+    /// Both evaluations of `f` are at `t_{n+1}`.
+    pub fn step(&mut self) {
+        let dim = self.dim;
+        let k = self.order;
+        let t_new = self.t0 + (self.steps + 1) as f64 * self.h;
+        let h = self.h;
+
+        // P: y_p = y_n + h Σ_j β_j f_{n-j}
+        self.increment.fill(0.0);
+        for (j, &beta) in self.predictor.iter().enumerate() {
+            let slot = (self.newest + k - j) % k;
+            let f = &self.history[slot * dim..(slot + 1) * dim];
+            for (acc, &fi) in self.increment.iter_mut().zip(f) {
+                *acc += beta * fi;
+            }
+        }
+        for i in 0..dim {
+            self.y_predicted[i] = self.y[i] + (h * self.increment[i] - self.compensation[i]);
+        }
+        // E
+        self.system
+            .derivatives(t_new, &self.y_predicted, &mut self.f_new);
+        // C: y_{n+1} = y_n + h (β*_0 f_p + Σ_{j≥1} β*_j f_{n+1-j})
+        let beta0 = self.corrector[0];
+        for (acc, &fp) in self.increment.iter_mut().zip(&self.f_new) {
+            *acc = beta0 * fp;
+        }
+        for (j, &beta) in self.corrector.iter().enumerate().skip(1) {
+            let slot = (self.newest + k + 1 - j) % k;
+            let f = &self.history[slot * dim..(slot + 1) * dim];
+            for (acc, &fi) in self.increment.iter_mut().zip(f) {
+                *acc += beta * fi;
+            }
+        }
+        if self.compensated {
+            for i in 0..dim {
+                let add = h * self.increment[i] - self.compensation[i];
+                let sum = self.y[i] + add;
+                self.compensation[i] = (sum - self.y[i]) - add;
+                self.y[i] = sum;
+            }
+        } else {
+            for i in 0..dim {
+                self.y[i] += h * self.increment[i];
+            }
+        }
+        // E: the oldest slot receives f_{n+1}.
+        self.newest = (self.newest + 1) % k;
+        let slot = self.newest;
+        let (y, history) = (&self.y, &mut self.history);
+        self.system
+            .derivatives(t_new, y, &mut history[slot * dim..(slot + 1) * dim]);
+        self.steps += 1;
+    }
+
+    /// Makes `n` steps.
+    pub fn step_n(&mut self, n: u64) {
+        for _ in 0..n {
+            self.step();
+        }
+    }
+
+    /// The current state `y_n`.
+    pub fn state(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// The current time `t0 + n·h`.
+    pub fn time(&self) -> f64 {
+        self.t0 + self.steps as f64 * self.h
+    }
+
+    /// Steps made since `t0` (the starter's `order − 1` included).
+    pub fn step_count(&self) -> u64 {
+        self.steps
+    }
+
+    /// The step `h` (negative when integrating backward).
+    pub fn step_size(&self) -> f64 {
+        self.h
+    }
+
+    /// The start time `t0`.
+    pub fn start_time(&self) -> f64 {
+        self.t0
+    }
+
+    /// The order of the method.
+    pub fn order(&self) -> usize {
+        self.order
+    }
+
+    /// The derivative `f(t_n, y_n)` of the current state (the corrector's final E).
+    pub fn derivative(&self) -> &[f64] {
+        let slot = self.newest;
+        &self.history[slot * self.dim..(slot + 1) * self.dim]
+    }
+
+    /// The system.
+    pub fn system(&self) -> &S {
+        &self.system
+    }
+
+    /// The system, mutably (e.g. to read counters). Changing its dynamics mid-run
+    /// invalidates the history.
+    pub fn system_mut(&mut self) -> &mut S {
+        &mut self.system
+    }
+
+    /// Consumes the integrator and returns the system.
+    pub fn into_system(self) -> S {
+        self.system
+    }
+}

@@ -1,0 +1,1 @@
+//! TASS1.7, compact and circular ephemerides, and the fast stepper.
