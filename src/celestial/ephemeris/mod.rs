@@ -28,9 +28,9 @@ mod series;
 mod stepper;
 pub mod tass;
 
-pub use circular::CircularEphemeris;
+pub use circular::{CircularEphemeris, CircularStepper};
 pub use series::{SeriesEphemeris, SeriesTerm};
-pub use stepper::SeriesStepper;
+pub use stepper::{SeriesStepper, StepperOptions};
 
 use num_complex::Complex64;
 use thiserror::Error;
@@ -125,7 +125,8 @@ pub enum EphemerisError {
     /// A required column is absent from a CSV header.
     #[error("{path}: missing column `{column}` in the header")]
     MissingColumn { path: String, column: String },
-    /// A field does not parse or is out of range.
+    /// A field does not parse or is out of range (`row` is the 1-based line of the file,
+    /// the header being line 1).
     #[error("{path}: row {row}, column `{column}`: bad value `{value}` ({reason})")]
     BadValue {
         path: String,
@@ -140,6 +141,12 @@ pub enum EphemerisError {
     /// A satellite number outside 1..=8.
     #[error("satellite {satellite} is not in TASS1.7 (valid: 1..=8)")]
     UnknownSatellite { satellite: u8 },
+    /// The stepper supports a bounded number of distinct multiplier sets.
+    #[error("series stepper: {sets} multiplier sets among the short-period terms, at most {max} supported")]
+    TooManyMultiplierSets { sets: usize, max: usize },
+    /// Stepper options out of range.
+    #[error("series stepper: max_node_steps = {max_node_steps} must be ≥ 2 and tolerance = {tolerance} > 0")]
+    InvalidStepperOption { max_node_steps: i64, tolerance: f64 },
     /// The grid step is zero or not finite, or the origin is not finite.
     #[error("ephemeris grid: t0 = {t0_years} yr and step = {step_years} yr must be finite, step non-zero")]
     InvalidGrid { t0_years: f64, step_years: f64 },
@@ -314,7 +321,12 @@ pub(crate) struct Elements {
 /// longitude's cosine and sine (README of the TASS1.7 data, "How to evaluate", step 6).
 /// Returns the vector and `r/a = 1 − k cos F − h sin F`.
 #[inline]
-pub(crate) fn saturn_vector_over_a(z: Complex64, zeta: Complex64, cos_f: f64, sin_f: f64) -> ([f64; 3], f64) {
+pub(crate) fn saturn_vector_over_a(
+    z: Complex64,
+    zeta: Complex64,
+    cos_f: f64,
+    sin_f: f64,
+) -> ([f64; 3], f64) {
     let (k, h) = (z.re, z.im);
     let (q, p) = (zeta.re, zeta.im);
     let psi = 1.0 / (1.0 + (1.0 - k * k - h * h).sqrt());

@@ -19,12 +19,36 @@ pub(crate) fn two_sum(a: f64, b: f64) -> (f64, f64) {
     (s, e)
 }
 
-/// `a·b = p + e` exactly (needs a correctly rounded FMA, which `f64::mul_add` is).
+/// Veltkamp's splitting of a double into two 26-bit halves (`a = hi + lo` exactly).
+#[inline]
+fn split(a: f64) -> (f64, f64) {
+    const FACTOR: f64 = 134_217_729.0; // 2^27 + 1
+    let c = FACTOR * a;
+    let hi = c - (c - a);
+    (hi, a - hi)
+}
+
+/// `a·b = p + e` exactly (Dekker's product; no FMA, which is a slow library call on
+/// targets built without the `fma` feature). Valid for |a·b| < 2^996.
 #[inline]
 pub(crate) fn two_prod(a: f64, b: f64) -> (f64, f64) {
     let p = a * b;
-    let e = a.mul_add(b, -p);
+    let (ah, al) = split(a);
+    let (bh, bl) = split(b);
+    let e = ((ah * bh - p) + ah * bl + al * bh) + al * bl;
     (p, e)
+}
+
+/// Round to nearest (ties to even) for |x| < 2^51 by the 1.5·2^52 trick: `f64::round`
+/// is a library call on baseline x86-64 (no SSE4.1).
+#[inline]
+pub(crate) fn round_nearest(x: f64) -> f64 {
+    const MAGIC: f64 = 6_755_399_441_055_744.0; // 1.5·2^52
+    if x.abs() < 2.0e15 {
+        (x + MAGIC) - MAGIC
+    } else {
+        x.round()
+    }
 }
 
 /// The grid time `t0 + n·h` as a double-double `(hi, lo)`.
@@ -39,10 +63,10 @@ pub(crate) fn grid_time(t0: f64, h: f64, n: i64) -> (f64, f64) {
 #[inline]
 pub(crate) fn reduced_angle(phase: f64, frequency: f64, t_hi: f64, t_lo: f64) -> f64 {
     let (p, pe) = two_prod(frequency, t_hi);
-    let k = (p / TAU_HI).round();
-    // p − k·TAU_HI is exact before its single rounding (FMA).
-    let r = (-k).mul_add(TAU_HI, p);
-    let r = r - k * TAU_LO + (pe + frequency * t_lo + phase);
+    let k = round_nearest(p / TAU_HI);
+    // p − k·2π: k·TAU_HI exactly as kh + kl, then p − kh is exact (Sterbenz).
+    let (kh, kl) = two_prod(k, TAU_HI);
+    let r = ((p - kh) - kl) - k * TAU_LO + (pe + frequency * t_lo + phase);
     wrap(r)
 }
 
@@ -52,8 +76,9 @@ pub(crate) fn wrap(x: f64) -> f64 {
     if x > -std::f64::consts::PI && x <= std::f64::consts::PI {
         return x;
     }
-    let k = (x / TAU_HI).round();
-    let r = (-k).mul_add(TAU_HI, x) - k * TAU_LO;
+    let k = round_nearest(x / TAU_HI);
+    let (kh, kl) = two_prod(k, TAU_HI);
+    let r = ((x - kh) - kl) - k * TAU_LO;
     if r <= -std::f64::consts::PI {
         r + TAU_HI
     } else if r > std::f64::consts::PI {

@@ -31,15 +31,32 @@ use super::{
 pub const FAST_CUTOFF_RAD_PER_YEAR: f64 = 20.0;
 /// Highest Taylor degree of a node polynomial.
 pub const MAX_DEGREE: usize = 12;
-/// Longest node interval, steps.
-pub const MAX_NODE_STEPS: i64 = 1024;
+/// Options of [`SeriesStepper`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepperOptions {
+    /// Longest node interval (re-anchoring period), steps; halved until every degree fits
+    /// [`MAX_DEGREE`]. By default, 512.
+    pub max_node_steps: i64,
+    /// Truncation target of each node polynomial, in units of `a` (rad for λ).
+    /// By default, 1e-16.
+    pub tolerance: f64,
+}
+
+impl Default for StepperOptions {
+    fn default() -> Self {
+        StepperOptions {
+            max_node_steps: 512,
+            tolerance: 1e-16,
+        }
+    }
+}
 const TERMS: usize = MAX_DEGREE + 1;
-/// Truncation target per polynomial, in units of `a` (or rad of λ).
-const TOLERANCE: f64 = 1e-17;
 /// Majorants are summed to this degree to bound the tail.
 const BOUND_DEGREE: usize = 40;
 
 type Series = [Complex64; TERMS];
+/// Capacity for polynomial quantities (6 + 2 per fast multiplier set).
+const QCAP: usize = 128; // a power of two (slots are masked with QCAP − 1)
 
 const ZERO: Complex64 = Complex64::new(0.0, 0.0);
 
@@ -62,6 +79,20 @@ pub struct SeriesStepper<'a> {
     degrees: Vec<usize>,
     coeffs: Vec<f64>,
     values: Vec<f64>,
+    /// Hot-path layout: quantities sorted by decreasing degree, coefficients power-major
+    /// (`coeffs_by_power[p·nq + i]`), and how many sorted quantities reach each power, so
+    /// the per-step evaluation is independent multiply-adds across quantities.
+    order: Vec<usize>,
+    /// Sorted position of each quantity.
+    slot_of: Vec<usize>,
+    /// Per power, the number of sorted quantities that reach it, rounded up to 4.
+    active: [usize; TERMS],
+    coeffs_by_power: Vec<[f64; QCAP]>,
+    sorted_values: [f64; QCAP],
+    /// Sorted slots of the (re, im) factor of each fast term.
+    fast_slots: Vec<(usize, usize)>,
+    /// Sorted slots of λ, dn, z re/im, ζ re/im.
+    element_slots: [usize; 6],
     /// Fast terms, sorted by element: dn, λ, z, ζ.
     fast_terms: Vec<SeriesTerm>,
     fast_value_index: Vec<usize>,
@@ -74,6 +105,11 @@ pub struct SeriesStepper<'a> {
     axis_series: [f64; 9],
     w_history: [f64; 5],
     history_len: usize,
+    /// cos F, sin F of the previous step, carried by rotation between exact anchors.
+    cos_f: f64,
+    sin_f: f64,
+    /// The next Kepler solution uses exact sin/cos (after a node rebuild or a seek).
+    exact_kepler: bool,
     // Current outputs.
     lambda: f64,
     lambda_periodic: f64,
@@ -142,7 +178,7 @@ fn convolve(a: &[f64], b: &[f64]) -> Vec<f64> {
 }
 
 /// Smallest degree whose tail is below the tolerance, or `None`.
-fn degree_for(weight: f64, majorant: &[f64], tau: f64) -> Option<usize> {
+fn degree_for(weight: f64, majorant: &[f64], tau: f64, tolerance: f64) -> Option<usize> {
     let mut tail = 0.0;
     let mut powers = vec![1.0; majorant.len()];
     for p in 1..majorant.len() {
@@ -151,7 +187,7 @@ fn degree_for(weight: f64, majorant: &[f64], tau: f64) -> Option<usize> {
     // tail(P) = Σ_{p>P} w·B_p·τ^p; scan down from the top.
     let mut best = None;
     for degree in (0..majorant.len()).rev() {
-        if weight * tail <= TOLERANCE {
+        if weight * tail <= tolerance {
             best = Some(degree);
         } else {
             break;
@@ -185,28 +221,59 @@ fn multiply(a: &Series, b: &Series) -> Series {
     c
 }
 
+/// sin and cos of |x| ≤ 0.05 by their Taylor series (truncation < 1e-22).
 #[inline]
-fn horner(c: &[f64], degree: usize, x: f64) -> f64 {
-    let mut v = c[degree];
-    for k in (0..degree).rev() {
-        v = v.mul_add(x, c[k]);
-    }
-    v
+fn small_sin_cos(x: f64) -> (f64, f64) {
+    let x2 = x * x;
+    // Reciprocals fold to constants, so the hot path has no division.
+    let s = x
+        * (1.0
+            - x2 * (1.0 / 6.0)
+                * (1.0
+                    - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0) * (1.0 - x2 * (1.0 / 72.0)))));
+    let c = 1.0
+        - x2 * 0.5
+            * (1.0
+                - x2 * (1.0 / 12.0)
+                    * (1.0
+                        - x2 * (1.0 / 30.0)
+                            * (1.0 - x2 * (1.0 / 56.0) * (1.0 - x2 * (1.0 / 90.0)))));
+    (s, c)
 }
 
 #[inline]
 fn horner_derivative(c: &[f64], degree: usize, x: f64) -> f64 {
     let mut v = 0.0f64;
     for k in (1..=degree).rev() {
-        v = v.mul_add(x, k as f64 * c[k]);
+        v = v * x + k as f64 * c[k];
     }
     v
 }
 
 impl<'a> SeriesStepper<'a> {
     /// A cursor at index 0 of the grid `t0 + n·h`.
-    pub fn new(eph: &'a SeriesEphemeris, t0_years: f64, step_years: f64) -> Result<Self, EphemerisError> {
+    pub fn new(
+        eph: &'a SeriesEphemeris,
+        t0_years: f64,
+        step_years: f64,
+    ) -> Result<Self, EphemerisError> {
+        Self::with_options(eph, t0_years, step_years, StepperOptions::default())
+    }
+
+    /// A cursor at index 0 of the grid `t0 + n·h`, with explicit options.
+    pub fn with_options(
+        eph: &'a SeriesEphemeris,
+        t0_years: f64,
+        step_years: f64,
+        options: StepperOptions,
+    ) -> Result<Self, EphemerisError> {
         super::validate_grid(t0_years, step_years)?;
+        if options.max_node_steps < 2 || !(options.tolerance > 0.0) {
+            return Err(EphemerisError::InvalidStepperOption {
+                max_node_steps: options.max_node_steps,
+                tolerance: options.tolerance,
+            });
+        }
         let mut sets: Vec<[i8; 8]> = vec![[0; 8]];
         let mut slow_sets: Vec<[i8; 8]> = vec![[0; 8]];
         let mut fast: Vec<(Element, SeriesTerm, usize)> = Vec::new();
@@ -254,7 +321,8 @@ impl<'a> SeriesStepper<'a> {
         // Majorants of every polynomial quantity.
         let mut majorants = vec![vec![0.0; BOUND_DEGREE + 1]; nq];
         let mut weights = vec![0.0; nq];
-        let slow_factor: Vec<Vec<f64>> = slow_sets.iter().map(|m| factor_majorant(eph, m)).collect();
+        let slow_factor: Vec<Vec<f64>> =
+            slow_sets.iter().map(|m| factor_majorant(eph, m)).collect();
         for (element, t, set) in &slow_terms {
             let b = convolve(&carrier_majorant(t), &slow_factor[*set]);
             let qs: &[usize] = match element {
@@ -280,7 +348,7 @@ impl<'a> SeriesStepper<'a> {
             weights[6 + 2 * set] += w;
             weights[7 + 2 * set] += w;
         }
-        let mut node_steps = MAX_NODE_STEPS;
+        let mut node_steps = options.max_node_steps;
         let degrees = loop {
             let tau = (node_steps / 2) as f64 * step_years.abs();
             let d: Option<Vec<usize>> = (0..nq)
@@ -290,7 +358,7 @@ impl<'a> SeriesStepper<'a> {
                     } else if q == 7 {
                         Some(0)
                     } else {
-                        degree_for(weights[q], &majorants[q], tau)
+                        degree_for(weights[q], &majorants[q], tau, options.tolerance)
                     }
                 })
                 .collect();
@@ -303,6 +371,30 @@ impl<'a> SeriesStepper<'a> {
             }
         };
 
+        if nq > QCAP {
+            return Err(EphemerisError::TooManyMultiplierSets {
+                sets: sets.len(),
+                max: (QCAP - 6) / 2,
+            });
+        }
+        let mut order: Vec<usize> = (0..nq).collect();
+        order.sort_by(|a, b| degrees[*b].cmp(&degrees[*a]));
+        let mut slot_of = vec![0; nq];
+        for (i, &q) in order.iter().enumerate() {
+            slot_of[q] = i;
+        }
+        let mut active = [0usize; TERMS];
+        for (p, count) in active.iter_mut().enumerate() {
+            let n = order.iter().filter(|&&q| degrees[q] >= p).count();
+            *count = n.div_ceil(4) * 4;
+        }
+        let fast_slots = fast_value_index
+            .iter()
+            .map(|&q| (slot_of[q], slot_of[q + 1]))
+            .collect();
+        let element_slots = [
+            slot_of[0], slot_of[1], slot_of[2], slot_of[3], slot_of[4], slot_of[5],
+        ];
         let nf = fast_terms.len();
         let mut rot_re = vec![0.0; nf];
         let mut rot_im = vec![0.0; nf];
@@ -332,6 +424,13 @@ impl<'a> SeriesStepper<'a> {
             degrees,
             coeffs: vec![0.0; nq * TERMS],
             values: vec![0.0; nq],
+            order,
+            slot_of,
+            active,
+            coeffs_by_power: vec![[0.0; QCAP]; TERMS],
+            sorted_values: [0.0; QCAP],
+            fast_slots,
+            element_slots,
             fast_terms,
             fast_value_index,
             fast_ranges,
@@ -343,6 +442,9 @@ impl<'a> SeriesStepper<'a> {
             axis_series,
             w_history: [0.0; 5],
             history_len: 0,
+            cos_f: 1.0,
+            sin_f: 0.0,
+            exact_kepler: true,
             lambda: 0.0,
             lambda_periodic: 0.0,
             dn: 0.0,
@@ -422,7 +524,8 @@ impl<'a> SeriesStepper<'a> {
             let mut carrier = [ZERO; TERMS];
             carrier[0] = Complex64::from_polar(t.amplitude, theta);
             for p in 1..TERMS {
-                carrier[p] = carrier[p - 1] * Complex64::new(0.0, t.frequency_rad_per_year / p as f64);
+                carrier[p] =
+                    carrier[p - 1] * Complex64::new(0.0, t.frequency_rad_per_year / p as f64);
             }
             let series = if *set == 0 {
                 carrier
@@ -457,9 +560,20 @@ impl<'a> SeriesStepper<'a> {
                 self.coeffs[(7 + 2 * s) * TERMS + p] = g[p].im;
             }
         }
+        for (i, &q) in self.order.iter().enumerate() {
+            for p in 0..TERMS {
+                // Zero above the quantity's degree, so padded lanes add nothing.
+                self.coeffs_by_power[p][i] = if p <= self.degrees[q] {
+                    self.coeffs[q * TERMS + p]
+                } else {
+                    0.0
+                };
+            }
+        }
         self.lambda_linear_center =
             reduced_angle(eph.lambda0_rad, eph.lambda_rate_rad_per_year, hi, lo);
         self.anchor_phasors(index);
+        self.exact_kepler = true;
     }
 
     fn anchor_phasors(&mut self, index: i64) {
@@ -481,35 +595,55 @@ impl<'a> SeriesStepper<'a> {
     #[inline]
     fn evaluate(&mut self) {
         let tau = self.tau();
-        for (q, v) in self.values.iter_mut().enumerate() {
-            *v = horner(&self.coeffs[q * TERMS..(q + 1) * TERMS], self.degrees[q], tau);
+        // Power-major evaluation: independent multiply-adds across quantities (the
+        // fixed-size rows let the compiler drop bounds checks and vectorise).
+        let n0 = self.active[0].min(QCAP);
+        let first: &[f64; QCAP] = &self.coeffs_by_power[0];
+        let vals: &mut [f64; QCAP] = &mut self.sorted_values;
+        vals[..n0].copy_from_slice(&first[..n0]);
+        let mut power = tau;
+        for p in 1..TERMS {
+            let n = self.active[p].min(QCAP);
+            if n == 0 {
+                break;
+            }
+            let row: &[f64; QCAP] = &self.coeffs_by_power[p];
+            for i in 0..n {
+                vals[i] += row[i] * power;
+            }
+            power *= tau;
         }
-        let values = &self.values;
-        let mut lambda_p = values[0];
-        let mut dn = values[1];
-        let mut z = Complex64::new(values[2], values[3]);
-        let mut zeta = Complex64::new(values[4], values[5]);
-        let (re, im, vi) = (&self.fast_re, &self.fast_im, &self.fast_value_index);
+        let sv = &self.sorted_values;
+        let es = self.element_slots;
+        let mut lambda_p = sv[es[0]];
+        let mut dn = sv[es[1]];
+        let mut z = Complex64::new(sv[es[2]], sv[es[3]]);
+        let mut zeta = Complex64::new(sv[es[4]], sv[es[5]]);
+        // Each fast term times its multiplier factor F (slots masked into the fixed-size
+        // array, so there is no bounds check).
         let r = self.fast_ranges;
+        let product = |j: usize| -> (f64, f64) {
+            let (qr, qi) = self.fast_slots[j];
+            let (fr, fi) = (sv[qr & (QCAP - 1)], sv[qi & (QCAP - 1)]);
+            let (pr, pi) = (self.fast_re[j], self.fast_im[j]);
+            (fr * pr - fi * pi, fr * pi + fi * pr)
+        };
         for j in r[0].0..r[0].1 {
-            let (fr, fi) = (values[vi[j]], values[vi[j] + 1]);
-            dn += fr * re[j] - fi * im[j];
+            dn += product(j).0;
         }
         for j in r[1].0..r[1].1 {
-            let (fr, fi) = (values[vi[j]], values[vi[j] + 1]);
-            lambda_p += fr * im[j] + fi * re[j];
+            lambda_p += product(j).1;
         }
         for j in r[2].0..r[2].1 {
-            let (fr, fi) = (values[vi[j]], values[vi[j] + 1]);
-            z += Complex64::new(fr * re[j] - fi * im[j], fr * im[j] + fi * re[j]);
+            let (x, y) = product(j);
+            z += Complex64::new(x, y);
         }
         for j in r[3].0..r[3].1 {
-            let (fr, fi) = (values[vi[j]], values[vi[j] + 1]);
-            zeta += Complex64::new(fr * re[j] - fi * im[j], fr * im[j] + fi * re[j]);
+            let (x, y) = product(j);
+            zeta += Complex64::new(x, y);
         }
-        let lambda = wrap(
-            self.lambda_linear_center + self.eph.lambda_rate_rad_per_year * tau + lambda_p,
-        );
+        let lambda =
+            wrap(self.lambda_linear_center + self.eph.lambda_rate_rad_per_year * tau + lambda_p);
         // Kepler: quartic extrapolation of w = F − λ from the last five steps.
         let guess = if self.history_len >= 5 {
             let w = &self.w_history;
@@ -519,10 +653,17 @@ impl<'a> SeriesStepper<'a> {
         } else {
             0.0
         };
-        let (w, cos_f, sin_f) = solve_kepler(lambda, z.re, z.im, guess);
+        let (w, cos_f, sin_f) = if self.exact_kepler || self.history_len < 5 {
+            self.exact_kepler = false;
+            solve_kepler(lambda, z.re, z.im, guess)
+        } else {
+            self.kepler_by_rotation(lambda, z.re, z.im, guess)
+        };
+        self.cos_f = cos_f;
+        self.sin_f = sin_f;
         let mut a = self.axis_series[8];
         for k in (0..8).rev() {
-            a = a.mul_add(dn, self.axis_series[k]);
+            a = a * dn + self.axis_series[k];
         }
         let a_km = self.eph.reference_semi_major_axis_km * a;
         let (v, r_over_a) = saturn_vector_over_a(z, zeta, cos_f, sin_f);
@@ -535,6 +676,41 @@ impl<'a> SeriesStepper<'a> {
         self.a_km = a_km;
         self.saturn_km = [a_km * v[0], a_km * v[1], a_km * v[2]];
         self.distance_km = a_km * r_over_a;
+    }
+
+    /// Newton on w = F − λ with cos F, sin F obtained by rotating the previous step's
+    /// values (Taylor series of the small rotation), renormalised to the unit circle.
+    /// Falls back to exact evaluation if a rotation would exceed 0.05 rad.
+    #[inline]
+    fn kepler_by_rotation(&self, lambda: f64, k: f64, h: f64, guess: f64) -> (f64, f64, f64) {
+        let mut delta = wrap(lambda - self.lambda) + (guess - self.w);
+        let (mut c, mut s) = (self.cos_f, self.sin_f);
+        let mut w = guess;
+        for _ in 0..4 {
+            if delta.abs() > 0.05 {
+                return solve_kepler(lambda, k, h, w);
+            }
+            let (sd, cd) = small_sin_cos(delta);
+            let c1 = c * cd - s * sd;
+            let s1 = s * cd + c * sd;
+            // Renormalise: (3 − r²)/2 ≈ 1/r for r ≈ 1.
+            let scale = 0.5 * (3.0 - (c1 * c1 + s1 * s1));
+            c = c1 * scale;
+            s = s1 * scale;
+            let g = w - (k * s - h * c);
+            let slope = 1.0 - k * c - h * s;
+            let dw = -g / slope;
+            w += dw;
+            if dw.abs() < 1e-7 {
+                // Newton's remaining error ~ (e/2)·dw² < 1e-16; rotate by dw to 2nd order.
+                let half_sq = 0.5 * dw * dw;
+                let c2 = c * (1.0 - half_sq) - s * dw;
+                let s2 = s * (1.0 - half_sq) + c * dw;
+                return (w, c2, s2);
+            }
+            delta = dw;
+        }
+        solve_kepler(lambda, k, h, w)
     }
 
     fn push_w(&mut self) {
@@ -572,12 +748,18 @@ impl EphemerisStepper for SeriesStepper<'_> {
         let nq = self.values.len();
         let mut d = vec![0.0; nq];
         for (q, v) in d.iter_mut().enumerate() {
-            *v = horner_derivative(&self.coeffs[q * TERMS..(q + 1) * TERMS], self.degrees[q], tau);
+            *v = horner_derivative(
+                &self.coeffs[q * TERMS..(q + 1) * TERMS],
+                self.degrees[q],
+                tau,
+            );
         }
         let mut lambda_rate = self.eph.lambda_rate_rad_per_year + d[0];
         let mut z_rate = Complex64::new(d[2], d[3]);
         let mut zeta_rate = Complex64::new(d[4], d[5]);
-        let values = &self.values;
+        let values: Vec<f64> = (0..nq)
+            .map(|q| self.sorted_values[self.slot_of[q]])
+            .collect();
         let product_rate = |j: usize| -> Complex64 {
             let q = self.fast_value_index[j];
             let f = Complex64::new(values[q], values[q + 1]);
@@ -622,11 +804,16 @@ impl EphemerisStepper for SeriesStepper<'_> {
         if self.index >= self.node_start + self.node_steps || self.index < self.node_start {
             self.build_node(self.index);
         } else {
-            for i in 0..self.fast_re.len() {
-                let (re, im) = (self.fast_re[i], self.fast_im[i]);
-                let (c, s) = (self.rot_re[i], self.rot_im[i]);
-                self.fast_re[i] = re * c - im * s;
-                self.fast_im[i] = re * s + im * c;
+            let rotations = self.rot_re.iter().zip(&self.rot_im);
+            for ((re, im), (c, s)) in self
+                .fast_re
+                .iter_mut()
+                .zip(self.fast_im.iter_mut())
+                .zip(rotations)
+            {
+                let (x, y) = (*re, *im);
+                *re = x * c - y * s;
+                *im = x * s + y * c;
             }
         }
         self.evaluate();
@@ -635,6 +822,7 @@ impl EphemerisStepper for SeriesStepper<'_> {
     fn seek(&mut self, index: i64) {
         self.index = index;
         self.history_len = 0;
+        self.exact_kepler = true;
         self.build_node(index);
         self.evaluate();
     }

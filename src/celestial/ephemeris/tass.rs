@@ -67,7 +67,10 @@ impl Table {
             path: display.clone(),
             reason: e.to_string(),
         })?;
-        let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty());
         let (_, header) = lines.next().ok_or_else(|| EphemerisError::Io {
             path: display.clone(),
             reason: "empty file".into(),
@@ -85,6 +88,11 @@ impl Table {
             columns,
             rows,
         })
+    }
+
+    /// Fails on the first required column absent from the header.
+    fn require(&self, names: &[&str]) -> Result<(), EphemerisError> {
+        names.iter().try_for_each(|n| self.column(n).map(|_| ()))
     }
 
     fn column(&self, name: &str) -> Result<usize, EphemerisError> {
@@ -145,13 +153,11 @@ impl TassTheory {
     pub fn load(dir: impl AsRef<Path>) -> Result<TassTheory, EphemerisError> {
         let dir = dir.as_ref().to_path_buf();
         let constants = Table::read(&dir.join("tass17_constants.csv"))?;
+        constants.require(&["name", "value"])?;
         let mut named = HashMap::new();
-        let (name_col, value_col) = (constants.column("name")?, constants.column("value")?);
         for row in &constants.rows {
-            if let Some(name) = row.1.get(name_col) {
-                let _ = value_col;
-                named.insert(name.clone(), constants.number(row, "value")?);
-            }
+            let name = constants.field(row, "name")?;
+            named.insert(name.to_string(), constants.number(row, "value")?);
         }
         let constant = |name: &str| -> Result<f64, EphemerisError> {
             named
@@ -173,6 +179,13 @@ impl TassTheory {
         let saturn_equator_node_deg = constant("OMA")?;
 
         let sats = Table::read(&dir.join("tass17_satellites.csv"))?;
+        sats.require(&[
+            "sat",
+            "inv_mass_ratio",
+            "n0_rad_per_day",
+            "lambda0_rad",
+            "lambda_rate",
+        ])?;
         let mut satellites = HashMap::new();
         for row in &sats.rows {
             let sat = sats.integer(row, "sat")?;
@@ -202,8 +215,17 @@ impl TassTheory {
         }
 
         let table = Table::read(&dir.join("tass17_terms.csv"))?;
-        let mut terms: HashMap<u8, Vec<Row>> = HashMap::new();
         let mult_names = ["m1", "m2", "m3", "m4", "m5", "m6", "m7", "m8"];
+        table.require(&[
+            "sat",
+            "elem",
+            "long_period",
+            "amplitude",
+            "phase_rad",
+            "freq_rad_per_yr",
+        ])?;
+        table.require(&mult_names)?;
+        let mut terms: HashMap<u8, Vec<Row>> = HashMap::new();
         for row in &table.rows {
             let sat = table.integer(row, "sat")?;
             if !(1..=8).contains(&sat) || sat == 7 {
@@ -216,13 +238,16 @@ impl TassTheory {
             let long_period = match table.integer(row, "long_period")? {
                 0 => false,
                 1 => true,
-                v => return Err(table.bad(row.0, "long_period", &v.to_string(), "expected 0 or 1")),
+                v => {
+                    return Err(table.bad(row.0, "long_period", &v.to_string(), "expected 0 or 1"))
+                }
             };
             let mut multipliers = [0i8; 8];
             for (k, name) in mult_names.iter().enumerate() {
                 let m = table.integer(row, name)?;
-                multipliers[k] = i8::try_from(m)
-                    .map_err(|_| table.bad(row.0, name, &m.to_string(), "multiplier out of range"))?;
+                multipliers[k] = i8::try_from(m).map_err(|_| {
+                    table.bad(row.0, name, &m.to_string(), "multiplier out of range")
+                })?;
             }
             terms.entry(sat as u8).or_default().push(Row {
                 element: element as usize,
@@ -239,6 +264,7 @@ impl TassTheory {
         let hyperion_path = dir.join("tass17_hyperion_terms.csv");
         let hyperion = if hyperion_path.exists() {
             let t = Table::read(&hyperion_path)?;
+            t.require(&["elem_name", "amplitude", "phase_rad", "freq_rad_per_day"])?;
             let mut v = Vec::with_capacity(t.rows.len());
             for row in &t.rows {
                 let name = t.field(row, "elem_name")?;
@@ -247,7 +273,14 @@ impl TassTheory {
                     "lambda" => 2,
                     "z" => 3,
                     "zeta" => 4,
-                    _ => return Err(t.bad(row.0, "elem_name", name, "expected dn, lambda, z or zeta")),
+                    _ => {
+                        return Err(t.bad(
+                            row.0,
+                            "elem_name",
+                            name,
+                            "expected dn, lambda, z or zeta",
+                        ))
+                    }
                 };
                 v.push((
                     element,
@@ -307,7 +340,8 @@ impl TassTheory {
         let n0_rad_per_year = row.n0_rad_per_day * DAYS_PER_YEAR;
         // README step 5: a = [GM_Saturn (1 + 1/inv_mass_ratio)/n²]^(1/3).
         let gm = self.gm_saturn_au3_per_year2 * (1.0 + 1.0 / row.inv_mass_ratio);
-        let reference_semi_major_axis_km = (gm / (n0_rad_per_year * n0_rad_per_year)).cbrt() * KM_PER_AU;
+        let reference_semi_major_axis_km =
+            (gm / (n0_rad_per_year * n0_rad_per_year)).cbrt() * KM_PER_AU;
         let name = if satellite == 6 {
             "tass".to_string()
         } else {
@@ -329,10 +363,13 @@ impl TassTheory {
             self.fill_hyperion(&mut eph, row)?;
             return Ok(eph);
         }
-        let rows = self.terms.get(&satellite).ok_or_else(|| EphemerisError::MissingSatellite {
-            path: self.dir.join("tass17_terms.csv").display().to_string(),
-            satellite,
-        })?;
+        let rows = self
+            .terms
+            .get(&satellite)
+            .ok_or_else(|| EphemerisError::MissingSatellite {
+                path: self.dir.join("tass17_terms.csv").display().to_string(),
+                satellite,
+            })?;
         let mut used = [false; 8];
         for r in rows {
             for (k, &m) in r.term.multipliers.iter().enumerate() {
@@ -352,10 +389,13 @@ impl TassTheory {
             if !needed || sat_k == 7 {
                 continue;
             }
-            let rows_k = self.terms.get(&sat_k).ok_or_else(|| EphemerisError::MissingSatellite {
-                path: self.dir.join("tass17_terms.csv").display().to_string(),
-                satellite: sat_k,
-            })?;
+            let rows_k =
+                self.terms
+                    .get(&sat_k)
+                    .ok_or_else(|| EphemerisError::MissingSatellite {
+                        path: self.dir.join("tass17_terms.csv").display().to_string(),
+                        satellite: sat_k,
+                    })?;
             eph.delta_lambda[k] = rows_k
                 .iter()
                 .filter(|r| r.element == 2 && r.long_period)
@@ -367,9 +407,17 @@ impl TassTheory {
 
     /// Hyperion (README, last section): τ = JD − 2451545 in days, no multipliers; the
     /// series are re-expressed in t years exactly: φ + ν τ = (φ − 7305 ν) + 365.25 ν t.
-    fn fill_hyperion(&self, eph: &mut SeriesEphemeris, row: SatelliteRow) -> Result<(), EphemerisError> {
+    fn fill_hyperion(
+        &self,
+        eph: &mut SeriesEphemeris,
+        row: SatelliteRow,
+    ) -> Result<(), EphemerisError> {
         let terms = self.hyperion.as_ref().ok_or_else(|| EphemerisError::Io {
-            path: self.dir.join("tass17_hyperion_terms.csv").display().to_string(),
+            path: self
+                .dir
+                .join("tass17_hyperion_terms.csv")
+                .display()
+                .to_string(),
             reason: "file not found (needed for Hyperion only)".into(),
         })?;
         let convert = |amplitude: f64, phase: f64, freq_per_day: f64| SeriesTerm {
@@ -378,7 +426,12 @@ impl TassTheory {
             frequency_rad_per_year: freq_per_day * DAYS_PER_YEAR,
             multipliers: [0; 8],
         };
-        eph.lambda0_rad = reduced_angle(row.lambda0_rad, row.lambda_rate, -HYPERION_EPOCH_OFFSET_DAYS, 0.0);
+        eph.lambda0_rad = reduced_angle(
+            row.lambda0_rad,
+            row.lambda_rate,
+            -HYPERION_EPOCH_OFFSET_DAYS,
+            0.0,
+        );
         eph.lambda_rate_rad_per_year = row.lambda_rate * DAYS_PER_YEAR;
         eph.dn.push(SeriesTerm::plain(row.dn_constant, 0.0, 0.0));
         for &(element, a, p, f) in terms {
