@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use naff::celestial::ephemeris::tass::TassTheory;
-use naff::celestial::ephemeris::{compact, CircularEphemeris, Ephemeris, EphemerisStepper};
+use naff::celestial::ephemeris::{compact, CircularEphemeris, Ephemeris};
 
 const STEP_YEARS: f64 = 1.6e-4;
 const START_YEARS: f64 = -4500.0;

@@ -94,10 +94,9 @@ mod tests {
 
     #[test]
     fn tau_split_is_2pi_to_double_double() {
-        // 2π to 32 digits, from π = 3.14159265358979323846264338327950288…
-        let hi_digits = 6.283185307179586;
-        assert_eq!(TAU_HI, hi_digits);
-        // TAU_LO is below half an ulp of TAU_HI.
+        // sin(TAU_HI) = sin(TAU_HI − 2π) = −(2π − TAU_HI) to O(1e-48): libm's sin is an
+        // independent oracle for the low part.
+        assert!((TAU_HI.sin() + TAU_LO).abs() < 1e-30, "{}", TAU_HI.sin());
         assert!(TAU_LO.abs() < 0.5 * 8.881784197001252e-16);
     }
 

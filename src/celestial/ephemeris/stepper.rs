@@ -17,6 +17,9 @@
 //! Kepler's equation is solved by one Newton step from a quartic extrapolation of the
 //! previous solutions (a second step only when the first correction exceeds 1e-7).
 
+// Series arithmetic indexes several arrays in lockstep; indices read clearer there.
+#![allow(clippy::needless_range_loop)]
+
 use num_complex::Complex64;
 
 use super::precise::{grid_time, reduced_angle, wrap};
@@ -197,11 +200,11 @@ fn degree_for(weight: f64, majorant: &[f64], tau: f64, tolerance: f64) -> Option
     best.filter(|&d| d <= MAX_DEGREE)
 }
 
-fn exp_series(u: &[f64; TERMS]) -> Series {
-    // exp(i u(τ)): g_0 = exp(i u_0), g_n = (1/n) Σ_{j=1}^{n} j (i u_j) g_{n−j}.
+/// exp(i u(τ)) to `nt` terms: g_0 = exp(i u_0), g_n = (1/n) Σ_{j=1}^{n} j (i u_j) g_{n−j}.
+fn exp_series(u: &[f64; TERMS], nt: usize) -> Series {
     let mut g = [ZERO; TERMS];
     g[0] = Complex64::from_polar(1.0, u[0]);
-    for n in 1..TERMS {
+    for n in 1..nt {
         let mut s = ZERO;
         for j in 1..=n {
             s += Complex64::new(0.0, j as f64 * u[j]) * g[n - j];
@@ -211,10 +214,11 @@ fn exp_series(u: &[f64; TERMS]) -> Series {
     g
 }
 
-fn multiply(a: &Series, b: &Series) -> Series {
+/// Product of two series, to `nt` terms.
+fn multiply(a: &Series, b: &Series, nt: usize) -> Series {
     let mut c = [ZERO; TERMS];
-    for i in 0..TERMS {
-        for j in 0..TERMS - i {
+    for i in 0..nt {
+        for j in 0..nt - i {
             c[i + j] += a[i] * b[j];
         }
     }
@@ -239,6 +243,31 @@ fn small_sin_cos(x: f64) -> (f64, f64) {
                         - x2 * (1.0 / 30.0)
                             * (1.0 - x2 * (1.0 / 56.0) * (1.0 - x2 * (1.0 / 90.0)))));
     (s, c)
+}
+
+/// Power-major evaluation of all node polynomials at `tau`: independent multiply-adds
+/// across quantities. A separate function so that the slices are known not to alias
+/// (which lets the compiler vectorise); fixed-size rows drop the bounds checks.
+#[inline(never)]
+fn evaluate_polynomials(
+    vals: &mut [f64; QCAP],
+    rows: &[[f64; QCAP]],
+    active: &[usize; TERMS],
+    tau: f64,
+) {
+    let n0 = active[0].min(QCAP);
+    vals[..n0].copy_from_slice(&rows[0][..n0]);
+    let mut power = tau;
+    for (row, &n) in rows.iter().zip(active.iter()).skip(1) {
+        let n = n.min(QCAP);
+        if n == 0 {
+            break;
+        }
+        for (v, c) in vals[..n].iter_mut().zip(&row[..n]) {
+            *v += c * power;
+        }
+        power *= tau;
+    }
 }
 
 #[inline]
@@ -268,7 +297,7 @@ impl<'a> SeriesStepper<'a> {
         options: StepperOptions,
     ) -> Result<Self, EphemerisError> {
         super::validate_grid(t0_years, step_years)?;
-        if options.max_node_steps < 2 || !(options.tolerance > 0.0) {
+        if options.max_node_steps < 2 || options.tolerance.is_nan() || options.tolerance <= 0.0 {
             return Err(EphemerisError::InvalidStepperOption {
                 max_node_steps: options.max_node_steps,
                 tolerance: options.tolerance,
@@ -353,10 +382,8 @@ impl<'a> SeriesStepper<'a> {
             let tau = (node_steps / 2) as f64 * step_years.abs();
             let d: Option<Vec<usize>> = (0..nq)
                 .map(|q| {
-                    if q == 6 {
+                    if q == 6 || q == 7 {
                         Some(0) // the constant factor 1 of unmultiplied fast terms
-                    } else if q == 7 {
-                        Some(0)
                     } else {
                         degree_for(weights[q], &majorants[q], tau, options.tolerance)
                     }
@@ -483,6 +510,8 @@ impl<'a> SeriesStepper<'a> {
         self.node_center = self.node_start + k / 2;
         let (hi, lo) = grid_time(self.t0, self.h, self.node_center);
         let eph = self.eph;
+        // Only the terms up to the highest polynomial degree are needed.
+        let nt = self.degrees.iter().copied().max().unwrap_or(0) + 1;
 
         // Δλ_k Taylor coefficients at the centre.
         let mut dl = [[0.0; TERMS]; 8];
@@ -490,7 +519,7 @@ impl<'a> SeriesStepper<'a> {
             for t in terms {
                 let theta = reduced_angle(t.phase_rad, t.frequency_rad_per_year, hi, lo);
                 let mut c = Complex64::from_polar(t.amplitude, theta);
-                for (p, d) in dl[kk].iter_mut().enumerate() {
+                for (p, d) in dl[kk].iter_mut().enumerate().take(nt) {
                     if p > 0 {
                         c *= Complex64::new(0.0, t.frequency_rad_per_year / p as f64);
                     }
@@ -507,7 +536,7 @@ impl<'a> SeriesStepper<'a> {
                     }
                 }
             }
-            exp_series(&u)
+            exp_series(&u, nt)
         };
         let mut one = [ZERO; TERMS];
         one[0] = Complex64::new(1.0, 0.0);
@@ -530,7 +559,7 @@ impl<'a> SeriesStepper<'a> {
             let series = if *set == 0 {
                 carrier
             } else {
-                multiply(&carrier, &slow_factors[*set])
+                multiply(&carrier, &slow_factors[*set], nt)
             };
             let slot = match element {
                 Element::Dn => 0,
@@ -595,24 +624,12 @@ impl<'a> SeriesStepper<'a> {
     #[inline]
     fn evaluate(&mut self) {
         let tau = self.tau();
-        // Power-major evaluation: independent multiply-adds across quantities (the
-        // fixed-size rows let the compiler drop bounds checks and vectorise).
-        let n0 = self.active[0].min(QCAP);
-        let first: &[f64; QCAP] = &self.coeffs_by_power[0];
-        let vals: &mut [f64; QCAP] = &mut self.sorted_values;
-        vals[..n0].copy_from_slice(&first[..n0]);
-        let mut power = tau;
-        for p in 1..TERMS {
-            let n = self.active[p].min(QCAP);
-            if n == 0 {
-                break;
-            }
-            let row: &[f64; QCAP] = &self.coeffs_by_power[p];
-            for i in 0..n {
-                vals[i] += row[i] * power;
-            }
-            power *= tau;
-        }
+        evaluate_polynomials(
+            &mut self.sorted_values,
+            &self.coeffs_by_power,
+            &self.active,
+            tau,
+        );
         let sv = &self.sorted_values;
         let es = self.element_slots;
         let mut lambda_p = sv[es[0]];
