@@ -3,3 +3,6 @@ mod analytic;
 mod engine;
 mod signals;
 mod util;
+
+mod ephemeris;
+mod ode;
