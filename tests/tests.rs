@@ -1,2 +1,3 @@
 //! The single integration-test binary. Each area has its own module file.
 mod util;
+mod rotation;

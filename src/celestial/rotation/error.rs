@@ -26,6 +26,9 @@ pub enum RotationError {
     /// The monodromy matrix does not have three elliptic pairs of multipliers.
     #[error("monodromy: {reason}")]
     Monodromy { reason: String },
+    /// The integrator refused its set-up.
+    #[error("integrator: {0}")]
+    Ode(#[from] crate::ode::OdeError),
     /// Writing or reading the output failed.
     #[error("{path}: {message}")]
     Io { path: String, message: String },
