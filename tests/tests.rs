@@ -1,3 +1,6 @@
 //! The single integration-test binary. Each area has its own module file.
 mod util;
+
+mod ephemeris;
+mod ode;
 mod rotation;

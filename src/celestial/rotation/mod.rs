@@ -15,6 +15,7 @@ pub mod error;
 pub mod hamiltonian;
 pub mod scalar;
 pub mod stability;
+pub mod run;
 pub mod system;
 
 pub use hamiltonian::{
