@@ -5,9 +5,9 @@
 
 use naff::celestial::constants::{HamiltonianCoefficients, SatelliteParameters};
 use naff::celestial::ephemeris::{Ephemeris, OrbitState};
-use naff::celestial::rotation::scalar::{Dual6, Scalar};
+use naff::celestial::rotation::run::{self, Column, ObliquityFormula, RunSettings};
+use naff::celestial::rotation::scalar::Dual6;
 use naff::celestial::rotation::*;
-use naff::ode::OdeSystem;
 use std::f64::consts::PI;
 
 fn coefficients() -> HamiltonianCoefficients {
@@ -175,4 +175,272 @@ fn body_direction_matches_literal_passage() {
     };
     let dy = m.vector_field(0.0, &[0.1, 1.0, 0.2, 6e-5, 0.0, 0.0], &f);
     assert!(dy.iter().all(|x| x.is_finite()), "{dy:?}");
+}
+
+/// A test-only circular orbit of the analytical model: constant inclination
+/// I = 2 asin(5.6024e-3) (Table tab:data), fixed node, d = d0, λ = λ0 + n t.
+struct TestCircular {
+    n: f64,
+    lambda0: f64,
+    node: f64,
+    inclination: f64,
+    distance_km: f64,
+}
+
+impl TestCircular {
+    fn titan() -> Self {
+        Self {
+            n: 143.924_047_849_139_9,
+            lambda0: 4.936_792_168_079_816,
+            node: 3.221_498_291_239_513,
+            inclination: 2.0 * (5.6024e-3f64).asin(),
+            distance_km: coefficients().d0_km,
+        }
+    }
+}
+
+impl Ephemeris for TestCircular {
+    fn name(&self) -> &str {
+        "test-circular"
+    }
+    fn state(&self, t: f64) -> OrbitState {
+        let lambda = self.lambda0 + self.n * t;
+        let (su, cu) = (lambda - self.node).sin_cos();
+        let (so, co) = self.node.sin_cos();
+        let (si, ci) = self.inclination.sin_cos();
+        // −r_Titan, eqs. (xi6), (yi6), (zi6).
+        let dir = [
+            -(co * cu - ci * so * su),
+            -(so * cu + ci * co * su),
+            -(si * su),
+        ];
+        OrbitState {
+            saturn_from_satellite_km: dir.map(|x| x * self.distance_km),
+            distance_km: self.distance_km,
+            mean_longitude_rad: lambda,
+            pericentre_longitude_rad: 0.0,
+            node_longitude_rad: self.node,
+            inclination_rad: self.inclination,
+            eccentricity: 0.0,
+            mean_longitude_rate_rad_per_year: self.n,
+            node_rate_rad_per_year: 0.0,
+        }
+    }
+}
+
+fn cassini_guess(m: &RotationModel, orbit: &OrbitState, t: f64) -> [f64; 6] {
+    [
+        orbit.mean_longitude_rad - PI - m.n_rad_per_year() * t,
+        1.0,
+        -orbit.node_longitude_rad,
+        1.0 - orbit.inclination_rad.cos(),
+        0.0,
+        0.0,
+    ]
+}
+
+/// Free librations of the paper's averaged theory, Table "frek": ω_u, ω_v, ω_w (rad/yr).
+const AVERAGED_FREQUENCIES: [f64; 3] = [2.999_838_324_4, 3.754_149_215_7e-2, 2.049_149_935_0e-2];
+
+/// On the circular orbit with a fixed node, the Cassini state σ = ρ = 0, P = 1, K = I,
+/// J = 0 is an exact periodic orbit of the full problem (the body turns uniformly about
+/// the orbit normal with f1 towards Saturn, and the torque vanishes), and the Floquet
+/// frequencies about it converge with the RK4 step and sit a few 1e-4 from the averaged
+/// theory.
+#[test]
+fn floquet_frequencies_of_the_non_averaged_problem() {
+    let m = model(ModelVariants::default());
+    let eph = TestCircular::titan();
+    let t0 = -4500.0;
+    let mut sys = RotationSystem::new(m, DirectOrbit::new(&eph));
+    let guess = cassini_guess(&m, &eph.state(t0), t0);
+    let run = |sys: &mut RotationSystem<DirectOrbit>, steps| {
+        free_libration_frequencies(
+            sys,
+            t0,
+            guess,
+            &FloquetOptions {
+                steps_per_period: steps,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    let coarse = run(&mut sys, 1024);
+    let fine = run(&mut sys, 4096);
+    for i in 0..6 {
+        assert!((fine.periodic_state[i] - guess[i]).abs() < 1e-14, "component {i}");
+    }
+    assert!(fine.max_multiplier_modulus_defect < 1e-12);
+    let f = [fine.u_rad_per_year, fine.v_rad_per_year, fine.w_rad_per_year];
+    let c = [coarse.u_rad_per_year, coarse.v_rad_per_year, coarse.w_rad_per_year];
+    for i in 0..3 {
+        assert!(((f[i] - c[i]) / f[i]).abs() < 1e-10, "mode {i}: {} vs {}", f[i], c[i]);
+        let relative = (f[i] - AVERAGED_FREQUENCIES[i]) / AVERAGED_FREQUENCIES[i];
+        // Measured: −4.6e-5 (u), −1.3e-4 (v), −2.5e-4 (w).
+        assert!(relative.abs() < 5e-4, "mode {i}: {} vs averaged {}", f[i], AVERAGED_FREQUENCIES[i]);
+    }
+}
+
+fn jacobi_variation(m: &RotationModel, eph: &TestCircular, s: &run::SampleSeries) -> (f64, f64) {
+    let (mut c0, mut h0) = (None, None);
+    let (mut max_c, mut max_h) = (0.0f64, 0.0f64);
+    for row in &s.samples {
+        let t = row[0];
+        let state = RotationState {
+            p_rad: row[3],
+            big_p: row[1],
+            r_rad: row[4],
+            big_r: row[2],
+            xi_q: row[5],
+            eta_q: row[6],
+        };
+        let y = m.to_vector(t, &state);
+        let orbit = eph.state(t);
+        let c = m.jacobi_integral(t, &y, &orbit);
+        let h_minus_np =
+            m.hamiltonian(t, &y, &m.forcing(&orbit)) - m.n_rad_per_year() * y[1];
+        let c0 = *c0.get_or_insert(c);
+        let h0 = *h0.get_or_insert(h_minus_np);
+        max_c = max_c.max(((c - c0) / c0).abs());
+        max_h = max_h.max(((h_minus_np - h0) / h0).abs());
+    }
+    (max_c, max_h)
+}
+
+/// The Jacobi integral H − ν P (cos K cos I + sin K sin I cos ρ) is conserved by the
+/// ABM run on the circular orbit to round-off over 5 years (56 orbits... 31250 steps),
+/// while H − nP is not.
+#[test]
+fn jacobi_integral_is_conserved_on_the_circular_orbit() {
+    let m = model(ModelVariants::default());
+    let eph = TestCircular::titan();
+    let settings = RunSettings {
+        span_years: 5.0,
+        decimations: vec![16],
+        ..Default::default()
+    };
+    let out = run::integrate(m, DirectOrbit::new(&eph), &settings, &mut |_| {}).unwrap();
+    let (jacobi, h_minus_np) = jacobi_variation(&m, &eph, out.series(16).unwrap());
+    // Measured: 1.0e-15 and 1.3e-13.
+    assert!(jacobi < 1e-14, "Jacobi integral varies by {jacobi:e}");
+    assert!(h_minus_np > 20.0 * jacobi, "H − nP varies by {h_minus_np:e} only");
+}
+
+#[test]
+#[ignore = "the full 9059.6-year run, 56.6 million steps (about a minute with a direct circular orbit)"]
+fn jacobi_integral_over_the_full_span() {
+    let m = model(ModelVariants::default());
+    let eph = TestCircular::titan();
+    let settings = RunSettings::default();
+    let out = run::integrate(m, DirectOrbit::new(&eph), &settings, &mut |_| {}).unwrap();
+    let (jacobi, h_minus_np) = jacobi_variation(&m, &eph, out.series(864).unwrap());
+    println!("full span: Jacobi {jacobi:e}, H − nP {h_minus_np:e}, {} s", out.elapsed_seconds);
+    assert!(jacobi < 1e-12, "Jacobi integral varies by {jacobi:e}");
+}
+
+/// Table "Initial conditions" with K0 from eq. (hs) and from the printed eq. (kzero).
+#[test]
+fn initial_conditions_follow_the_table() {
+    let c = coefficients();
+    let mut orbit = TestCircular::titan().state(-4500.0);
+    let ic = run::initial_conditions(&c, &orbit, &Default::default());
+    let i6 = orbit.inclination_rad;
+    assert_eq!(ic.k0_rad, i6); // Ω̇ = 0: K0 = I
+    assert_eq!(ic.state.big_p, 1.0 + 1e-4);
+    let one_minus_cos_i = 2.0 * (0.5 * i6).sin().powi(2);
+    assert!((ic.state.big_r - 1.0001 * (1.0 + 1e-4) * one_minus_cos_i).abs() < 1e-19);
+    assert_eq!(ic.state.p_rad, orbit.mean_longitude_rad - PI);
+    assert_eq!(ic.state.r_rad, -orbit.node_longitude_rad);
+    assert_eq!((ic.state.xi_q, ic.state.eta_q), (1e-4, 1e-4));
+
+    orbit.node_rate_rad_per_year = -4e-3;
+    let ds = c.delta1 + c.delta2;
+    let ratio = ds / (ds + 4e-3 / c.n_rad_per_year);
+    let with_i = run::initial_conditions(&c, &orbit, &Default::default());
+    assert!((with_i.k0_rad - ratio * i6).abs() < 1e-16);
+    let k0 = with_i.k0_rad;
+    let expected_p = 1.0 + 4e-3 / c.n_rad_per_year * (1.0 - k0.cos()) + 1e-4;
+    assert!((with_i.state.big_p - expected_p).abs() < 1e-15);
+    let printed = run::initial_conditions(
+        &c,
+        &orbit,
+        &run::InitialConditionSettings {
+            obliquity_formula: ObliquityFormula::PrintedKzero,
+            ..Default::default()
+        },
+    );
+    assert!((printed.k0_rad - ratio).abs() < 1e-15);
+    assert!(printed.k0_rad > 0.8, "the printed K0 is about 1 rad: {}", printed.k0_rad);
+}
+
+/// A short run: sample times are t0 + k·D·h, the CSV round-trips, the manifest names
+/// the settings, and the derived columns follow their definitions.
+#[test]
+fn short_run_writes_samples_and_manifest() {
+    let m = model(ModelVariants::default());
+    let eph = TestCircular::titan();
+    let settings = RunSettings {
+        span_years: 2.0,
+        ..Default::default()
+    };
+    let mut calls = 0;
+    let out = run::integrate(m, DirectOrbit::new(&eph), &settings, &mut |p| {
+        calls += 1;
+        assert_eq!(p.steps_total, 12_500);
+    })
+    .unwrap();
+    assert!(calls >= 1);
+    assert_eq!(out.steps, 12_500);
+    for d in [848usize, 864] {
+        let s = out.series(d).unwrap();
+        assert_eq!(s.samples.len(), 12_500 / d + 1);
+        for (k, row) in s.samples.iter().enumerate() {
+            assert_eq!(row[0], -4500.0 + (k * d) as f64 * 1.6e-4);
+            let orbit = eph.state(row[0]);
+            let sigma = reduce_angle_rad(row[3] - orbit.mean_longitude_rad + PI);
+            assert!((row[7] - sigma).abs() < 1e-9);
+            assert!((row[9] - (1.0 - row[2] / row[1]).acos()).abs() < 1e-9);
+            let j = (1.0 - (row[5] * row[5] + row[6] * row[6]) / (2.0 * row[1])).acos();
+            assert!((row[10] - j).abs() < 1e-7);
+            assert_eq!(row[11], orbit.inclination_rad);
+        }
+        // Near the Cassini state: small librations.
+        assert!(s.column(Column::Sigma).iter().all(|x| x.abs() < 1e-2));
+    }
+    let dir = tempfile::tempdir().unwrap();
+    out.write_to_dir(dir.path()).unwrap();
+    let s = out.series(864).unwrap();
+    let back = run::SampleSeries::read_csv(&dir.path().join("samples_864.csv"), 864, s.dt_years).unwrap();
+    assert_eq!(&back, s);
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["settings"]["step_years"], 1.6e-4);
+    assert_eq!(manifest["files"][1]["file"], "samples_864.csv");
+    assert_eq!(manifest["files"][1]["samples"], 15);
+    assert_eq!(manifest["ephemeris"], "test-circular");
+}
+
+#[test]
+fn bad_settings_are_refused_with_the_value() {
+    let m = model(ModelVariants::default());
+    let eph = TestCircular::titan();
+    let settings = RunSettings {
+        decimations: vec![848, 5],
+        ..Default::default()
+    };
+    match run::integrate(m, DirectOrbit::new(&eph), &settings, &mut |_| {}) {
+        Err(RotationError::InvalidSetting { name, value, .. }) => {
+            assert_eq!((name, value.as_str()), ("decimations", "5"));
+        }
+        other => panic!("expected InvalidSetting, got {other:?}"),
+    }
+    let settings = RunSettings {
+        step_years: f64::NAN,
+        ..Default::default()
+    };
+    assert!(matches!(
+        run::integrate(m, DirectOrbit::new(&eph), &settings, &mut |_| {}),
+        Err(RotationError::InvalidSetting { name: "step_years", .. })
+    ));
 }
