@@ -444,3 +444,32 @@ fn bad_settings_are_refused_with_the_value() {
         Err(RotationError::InvalidSetting { name: "step_years", .. })
     ));
 }
+
+/// The system's fast path (cached sin/cos of nearby angles, sin/cos of n t per time)
+/// gives the same derivatives as the direct evaluation, along a short ABM-like walk
+/// and after jumps that force a direct re-evaluation.
+#[test]
+fn system_fast_path_matches_direct_vector_field() {
+    use naff::ode::OdeSystem;
+    let m = model(ModelVariants::default());
+    let eph = TestCircular::titan();
+    let mut sys = RotationSystem::new(m, DirectOrbit::new(&eph));
+    let mut rng = Rng(4242);
+    let (_, mut y) = random_state(&mut rng);
+    let mut t = -4500.0;
+    let mut dydt = [0.0; 6];
+    for k in 0..3000 {
+        if k % 700 == 0 {
+            y[0] += 0.5; // a jump beyond the Taylor window
+        }
+        y[0] += 2e-6;
+        y[2] -= 1e-7;
+        t += 1.6e-4;
+        sys.derivatives(t, &y, &mut dydt);
+        let direct = m.vector_field(t, &y, &m.forcing(&eph.state(t)));
+        for i in 0..6 {
+            let scale = if i == 0 { 144.0 } else { 1e-2 };
+            assert!((dydt[i] - direct[i]).abs() < 1e-13 * scale, "step {k}, component {i}");
+        }
+    }
+}

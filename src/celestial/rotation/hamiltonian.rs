@@ -80,6 +80,21 @@ pub struct Forcing {
     pub distance_factor: f64,
 }
 
+/// sin and cos of p and r, the two angles of the state that enter eq. (passage). The
+/// hot path ([`super::RotationSystem`]) gets them cheaply from cached neighbours;
+/// [`RotationModel::angles`] computes them directly.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Angles<S> {
+    /// sin p.
+    pub sin_p: S,
+    /// cos p.
+    pub cos_p: S,
+    /// sin r.
+    pub sin_r: S,
+    /// cos r.
+    pub cos_r: S,
+}
+
 /// The canonical state in the paper's variables (p not reduced).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct RotationState {
@@ -224,13 +239,13 @@ impl RotationModel {
     /// Kr = R3(−r) R1(−K) R3(r) (rotation by −K about (cos r, −sin r, 0)), using l = −q,
     /// h = −r, g = p + q + r. W is written in ξq, ηq (no singularity at J = 0).
     pub fn body_direction<S: Scalar>(&self, t_years: f64, y: &[S; 6], u: [f64; 3]) -> [S; 3] {
-        let frame = Frame::new(self.n, t_years, y, u);
+        let frame = Frame::new(y, u, self.angles(t_years, y));
         [frame.b[0], frame.b[1], frame.b[2]]
     }
 
     /// The Hamiltonian (eq. hamilton, with the variants), rad/yr.
     pub fn hamiltonian<S: Scalar>(&self, t_years: f64, y: &[S; 6], forcing: &Forcing) -> S {
-        let frame = Frame::new(self.n, t_years, y, forcing.direction);
+        let frame = Frame::new(y, forcing.direction, self.angles(t_years, y));
         let [bx, by, _] = frame.b;
         let potential = (bx * bx * self.c_x + by * by * self.c_y) * (self.n * forcing.distance_factor);
         self.free_rotation(y) + potential
@@ -250,13 +265,41 @@ impl RotationModel {
         }
     }
 
+    /// sin and cos of p = y[0] + n t and r = y[2], directly. p is formed by the
+    /// addition formulas from y[0] and n t: adding them first would round p (up to
+    /// 1.3e6 rad) to 1e-10 rad.
+    #[inline]
+    pub fn angles<S: Scalar>(&self, t_years: f64, y: &[S; 6]) -> Angles<S> {
+        let (sin_phi, cos_phi) = y[0].sin_cos();
+        let (sin_nt, cos_nt) = (self.n * t_years).sin_cos();
+        let (sin_r, cos_r) = y[2].sin_cos();
+        Angles {
+            sin_p: sin_phi * cos_nt + cos_phi * sin_nt,
+            cos_p: cos_phi * cos_nt - sin_phi * sin_nt,
+            sin_r,
+            cos_r,
+        }
+    }
+
     /// Hamilton's equations for the state vector `[p − n t, P, r, R, ξq, ηq]`:
     /// (∂H/∂P − n, −∂H/∂p, ∂H/∂R, −∂H/∂r, ∂H/∂ηq, −∂H/∂ξq), derived by hand.
     #[inline]
     pub fn vector_field<S: Scalar>(&self, t_years: f64, y: &[S; 6], forcing: &Forcing) -> [S; 6] {
+        self.vector_field_with_angles(y, forcing, self.angles(t_years, y))
+    }
+
+    /// [`RotationModel::vector_field`] with sin and cos of p and r supplied by the
+    /// caller (they must be those of `y[0] + n t` and `y[2]`).
+    #[inline]
+    pub fn vector_field_with_angles<S: Scalar>(
+        &self,
+        y: &[S; 6],
+        forcing: &Forcing,
+        angles: Angles<S>,
+    ) -> [S; 6] {
         let n = self.n;
         let u = forcing.direction;
-        let frame = Frame::new(n, t_years, y, u);
+        let frame = Frame::new(y, u, angles);
         let Frame {
             sp,
             cp,
@@ -407,10 +450,9 @@ struct Frame<S> {
 
 impl<S: Scalar> Frame<S> {
     #[inline(always)]
-    fn new(n: f64, t_years: f64, y: &[S; 6], u: [f64; 3]) -> Self {
-        let (sp, cp) = (y[0] + n * t_years).sin_cos();
-        let (big_p, r, big_r, xi, eta) = (y[1], y[2], y[3], y[4], y[5]);
-        let (sr, cr) = r.sin_cos();
+    fn new(y: &[S; 6], u: [f64; 3], angles: Angles<S>) -> Self {
+        let (sp, cp, sr, cr) = (angles.sin_p, angles.cos_p, angles.sin_r, angles.cos_r);
+        let (big_p, big_r, xi, eta) = (y[1], y[3], y[4], y[5]);
         let inv_p = S::constant(1.0) / big_p;
         let a = big_r * inv_p;
         let s = (a * (S::constant(2.0) - a)).sqrt();

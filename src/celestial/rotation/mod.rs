@@ -20,7 +20,7 @@ pub mod system;
 
 pub use hamiltonian::{
     reduce_angle_rad, DerivedAngles, DistanceFactor, Forcing, FreeRotation, ModelVariants,
-    RotationModel, RotationState, STATE_DIMENSION,
+    RotationModel, RotationState, STATE_DIMENSION, Angles,
 };
 pub use error::RotationError;
 pub use stability::{free_libration_frequencies, FloquetOptions, FreeLibrations};

@@ -1,7 +1,7 @@
 //! The rotation model as an [`OdeSystem`]: Hamilton's equations of
 //! [`RotationModel::vector_field`] with Saturn's direction from an orbit source.
 
-use super::hamiltonian::{Forcing, RotationModel, STATE_DIMENSION};
+use super::hamiltonian::{Angles, Forcing, RotationModel, STATE_DIMENSION};
 use super::scalar::Dual6;
 use crate::celestial::ephemeris::{Ephemeris, OrbitState};
 use crate::ode::OdeSystem;
@@ -37,14 +37,68 @@ impl OrbitSource for DirectOrbit<'_> {
     }
 }
 
+/// sin and cos of an angle that moves little between calls: from the last directly
+/// evaluated neighbour x0 by the addition formulas with sin δ, cos δ as Taylor
+/// polynomials (|δ| ≤ 1e-3: truncation below 3e-25), else directly (and x0 := x).
+/// The angles φ = p − n t and r move by ~1e-6 rad per step, so libm is called about
+/// once per thousand steps instead of twice per step.
+#[derive(Debug, Clone, Copy)]
+struct NearbySinCos {
+    x0: f64,
+    sin0: f64,
+    cos0: f64,
+}
+
+impl NearbySinCos {
+    const WINDOW: f64 = 1e-3;
+
+    fn new() -> Self {
+        Self {
+            x0: 0.0,
+            sin0: 0.0,
+            cos0: 1.0,
+        }
+    }
+
+    #[inline(always)]
+    fn sin_cos(&mut self, x: f64) -> (f64, f64) {
+        let d = x - self.x0;
+        if d.abs() <= Self::WINDOW {
+            let d2 = d * d;
+            let sin_d = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0));
+            let cos_d = 1.0 - d2 * 0.5 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+            (
+                self.sin0 * cos_d + self.cos0 * sin_d,
+                self.cos0 * cos_d - self.sin0 * sin_d,
+            )
+        } else {
+            let (s, c) = x.sin_cos();
+            *self = Self {
+                x0: x,
+                sin0: s,
+                cos0: c,
+            };
+            (s, c)
+        }
+    }
+}
+
 /// Hamilton's equations of the rotation (eq. hamilton) for the state vector
 /// `[p − n t, P, r, R, ξq, ηq]` (see [`super::hamiltonian`]), time in Julian years.
+///
+/// Per distinct time it calls the orbit source once and evaluates sin, cos of n t once;
+/// per evaluation it needs no transcendental call (see `NearbySinCos`) beyond two
+/// square roots.
 pub struct RotationSystem<O> {
     model: RotationModel,
     source: O,
     cached_t_years: f64,
     cached_orbit: OrbitState,
     cached_forcing: Forcing,
+    /// sin, cos of n t at the cached time.
+    cached_spin_phase: (f64, f64),
+    phi_angle: NearbySinCos,
+    r_angle: NearbySinCos,
     orbit_calls: u64,
 }
 
@@ -60,6 +114,9 @@ impl<O: OrbitSource> RotationSystem<O> {
                 direction: [1.0, 0.0, 0.0],
                 distance_factor: 1.0,
             },
+            cached_spin_phase: (0.0, 1.0),
+            phi_angle: NearbySinCos::new(),
+            r_angle: NearbySinCos::new(),
             orbit_calls: 0,
         }
     }
@@ -91,6 +148,7 @@ impl<O: OrbitSource> RotationSystem<O> {
         if t_years.to_bits() != self.cached_t_years.to_bits() {
             self.cached_orbit = self.source.orbit(t_years);
             self.cached_forcing = self.model.forcing(&self.cached_orbit);
+            self.cached_spin_phase = (self.model.n_rad_per_year() * t_years).sin_cos();
             self.cached_t_years = t_years;
             self.orbit_calls += 1;
         }
@@ -122,7 +180,19 @@ impl<O: OrbitSource> OdeSystem for RotationSystem<O> {
         let state: &[f64; STATE_DIMENSION] = y
             .try_into()
             .expect("the rotation state has 6 components (see STATE_DIMENSION)");
-        let f = self.model.vector_field(t, state, &self.cached_forcing);
+        let (sin_phi, cos_phi) = self.phi_angle.sin_cos(state[0]);
+        let (sin_r, cos_r) = self.r_angle.sin_cos(state[2]);
+        let (sin_nt, cos_nt) = self.cached_spin_phase;
+        // p = φ + n t.
+        let angles = Angles {
+            sin_p: sin_phi * cos_nt + cos_phi * sin_nt,
+            cos_p: cos_phi * cos_nt - sin_phi * sin_nt,
+            sin_r,
+            cos_r,
+        };
+        let f = self
+            .model
+            .vector_field_with_angles(state, &self.cached_forcing, angles);
         dydt[..STATE_DIMENSION].copy_from_slice(&f);
     }
 }
