@@ -4,7 +4,7 @@
 //! free-libration frequencies of the non-averaged problem, and short runs.
 
 use naff::celestial::constants::{HamiltonianCoefficients, SatelliteParameters};
-use naff::celestial::ephemeris::{Ephemeris, OrbitState};
+use naff::celestial::ephemeris::{CircularEphemeris, Ephemeris, OrbitState};
 use naff::celestial::rotation::run::{self, Column, ObliquityFormula, RunSettings};
 use naff::celestial::rotation::scalar::Dual6;
 use naff::celestial::rotation::*;
@@ -177,54 +177,12 @@ fn body_direction_matches_literal_passage() {
     assert!(dy.iter().all(|x| x.is_finite()), "{dy:?}");
 }
 
-/// A test-only circular orbit of the analytical model: constant inclination
-/// I = 2 asin(5.6024e-3) (Table tab:data), fixed node, d = d0, λ = λ0 + n t.
-struct TestCircular {
-    n: f64,
-    lambda0: f64,
-    node: f64,
-    inclination: f64,
-    distance_km: f64,
-}
-
-impl TestCircular {
-    fn titan() -> Self {
-        Self {
-            n: 143.924_047_849_139_9,
-            lambda0: 4.936_792_168_079_816,
-            node: 3.221_498_291_239_513,
-            inclination: 2.0 * (5.6024e-3f64).asin(),
-            distance_km: coefficients().d0_km,
-        }
-    }
-}
-
-impl Ephemeris for TestCircular {
-    fn name(&self) -> &str {
-        "test-circular"
-    }
-    fn state(&self, t: f64) -> OrbitState {
-        let lambda = self.lambda0 + self.n * t;
-        let (su, cu) = (lambda - self.node).sin_cos();
-        let (so, co) = self.node.sin_cos();
-        let (si, ci) = self.inclination.sin_cos();
-        // −r_Titan, eqs. (xi6), (yi6), (zi6).
-        let dir = [
-            -(co * cu - ci * so * su),
-            -(so * cu + ci * co * su),
-            -(si * su),
-        ];
-        OrbitState {
-            saturn_from_satellite_km: dir.map(|x| x * self.distance_km),
-            distance_km: self.distance_km,
-            mean_longitude_rad: lambda,
-            pericentre_longitude_rad: 0.0,
-            node_longitude_rad: self.node,
-            inclination_rad: self.inclination,
-            eccentricity: 0.0,
-            mean_longitude_rate_rad_per_year: self.n,
-            node_rate_rad_per_year: 0.0,
-        }
+/// The `circular` ephemeris at the radius d0, so that (d0/d)³ = 1 as in the analytical
+/// theory (its default radius is the compact semi-major axis, 3.3e-4 below d0).
+fn circular() -> CircularEphemeris {
+    CircularEphemeris {
+        radius_km: coefficients().d0_km,
+        ..Default::default()
     }
 }
 
@@ -250,7 +208,7 @@ const AVERAGED_FREQUENCIES: [f64; 3] = [2.999_838_324_4, 3.754_149_215_7e-2, 2.0
 #[test]
 fn floquet_frequencies_of_the_non_averaged_problem() {
     let m = model(ModelVariants::default());
-    let eph = TestCircular::titan();
+    let eph = circular();
     let t0 = -4500.0;
     let mut sys = RotationSystem::new(m, DirectOrbit::new(&eph));
     let guess = cassini_guess(&m, &eph.state(t0), t0);
@@ -282,7 +240,7 @@ fn floquet_frequencies_of_the_non_averaged_problem() {
     }
 }
 
-fn jacobi_variation(m: &RotationModel, eph: &TestCircular, s: &run::SampleSeries) -> (f64, f64) {
+fn jacobi_variation(m: &RotationModel, eph: &CircularEphemeris, s: &run::SampleSeries) -> (f64, f64) {
     let (mut c0, mut h0) = (None, None);
     let (mut max_c, mut max_h) = (0.0f64, 0.0f64);
     for row in &s.samples {
@@ -314,7 +272,7 @@ fn jacobi_variation(m: &RotationModel, eph: &TestCircular, s: &run::SampleSeries
 #[test]
 fn jacobi_integral_is_conserved_on_the_circular_orbit() {
     let m = model(ModelVariants::default());
-    let eph = TestCircular::titan();
+    let eph = circular();
     let settings = RunSettings {
         span_years: 5.0,
         decimations: vec![16],
@@ -331,7 +289,7 @@ fn jacobi_integral_is_conserved_on_the_circular_orbit() {
 #[ignore = "the full 9059.6-year run, 56.6 million steps (about a minute with a direct circular orbit)"]
 fn jacobi_integral_over_the_full_span() {
     let m = model(ModelVariants::default());
-    let eph = TestCircular::titan();
+    let eph = circular();
     let settings = RunSettings::default();
     let out = run::integrate(m, DirectOrbit::new(&eph), &settings, &mut |_| {}).unwrap();
     let (jacobi, h_minus_np) = jacobi_variation(&m, &eph, out.series(864).unwrap());
@@ -343,7 +301,7 @@ fn jacobi_integral_over_the_full_span() {
 #[test]
 fn initial_conditions_follow_the_table() {
     let c = coefficients();
-    let mut orbit = TestCircular::titan().state(-4500.0);
+    let mut orbit = circular().state(-4500.0);
     let ic = run::initial_conditions(&c, &orbit, &Default::default());
     let i6 = orbit.inclination_rad;
     assert_eq!(ic.k0_rad, i6); // Ω̇ = 0: K0 = I
@@ -379,7 +337,7 @@ fn initial_conditions_follow_the_table() {
 #[test]
 fn short_run_writes_samples_and_manifest() {
     let m = model(ModelVariants::default());
-    let eph = TestCircular::titan();
+    let eph = circular();
     let settings = RunSettings {
         span_years: 2.0,
         ..Default::default()
@@ -418,13 +376,13 @@ fn short_run_writes_samples_and_manifest() {
     assert_eq!(manifest["settings"]["step_years"], 1.6e-4);
     assert_eq!(manifest["files"][1]["file"], "samples_864.csv");
     assert_eq!(manifest["files"][1]["samples"], 15);
-    assert_eq!(manifest["ephemeris"], "test-circular");
+    assert_eq!(manifest["ephemeris"], "circular");
 }
 
 #[test]
 fn bad_settings_are_refused_with_the_value() {
     let m = model(ModelVariants::default());
-    let eph = TestCircular::titan();
+    let eph = circular();
     let settings = RunSettings {
         decimations: vec![848, 5],
         ..Default::default()
@@ -452,7 +410,7 @@ fn bad_settings_are_refused_with_the_value() {
 fn system_fast_path_matches_direct_vector_field() {
     use naff::ode::OdeSystem;
     let m = model(ModelVariants::default());
-    let eph = TestCircular::titan();
+    let eph = circular();
     let mut sys = RotationSystem::new(m, DirectOrbit::new(&eph));
     let mut rng = Rng(4242);
     let (_, mut y) = random_state(&mut rng);

@@ -180,8 +180,15 @@ impl RotationModel {
     /// Saturn's unit direction and the distance factor from an ephemeris state.
     #[inline]
     pub fn forcing(&self, orbit: &OrbitState) -> Forcing {
-        let inv_d = 1.0 / orbit.distance_km;
-        let s = orbit.saturn_from_satellite_km;
+        self.forcing_from(orbit.saturn_from_satellite_km, orbit.distance_km)
+    }
+
+    /// Saturn's unit direction and the distance factor from Saturn's position seen from
+    /// Titan (km) and its norm d (km).
+    #[inline]
+    pub fn forcing_from(&self, saturn_from_satellite_km: [f64; 3], distance_km: f64) -> Forcing {
+        let inv_d = 1.0 / distance_km;
+        let s = saturn_from_satellite_km;
         let ratio = self.coefficients.d0_km * inv_d;
         let ratio2 = ratio * ratio;
         let cube = match self.variants.distance_factor {

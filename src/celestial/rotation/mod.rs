@@ -24,4 +24,4 @@ pub use hamiltonian::{
 };
 pub use error::RotationError;
 pub use stability::{free_libration_frequencies, FloquetOptions, FreeLibrations};
-pub use system::{DirectOrbit, OrbitSource, RotationSystem};
+pub use system::{DirectOrbit, GridOrbit, OrbitSource, RotationSystem};

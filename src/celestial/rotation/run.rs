@@ -511,7 +511,7 @@ impl RunOutput {
 
 fn sample<O: OrbitSource>(system: &mut RotationSystem<O>, t: f64, y: &[f64]) -> Sample {
     let model = *system.model();
-    let orbit = *system.orbit(t);
+    let orbit = system.orbit(t);
     let derived = model.derived_angles(t, y, &orbit);
     [
         t,
@@ -544,7 +544,7 @@ pub fn integrate<O: OrbitSource>(
     let total = settings.total_steps();
     let mut system = RotationSystem::new(model, source);
     let ephemeris = system.source().name().to_owned();
-    let orbit0 = *system.orbit(t0);
+    let orbit0 = system.orbit(t0);
     let initial = initial_conditions(model.coefficients(), &orbit0, &settings.initial);
     let y0 = model.to_vector(t0, &initial.state);
     if let Some(component) = y0.iter().position(|v| !v.is_finite()) {

@@ -3,15 +3,18 @@
 
 use super::hamiltonian::{Angles, Forcing, RotationModel, STATE_DIMENSION};
 use super::scalar::Dual6;
-use crate::celestial::ephemeris::{Ephemeris, OrbitState};
+use crate::celestial::ephemeris::{Ephemeris, EphemerisError, GridCursor, OrbitState};
 use crate::ode::OdeSystem;
 
-/// Where the rotation model gets Titan's orbit at time t. It is called once per distinct
-/// time (the system caches the last orbit, so a PECE step costs one call).
+/// Where the rotation model gets Titan's orbit. The system calls [`OrbitSource::saturn`]
+/// once per distinct time (a PECE step costs one call) and [`OrbitSource::orbit`] only
+/// where the full elements are needed (samples, initial conditions).
 pub trait OrbitSource {
     /// A short name for reports.
     fn name(&self) -> &str;
-    /// The orbit at `t_years`.
+    /// Saturn's position seen from Titan (km) and its norm (km) at `t_years` (hot path).
+    fn saturn(&mut self, t_years: f64) -> ([f64; 3], f64);
+    /// The full orbit at `t_years`.
     fn orbit(&mut self, t_years: f64) -> OrbitState;
 }
 
@@ -32,8 +35,52 @@ impl OrbitSource for DirectOrbit<'_> {
         self.ephemeris.name()
     }
     #[inline]
+    fn saturn(&mut self, t_years: f64) -> ([f64; 3], f64) {
+        let s = self.ephemeris.state(t_years);
+        (s.saturn_from_satellite_km, s.distance_km)
+    }
     fn orbit(&mut self, t_years: f64) -> OrbitState {
         self.ephemeris.state(t_years)
+    }
+}
+
+/// The hot-path [`OrbitSource`]: the ephemeris' stepper on the integration grid
+/// `t0 + n·h` (phasor recurrences, see [`crate::celestial::ephemeris`]) through a
+/// [`GridCursor`]; off-grid times (the ABM starter) are evaluated directly.
+pub struct GridOrbit<'a> {
+    name: String,
+    cursor: GridCursor<'a>,
+}
+
+impl<'a> GridOrbit<'a> {
+    /// A cursor on the grid `t0_years + n·step_years` of `ephemeris`.
+    pub fn new(
+        ephemeris: &'a dyn Ephemeris,
+        t0_years: f64,
+        step_years: f64,
+    ) -> Result<Self, EphemerisError> {
+        Ok(Self {
+            name: ephemeris.name().to_owned(),
+            cursor: GridCursor::new(ephemeris, t0_years, step_years)?,
+        })
+    }
+
+    /// Off-grid (direct) evaluations so far.
+    pub fn direct_evaluations(&self) -> u64 {
+        self.cursor.direct_evaluations()
+    }
+}
+
+impl OrbitSource for GridOrbit<'_> {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    #[inline]
+    fn saturn(&mut self, t_years: f64) -> ([f64; 3], f64) {
+        self.cursor.at(t_years)
+    }
+    fn orbit(&mut self, t_years: f64) -> OrbitState {
+        self.cursor.state_at(t_years)
     }
 }
 
@@ -93,7 +140,6 @@ pub struct RotationSystem<O> {
     model: RotationModel,
     source: O,
     cached_t_years: f64,
-    cached_orbit: OrbitState,
     cached_forcing: Forcing,
     /// sin, cos of n t at the cached time.
     cached_spin_phase: (f64, f64),
@@ -109,7 +155,6 @@ impl<O: OrbitSource> RotationSystem<O> {
             model,
             source,
             cached_t_years: f64::NAN,
-            cached_orbit: OrbitState::default(),
             cached_forcing: Forcing {
                 direction: [1.0, 0.0, 0.0],
                 distance_factor: 1.0,
@@ -136,18 +181,16 @@ impl<O: OrbitSource> RotationSystem<O> {
         self.orbit_calls
     }
 
-    /// The orbit at `t_years` (cached).
-    #[inline]
-    pub fn orbit(&mut self, t_years: f64) -> &OrbitState {
-        self.refresh(t_years);
-        &self.cached_orbit
+    /// The full orbit at `t_years`, from the source (not cached; for samples).
+    pub fn orbit(&mut self, t_years: f64) -> OrbitState {
+        self.source.orbit(t_years)
     }
 
     #[inline]
     fn refresh(&mut self, t_years: f64) {
         if t_years.to_bits() != self.cached_t_years.to_bits() {
-            self.cached_orbit = self.source.orbit(t_years);
-            self.cached_forcing = self.model.forcing(&self.cached_orbit);
+            let (saturn_km, distance_km) = self.source.saturn(t_years);
+            self.cached_forcing = self.model.forcing_from(saturn_km, distance_km);
             self.cached_spin_phase = (self.model.n_rad_per_year() * t_years).sin_cos();
             self.cached_t_years = t_years;
             self.orbit_calls += 1;
