@@ -7,7 +7,9 @@ use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criteri
 use naff::celestial::constants::{HamiltonianCoefficients, SatelliteParameters};
 use naff::celestial::ephemeris::OrbitState;
 use naff::celestial::rotation::run::{initial_conditions, InitialConditionSettings};
-use naff::celestial::rotation::{Forcing, ModelVariants, OrbitSource, RotationModel, RotationSystem};
+use naff::celestial::rotation::{
+    Forcing, ModelVariants, OrbitSource, RotationModel, RotationSystem,
+};
 use naff::ode::{Abm, AbmOptions, OdeSystem};
 
 /// A circular orbit of Titan (I = 2 asin 5.6024e-3, fixed node, d = d0), evaluated
@@ -63,7 +65,11 @@ fn bench_rotation(c: &mut Criterion) {
     let (model, mut orbit) = setup();
     let t0 = -4500.0;
     let o = orbit.orbit(t0);
-    let ic = initial_conditions(model.coefficients(), &o, &InitialConditionSettings::default());
+    let ic = initial_conditions(
+        model.coefficients(),
+        &o,
+        &InitialConditionSettings::default(),
+    );
     let y0 = model.to_vector(t0, &ic.state);
     let forcing: Forcing = model.forcing(&o);
 
@@ -76,12 +82,15 @@ fn bench_rotation(c: &mut Criterion) {
     });
     let mut system = RotationSystem::new(model, orbit);
     let mut dydt = [0.0; 6];
-    group.bench_function(BenchmarkId::new("system_derivatives", "cached_orbit"), |b| {
-        b.iter(|| {
-            system.derivatives(black_box(t0), black_box(&y0), &mut dydt);
-            black_box(dydt[0])
-        })
-    });
+    group.bench_function(
+        BenchmarkId::new("system_derivatives", "cached_orbit"),
+        |b| {
+            b.iter(|| {
+                system.derivatives(black_box(t0), black_box(&y0), &mut dydt);
+                black_box(dydt[0])
+            })
+        },
+    );
     let mut abm = Abm::new(system, t0, &y0, 1.6e-4, AbmOptions::default()).unwrap();
     group.bench_function(BenchmarkId::new("abm10_pece_step", "circular"), |b| {
         b.iter(|| {

@@ -9,11 +9,17 @@ use naff::celestial::ephemeris::{
 };
 
 fn tass_dir() -> Option<PathBuf> {
-    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/tass17"));
+    let dir = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/data/tass17"
+    ));
     if dir.join("tass17_terms.csv").exists() {
         Some(dir)
     } else {
-        println!("note: {} not found, skipping the TASS1.7 check", dir.display());
+        println!(
+            "note: {} not found, skipping the TASS1.7 check",
+            dir.display()
+        );
         None
     }
 }
@@ -41,7 +47,11 @@ fn tass_reproduces_imcce_examp7_for_every_satellite() {
         let f: Vec<&str> = line.split(',').collect();
         let sat: u8 = f[0].parse().unwrap();
         let jd: f64 = f[2].parse().unwrap();
-        let expected = [f[3].parse().unwrap(), f[4].parse().unwrap(), f[5].parse().unwrap()];
+        let expected = [
+            f[3].parse().unwrap(),
+            f[4].parse().unwrap(),
+            f[5].parse().unwrap(),
+        ];
         let t = (jd - 2444240.0) / 365.25;
         let eph = theory.satellite(sat).unwrap();
         let r = theory.tass_to_ecliptic_j2000(eph.position_au(t, 0.0));

@@ -72,9 +72,15 @@ fn order_ten_halving_the_step_divides_the_error_by_about_1024() {
     let errors: Vec<f64> = steps.iter().map(|&h| forced_error(h, 10)).collect();
     for w in errors.windows(2) {
         let ratio = w[0] / w[1];
-        println!("order 10: errors {:.3e} -> {:.3e}, ratio {ratio:.1}", w[0], w[1]);
+        println!(
+            "order 10: errors {:.3e} -> {:.3e}, ratio {ratio:.1}",
+            w[0], w[1]
+        );
         // 2^10 = 1024, within the O(ωh) correction of the next term.
-        assert!((850.0..1300.0).contains(&ratio), "ratio {ratio}, errors {errors:?}");
+        assert!(
+            (850.0..1300.0).contains(&ratio),
+            "ratio {ratio}, errors {errors:?}"
+        );
     }
     // The errors are above round-off (|y| ~ 0.25, ~10^3 steps: a few 1e-16), so the
     // ratios measure truncation; the last one is the closest to the floor.
@@ -95,8 +101,14 @@ fn long_run_oscillator_keeps_phase_and_energy_errors_bounded() {
     // 10^6 steps of h = 2π/200: 5000 periods.
     let omega = 1.0;
     let h = std::f64::consts::TAU / 200.0;
-    let mut abm = Abm::new(Oscillator { omega }, 0.0, &[1.0, 0.0], h, AbmOptions::default())
-        .unwrap();
+    let mut abm = Abm::new(
+        Oscillator { omega },
+        0.0,
+        &[1.0, 0.0],
+        h,
+        AbmOptions::default(),
+    )
+    .unwrap();
     let mut max_energy_error: f64 = 0.0;
     let mut max_phase_error: f64 = 0.0;
     let total = 1_000_000u64;
@@ -131,13 +143,25 @@ fn long_run_oscillator_keeps_phase_and_energy_errors_bounded() {
 fn backward_integration_returns_to_the_start() {
     let h = 0.01;
     let y0 = [0.3, -0.7];
-    let mut forward = Abm::new(Oscillator { omega: 2.0 }, 1.0, &y0, h, AbmOptions::default())
-        .unwrap();
+    let mut forward = Abm::new(
+        Oscillator { omega: 2.0 },
+        1.0,
+        &y0,
+        h,
+        AbmOptions::default(),
+    )
+    .unwrap();
     forward.step_n(10_000 - forward.step_count());
     let t_end = forward.time();
     let y_end = forward.state().to_vec();
-    let mut backward = Abm::new(Oscillator { omega: 2.0 }, t_end, &y_end, -h, AbmOptions::default())
-        .unwrap();
+    let mut backward = Abm::new(
+        Oscillator { omega: 2.0 },
+        t_end,
+        &y_end,
+        -h,
+        AbmOptions::default(),
+    )
+    .unwrap();
     backward.step_n(10_000 - backward.step_count());
     assert!((backward.time() - 1.0).abs() < 1e-12);
     let y_back = backward.state();
@@ -147,7 +171,9 @@ fn backward_integration_returns_to_the_start() {
     // Backward integration is also accurate against the exact solution on its own.
     let (s, c) = (2.0 * (t_end - 1.0)).sin_cos();
     let exact_end = [y0[0] * c + y0[1] / 2.0 * s, -2.0 * y0[0] * s + y0[1] * c];
-    let fwd_error = (y_end[0] - exact_end[0]).abs().max((y_end[1] - exact_end[1]).abs());
+    let fwd_error = (y_end[0] - exact_end[0])
+        .abs()
+        .max((y_end[1] - exact_end[1]).abs());
     assert!(fwd_error < 1e-12, "{fwd_error}");
 }
 
@@ -176,7 +202,10 @@ fn bad_setups_are_typed_errors() {
     ));
     assert!(matches!(
         Abm::new(osc(), 0.0, &[1.0], 0.1, opts),
-        Err(OdeError::DimensionMismatch { len: 1, dimension: 2 })
+        Err(OdeError::DimensionMismatch {
+            len: 1,
+            dimension: 2
+        })
     ));
     assert!(matches!(
         Abm::new(osc(), 0.0, &[f64::NAN, 0.0], 0.1, opts),

@@ -227,20 +227,45 @@ fn floquet_frequencies_of_the_non_averaged_problem() {
     let coarse = run(&mut sys, 1024);
     let fine = run(&mut sys, 4096);
     for i in 0..6 {
-        assert!((fine.periodic_state[i] - guess[i]).abs() < 1e-14, "component {i}");
+        assert!(
+            (fine.periodic_state[i] - guess[i]).abs() < 1e-14,
+            "component {i}"
+        );
     }
     assert!(fine.max_multiplier_modulus_defect < 1e-12);
-    let f = [fine.u_rad_per_year, fine.v_rad_per_year, fine.w_rad_per_year];
-    let c = [coarse.u_rad_per_year, coarse.v_rad_per_year, coarse.w_rad_per_year];
+    let f = [
+        fine.u_rad_per_year,
+        fine.v_rad_per_year,
+        fine.w_rad_per_year,
+    ];
+    let c = [
+        coarse.u_rad_per_year,
+        coarse.v_rad_per_year,
+        coarse.w_rad_per_year,
+    ];
     for i in 0..3 {
-        assert!(((f[i] - c[i]) / f[i]).abs() < 1e-10, "mode {i}: {} vs {}", f[i], c[i]);
+        assert!(
+            ((f[i] - c[i]) / f[i]).abs() < 1e-10,
+            "mode {i}: {} vs {}",
+            f[i],
+            c[i]
+        );
         let relative = (f[i] - AVERAGED_FREQUENCIES[i]) / AVERAGED_FREQUENCIES[i];
         // Measured: −4.6e-5 (u), −1.3e-4 (v), −2.5e-4 (w).
-        assert!(relative.abs() < 5e-4, "mode {i}: {} vs averaged {}", f[i], AVERAGED_FREQUENCIES[i]);
+        assert!(
+            relative.abs() < 5e-4,
+            "mode {i}: {} vs averaged {}",
+            f[i],
+            AVERAGED_FREQUENCIES[i]
+        );
     }
 }
 
-fn jacobi_variation(m: &RotationModel, eph: &CircularEphemeris, s: &run::SampleSeries) -> (f64, f64) {
+fn jacobi_variation(
+    m: &RotationModel,
+    eph: &CircularEphemeris,
+    s: &run::SampleSeries,
+) -> (f64, f64) {
     let (mut c0, mut h0) = (None, None);
     let (mut max_c, mut max_h) = (0.0f64, 0.0f64);
     for row in &s.samples {
@@ -256,8 +281,7 @@ fn jacobi_variation(m: &RotationModel, eph: &CircularEphemeris, s: &run::SampleS
         let y = m.to_vector(t, &state);
         let orbit = eph.state(t);
         let c = m.jacobi_integral(t, &y, &orbit);
-        let h_minus_np =
-            m.hamiltonian(t, &y, &m.forcing(&orbit)) - m.n_rad_per_year() * y[1];
+        let h_minus_np = m.hamiltonian(t, &y, &m.forcing(&orbit)) - m.n_rad_per_year() * y[1];
         let c0 = *c0.get_or_insert(c);
         let h0 = *h0.get_or_insert(h_minus_np);
         max_c = max_c.max(((c - c0) / c0).abs());
@@ -282,7 +306,10 @@ fn jacobi_integral_is_conserved_on_the_circular_orbit() {
     let (jacobi, h_minus_np) = jacobi_variation(&m, &eph, out.series(16).unwrap());
     // Measured: 1.0e-15 and 1.3e-13.
     assert!(jacobi < 1e-14, "Jacobi integral varies by {jacobi:e}");
-    assert!(h_minus_np > 20.0 * jacobi, "H − nP varies by {h_minus_np:e} only");
+    assert!(
+        h_minus_np > 20.0 * jacobi,
+        "H − nP varies by {h_minus_np:e} only"
+    );
 }
 
 #[test]
@@ -293,7 +320,10 @@ fn jacobi_integral_over_the_full_span() {
     let settings = RunSettings::default();
     let out = run::integrate(m, DirectOrbit::new(&eph), &settings, &mut |_| {}).unwrap();
     let (jacobi, h_minus_np) = jacobi_variation(&m, &eph, out.series(864).unwrap());
-    println!("full span: Jacobi {jacobi:e}, H − nP {h_minus_np:e}, {} s", out.elapsed_seconds);
+    println!(
+        "full span: Jacobi {jacobi:e}, H − nP {h_minus_np:e}, {} s",
+        out.elapsed_seconds
+    );
     assert!(jacobi < 1e-12, "Jacobi integral varies by {jacobi:e}");
 }
 
@@ -329,7 +359,11 @@ fn initial_conditions_follow_the_table() {
         },
     );
     assert!((printed.k0_rad - ratio).abs() < 1e-15);
-    assert!(printed.k0_rad > 0.8, "the printed K0 is about 1 rad: {}", printed.k0_rad);
+    assert!(
+        printed.k0_rad > 0.8,
+        "the printed K0 is about 1 rad: {}",
+        printed.k0_rad
+    );
 }
 
 /// A short run: sample times are t0 + k·D·h, the CSV round-trips, the manifest names
@@ -369,10 +403,12 @@ fn short_run_writes_samples_and_manifest() {
     let dir = tempfile::tempdir().unwrap();
     out.write_to_dir(dir.path()).unwrap();
     let s = out.series(864).unwrap();
-    let back = run::SampleSeries::read_csv(&dir.path().join("samples_864.csv"), 864, s.dt_years).unwrap();
+    let back =
+        run::SampleSeries::read_csv(&dir.path().join("samples_864.csv"), 864, s.dt_years).unwrap();
     assert_eq!(&back, s);
     let manifest: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.path().join("manifest.json")).unwrap()).unwrap();
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("manifest.json")).unwrap())
+            .unwrap();
     assert_eq!(manifest["settings"]["step_years"], 1.6e-4);
     assert_eq!(manifest["files"][1]["file"], "samples_864.csv");
     assert_eq!(manifest["files"][1]["samples"], 15);
@@ -399,7 +435,10 @@ fn bad_settings_are_refused_with_the_value() {
     };
     assert!(matches!(
         run::integrate(m, DirectOrbit::new(&eph), &settings, &mut |_| {}),
-        Err(RotationError::InvalidSetting { name: "step_years", .. })
+        Err(RotationError::InvalidSetting {
+            name: "step_years",
+            ..
+        })
     ));
 }
 
@@ -427,7 +466,10 @@ fn system_fast_path_matches_direct_vector_field() {
         let direct = m.vector_field(t, &y, &m.forcing(&eph.state(t)));
         for i in 0..6 {
             let scale = if i == 0 { 144.0 } else { 1e-2 };
-            assert!((dydt[i] - direct[i]).abs() < 1e-13 * scale, "step {k}, component {i}");
+            assert!(
+                (dydt[i] - direct[i]).abs() < 1e-13 * scale,
+                "step {k}, component {i}"
+            );
         }
     }
 }

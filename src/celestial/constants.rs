@@ -353,7 +353,8 @@ mod tests {
             c.delta_s,
         ];
         for ((name, printed, digits), value) in TABLE_COEF_PRINTED.iter().zip(computed) {
-            let half_ulp = 0.5 * 10f64.powi(printed.abs().log10().floor() as i32 - *digits as i32 + 1);
+            let half_ulp =
+                0.5 * 10f64.powi(printed.abs().log10().floor() as i32 - *digits as i32 + 1);
             assert!(
                 (value - printed).abs() <= half_ulp,
                 "{name}: computed {value:e}, paper {printed:e}, tolerance {half_ulp:e}"
@@ -375,7 +376,9 @@ mod tests {
         let p = SatelliteParameters::titan_2008();
         let back = SatelliteParameters::from_toml_str(&p.to_toml_string(), "memory").unwrap();
         assert_eq!(back, p);
-        let bad = p.to_toml_string().replace("c_over_mr2 = 0.31", "c_over_mr2 = -0.31");
+        let bad = p
+            .to_toml_string()
+            .replace("c_over_mr2 = 0.31", "c_over_mr2 = -0.31");
         match SatelliteParameters::from_toml_str(&bad, "memory") {
             Err(ParametersError::Invalid { name, value, .. }) => {
                 assert_eq!(name, "c_over_mr2");

@@ -76,7 +76,10 @@ fn lagrange_weights(gammas: &[Ratio]) -> Vec<Ratio> {
 /// # Panics
 /// If `k` is outside `MIN_ORDER..=MAX_ORDER`.
 pub fn adams_bashforth(k: usize) -> Vec<Ratio> {
-    assert!((MIN_ORDER..=MAX_ORDER).contains(&k), "order {k} out of range");
+    assert!(
+        (MIN_ORDER..=MAX_ORDER).contains(&k),
+        "order {k} out of range"
+    );
     lagrange_weights(&bashforth_gammas(k))
 }
 
@@ -86,7 +89,10 @@ pub fn adams_bashforth(k: usize) -> Vec<Ratio> {
 /// # Panics
 /// If `k` is outside `MIN_ORDER..=MAX_ORDER`.
 pub fn adams_moulton(k: usize) -> Vec<Ratio> {
-    assert!((MIN_ORDER..=MAX_ORDER).contains(&k), "order {k} out of range");
+    assert!(
+        (MIN_ORDER..=MAX_ORDER).contains(&k),
+        "order {k} out of range"
+    );
     lagrange_weights(&moulton_gammas(k))
 }
 

@@ -45,7 +45,11 @@ pub enum OdeError {
     NonFiniteState { index: usize, value: f64 },
     /// The requested order is outside the supported range.
     #[error("Adams order {order} is not supported (valid: {min}..={max})")]
-    UnsupportedOrder { order: usize, min: usize, max: usize },
+    UnsupportedOrder {
+        order: usize,
+        min: usize,
+        max: usize,
+    },
     /// A starter option is out of range.
     #[error("invalid starter option {name} = {value}: {reason}")]
     InvalidStarterOption {

@@ -84,9 +84,16 @@ impl Add for Ratio {
         let num = self
             .num
             .checked_mul(lhs_scale)
-            .and_then(|a| rhs.num.checked_mul(rhs_scale).and_then(|b| a.checked_add(b)))
+            .and_then(|a| {
+                rhs.num
+                    .checked_mul(rhs_scale)
+                    .and_then(|b| a.checked_add(b))
+            })
             .expect("Ratio overflow in add");
-        let den = self.den.checked_mul(lhs_scale).expect("Ratio overflow in add");
+        let den = self
+            .den
+            .checked_mul(lhs_scale)
+            .expect("Ratio overflow in add");
         Ratio::new(num, den)
     }
 }

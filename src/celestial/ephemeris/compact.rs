@@ -64,14 +64,17 @@ pub const ZETA_TERMS: [(f64, f64, f64); 8] = [
 
 /// GM_Saturn·(1 + m_Titan/M_Saturn), AU³/yr² (GM_Saturn = GK²·365.25²/TAS, data README).
 pub fn gm_au3_per_year2() -> f64 {
-    GAUSS_K * GAUSS_K * 365.25 * 365.25 / SUN_OVER_SATURN_MASS * (1.0 + 1.0 / SATURN_OVER_TITAN_MASS)
+    GAUSS_K * GAUSS_K * 365.25 * 365.25 / SUN_OVER_SATURN_MASS
+        * (1.0 + 1.0 / SATURN_OVER_TITAN_MASS)
 }
 
 /// The `compact` ephemeris of Titan.
 pub fn compact() -> SeriesEphemeris {
     let n0 = N0_RAD_PER_DAY * 365.25;
     let to_terms = |t: &[(f64, f64, f64)]| -> Vec<SeriesTerm> {
-        t.iter().map(|&(a, p, f)| SeriesTerm::plain(a, p, f)).collect()
+        t.iter()
+            .map(|&(a, p, f)| SeriesTerm::plain(a, p, f))
+            .collect()
     };
     SeriesEphemeris {
         name: "compact".into(),

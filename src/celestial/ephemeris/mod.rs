@@ -314,7 +314,12 @@ pub(crate) struct Elements {
 /// longitude's cosine and sine (README of the TASS1.7 data, "How to evaluate", step 6).
 /// Returns the vector and `r/a = 1 − k cos F − h sin F`.
 #[inline]
-pub(crate) fn saturn_vector_over_a(z: Complex64, zeta: Complex64, cos_f: f64, sin_f: f64) -> ([f64; 3], f64) {
+pub(crate) fn saturn_vector_over_a(
+    z: Complex64,
+    zeta: Complex64,
+    cos_f: f64,
+    sin_f: f64,
+) -> ([f64; 3], f64) {
     let (k, h) = (z.re, z.im);
     let (q, p) = (zeta.re, zeta.im);
     let psi = 1.0 / (1.0 + (1.0 - k * k - h * h).sqrt());

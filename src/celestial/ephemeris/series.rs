@@ -11,8 +11,7 @@ use num_complex::Complex64;
 use super::precise::{grid_time, reduced_angle};
 use super::stepper::SeriesStepper;
 use super::{
-    orbit_state_from_elements, Elements, Ephemeris, EphemerisError, EphemerisStepper,
-    OrbitState,
+    orbit_state_from_elements, Elements, Ephemeris, EphemerisError, EphemerisStepper, OrbitState,
 };
 
 /// One term `A·f(φ + ν t + Σ_k m_k Δλ_k)`, with `f` = cos (dn), sin (λ) or exp(i·) (z, ζ).
@@ -132,8 +131,7 @@ impl SeriesEphemeris {
     pub(crate) fn elements(&self, t_hi: f64, t_lo: f64) -> Elements {
         let (dl, dl_rate) = self.delta_lambdas(t_hi, t_lo);
         let argument = |term: &SeriesTerm| -> (f64, f64) {
-            let mut theta =
-                reduced_angle(term.phase_rad, term.frequency_rad_per_year, t_hi, t_lo);
+            let mut theta = reduced_angle(term.phase_rad, term.frequency_rad_per_year, t_hi, t_lo);
             let mut theta_rate = term.frequency_rad_per_year;
             for k in 0..8 {
                 let m = term.multipliers[k];

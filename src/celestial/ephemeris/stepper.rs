@@ -205,7 +205,11 @@ fn horner_derivative(c: &[f64], degree: usize, x: f64) -> f64 {
 
 impl<'a> SeriesStepper<'a> {
     /// A cursor at index 0 of the grid `t0 + n·h`.
-    pub fn new(eph: &'a SeriesEphemeris, t0_years: f64, step_years: f64) -> Result<Self, EphemerisError> {
+    pub fn new(
+        eph: &'a SeriesEphemeris,
+        t0_years: f64,
+        step_years: f64,
+    ) -> Result<Self, EphemerisError> {
         super::validate_grid(t0_years, step_years)?;
         let mut sets: Vec<[i8; 8]> = vec![[0; 8]];
         let mut slow_sets: Vec<[i8; 8]> = vec![[0; 8]];
@@ -254,7 +258,8 @@ impl<'a> SeriesStepper<'a> {
         // Majorants of every polynomial quantity.
         let mut majorants = vec![vec![0.0; BOUND_DEGREE + 1]; nq];
         let mut weights = vec![0.0; nq];
-        let slow_factor: Vec<Vec<f64>> = slow_sets.iter().map(|m| factor_majorant(eph, m)).collect();
+        let slow_factor: Vec<Vec<f64>> =
+            slow_sets.iter().map(|m| factor_majorant(eph, m)).collect();
         for (element, t, set) in &slow_terms {
             let b = convolve(&carrier_majorant(t), &slow_factor[*set]);
             let qs: &[usize] = match element {
@@ -422,7 +427,8 @@ impl<'a> SeriesStepper<'a> {
             let mut carrier = [ZERO; TERMS];
             carrier[0] = Complex64::from_polar(t.amplitude, theta);
             for p in 1..TERMS {
-                carrier[p] = carrier[p - 1] * Complex64::new(0.0, t.frequency_rad_per_year / p as f64);
+                carrier[p] =
+                    carrier[p - 1] * Complex64::new(0.0, t.frequency_rad_per_year / p as f64);
             }
             let series = if *set == 0 {
                 carrier
@@ -482,7 +488,11 @@ impl<'a> SeriesStepper<'a> {
     fn evaluate(&mut self) {
         let tau = self.tau();
         for (q, v) in self.values.iter_mut().enumerate() {
-            *v = horner(&self.coeffs[q * TERMS..(q + 1) * TERMS], self.degrees[q], tau);
+            *v = horner(
+                &self.coeffs[q * TERMS..(q + 1) * TERMS],
+                self.degrees[q],
+                tau,
+            );
         }
         let values = &self.values;
         let mut lambda_p = values[0];
@@ -507,9 +517,8 @@ impl<'a> SeriesStepper<'a> {
             let (fr, fi) = (values[vi[j]], values[vi[j] + 1]);
             zeta += Complex64::new(fr * re[j] - fi * im[j], fr * im[j] + fi * re[j]);
         }
-        let lambda = wrap(
-            self.lambda_linear_center + self.eph.lambda_rate_rad_per_year * tau + lambda_p,
-        );
+        let lambda =
+            wrap(self.lambda_linear_center + self.eph.lambda_rate_rad_per_year * tau + lambda_p);
         // Kepler: quartic extrapolation of w = F − λ from the last five steps.
         let guess = if self.history_len >= 5 {
             let w = &self.w_history;
@@ -572,7 +581,11 @@ impl EphemerisStepper for SeriesStepper<'_> {
         let nq = self.values.len();
         let mut d = vec![0.0; nq];
         for (q, v) in d.iter_mut().enumerate() {
-            *v = horner_derivative(&self.coeffs[q * TERMS..(q + 1) * TERMS], self.degrees[q], tau);
+            *v = horner_derivative(
+                &self.coeffs[q * TERMS..(q + 1) * TERMS],
+                self.degrees[q],
+                tau,
+            );
         }
         let mut lambda_rate = self.eph.lambda_rate_rad_per_year + d[0];
         let mut z_rate = Complex64::new(d[2], d[3]);

@@ -67,7 +67,10 @@ impl Table {
             path: display.clone(),
             reason: e.to_string(),
         })?;
-        let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty());
         let (_, header) = lines.next().ok_or_else(|| EphemerisError::Io {
             path: display.clone(),
             reason: "empty file".into(),
@@ -216,13 +219,16 @@ impl TassTheory {
             let long_period = match table.integer(row, "long_period")? {
                 0 => false,
                 1 => true,
-                v => return Err(table.bad(row.0, "long_period", &v.to_string(), "expected 0 or 1")),
+                v => {
+                    return Err(table.bad(row.0, "long_period", &v.to_string(), "expected 0 or 1"))
+                }
             };
             let mut multipliers = [0i8; 8];
             for (k, name) in mult_names.iter().enumerate() {
                 let m = table.integer(row, name)?;
-                multipliers[k] = i8::try_from(m)
-                    .map_err(|_| table.bad(row.0, name, &m.to_string(), "multiplier out of range"))?;
+                multipliers[k] = i8::try_from(m).map_err(|_| {
+                    table.bad(row.0, name, &m.to_string(), "multiplier out of range")
+                })?;
             }
             terms.entry(sat as u8).or_default().push(Row {
                 element: element as usize,
@@ -247,7 +253,14 @@ impl TassTheory {
                     "lambda" => 2,
                     "z" => 3,
                     "zeta" => 4,
-                    _ => return Err(t.bad(row.0, "elem_name", name, "expected dn, lambda, z or zeta")),
+                    _ => {
+                        return Err(t.bad(
+                            row.0,
+                            "elem_name",
+                            name,
+                            "expected dn, lambda, z or zeta",
+                        ))
+                    }
                 };
                 v.push((
                     element,
@@ -307,7 +320,8 @@ impl TassTheory {
         let n0_rad_per_year = row.n0_rad_per_day * DAYS_PER_YEAR;
         // README step 5: a = [GM_Saturn (1 + 1/inv_mass_ratio)/n²]^(1/3).
         let gm = self.gm_saturn_au3_per_year2 * (1.0 + 1.0 / row.inv_mass_ratio);
-        let reference_semi_major_axis_km = (gm / (n0_rad_per_year * n0_rad_per_year)).cbrt() * KM_PER_AU;
+        let reference_semi_major_axis_km =
+            (gm / (n0_rad_per_year * n0_rad_per_year)).cbrt() * KM_PER_AU;
         let name = if satellite == 6 {
             "tass".to_string()
         } else {
@@ -329,10 +343,13 @@ impl TassTheory {
             self.fill_hyperion(&mut eph, row)?;
             return Ok(eph);
         }
-        let rows = self.terms.get(&satellite).ok_or_else(|| EphemerisError::MissingSatellite {
-            path: self.dir.join("tass17_terms.csv").display().to_string(),
-            satellite,
-        })?;
+        let rows = self
+            .terms
+            .get(&satellite)
+            .ok_or_else(|| EphemerisError::MissingSatellite {
+                path: self.dir.join("tass17_terms.csv").display().to_string(),
+                satellite,
+            })?;
         let mut used = [false; 8];
         for r in rows {
             for (k, &m) in r.term.multipliers.iter().enumerate() {
@@ -352,10 +369,13 @@ impl TassTheory {
             if !needed || sat_k == 7 {
                 continue;
             }
-            let rows_k = self.terms.get(&sat_k).ok_or_else(|| EphemerisError::MissingSatellite {
-                path: self.dir.join("tass17_terms.csv").display().to_string(),
-                satellite: sat_k,
-            })?;
+            let rows_k =
+                self.terms
+                    .get(&sat_k)
+                    .ok_or_else(|| EphemerisError::MissingSatellite {
+                        path: self.dir.join("tass17_terms.csv").display().to_string(),
+                        satellite: sat_k,
+                    })?;
             eph.delta_lambda[k] = rows_k
                 .iter()
                 .filter(|r| r.element == 2 && r.long_period)
@@ -367,9 +387,17 @@ impl TassTheory {
 
     /// Hyperion (README, last section): τ = JD − 2451545 in days, no multipliers; the
     /// series are re-expressed in t years exactly: φ + ν τ = (φ − 7305 ν) + 365.25 ν t.
-    fn fill_hyperion(&self, eph: &mut SeriesEphemeris, row: SatelliteRow) -> Result<(), EphemerisError> {
+    fn fill_hyperion(
+        &self,
+        eph: &mut SeriesEphemeris,
+        row: SatelliteRow,
+    ) -> Result<(), EphemerisError> {
         let terms = self.hyperion.as_ref().ok_or_else(|| EphemerisError::Io {
-            path: self.dir.join("tass17_hyperion_terms.csv").display().to_string(),
+            path: self
+                .dir
+                .join("tass17_hyperion_terms.csv")
+                .display()
+                .to_string(),
             reason: "file not found (needed for Hyperion only)".into(),
         })?;
         let convert = |amplitude: f64, phase: f64, freq_per_day: f64| SeriesTerm {
@@ -378,7 +406,12 @@ impl TassTheory {
             frequency_rad_per_year: freq_per_day * DAYS_PER_YEAR,
             multipliers: [0; 8],
         };
-        eph.lambda0_rad = reduced_angle(row.lambda0_rad, row.lambda_rate, -HYPERION_EPOCH_OFFSET_DAYS, 0.0);
+        eph.lambda0_rad = reduced_angle(
+            row.lambda0_rad,
+            row.lambda_rate,
+            -HYPERION_EPOCH_OFFSET_DAYS,
+            0.0,
+        );
         eph.lambda_rate_rad_per_year = row.lambda_rate * DAYS_PER_YEAR;
         eph.dn.push(SeriesTerm::plain(row.dn_constant, 0.0, 0.0));
         for &(element, a, p, f) in terms {

@@ -254,7 +254,8 @@ impl RotationModel {
     pub fn hamiltonian<S: Scalar>(&self, t_years: f64, y: &[S; 6], forcing: &Forcing) -> S {
         let frame = Frame::new(y, forcing.direction, self.angles(t_years, y));
         let [bx, by, _] = frame.b;
-        let potential = (bx * bx * self.c_x + by * by * self.c_y) * (self.n * forcing.distance_factor);
+        let potential =
+            (bx * bx * self.c_x + by * by * self.c_y) * (self.n * forcing.distance_factor);
         self.free_rotation(y) + potential
     }
 
@@ -429,8 +430,8 @@ impl RotationModel {
         let a = big_r / big_p;
         let (cos_k, sin_k) = (1.0 - a, (a * (2.0 - a)).sqrt());
         let (sin_i, cos_i) = orbit.inclination_rad.sin_cos();
-        let momentum_on_normal = big_p
-            * (cos_k * cos_i + sin_k * sin_i * (y[2] + orbit.node_longitude_rad).cos());
+        let momentum_on_normal =
+            big_p * (cos_k * cos_i + sin_k * sin_i * (y[2] + orbit.node_longitude_rad).cos());
         h - orbit.mean_longitude_rate_rad_per_year * momentum_on_normal
     }
 }

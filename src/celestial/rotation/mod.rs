@@ -13,15 +13,15 @@
 
 pub mod error;
 pub mod hamiltonian;
+pub mod run;
 pub mod scalar;
 pub mod stability;
-pub mod run;
 pub mod system;
 
-pub use hamiltonian::{
-    reduce_angle_rad, DerivedAngles, DistanceFactor, Forcing, FreeRotation, ModelVariants,
-    RotationModel, RotationState, STATE_DIMENSION, Angles,
-};
 pub use error::RotationError;
+pub use hamiltonian::{
+    reduce_angle_rad, Angles, DerivedAngles, DistanceFactor, Forcing, FreeRotation, ModelVariants,
+    RotationModel, RotationState, STATE_DIMENSION,
+};
 pub use stability::{free_libration_frequencies, FloquetOptions, FreeLibrations};
 pub use system::{DirectOrbit, GridOrbit, OrbitSource, RotationSystem};

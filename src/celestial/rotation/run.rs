@@ -157,16 +157,32 @@ impl RunSettings {
             })
         };
         if !self.start_years.is_finite() {
-            return invalid("start_years", self.start_years.to_string(), "must be finite");
+            return invalid(
+                "start_years",
+                self.start_years.to_string(),
+                "must be finite",
+            );
         }
         if !(self.span_years.is_finite() && self.span_years > 0.0) {
-            return invalid("span_years", self.span_years.to_string(), "must be finite and > 0");
+            return invalid(
+                "span_years",
+                self.span_years.to_string(),
+                "must be finite and > 0",
+            );
         }
         if !(self.step_years.is_finite() && self.step_years != 0.0) {
-            return invalid("step_years", self.step_years.to_string(), "must be finite and non-zero");
+            return invalid(
+                "step_years",
+                self.step_years.to_string(),
+                "must be finite and non-zero",
+            );
         }
         if self.span_years / self.step_years.abs() > 1e12 {
-            return invalid("step_years", self.step_years.to_string(), "more than 1e12 steps");
+            return invalid(
+                "step_years",
+                self.step_years.to_string(),
+                "more than 1e12 steps",
+            );
         }
         if self.total_steps() < MIN_DECIMATION as u64 {
             return invalid(
@@ -179,13 +195,21 @@ impl RunSettings {
             return invalid("decimations", "[]".into(), "at least one decimation");
         }
         if let Some(&d) = self.decimations.iter().find(|&&d| d < MIN_DECIMATION) {
-            return invalid("decimations", d.to_string(), "each must be at least 10 (the ABM order)");
+            return invalid(
+                "decimations",
+                d.to_string(),
+                "each must be at least 10 (the ABM order)",
+            );
         }
         let mut sorted = self.decimations.clone();
         sorted.sort_unstable();
         sorted.dedup();
         if sorted.len() != self.decimations.len() {
-            return invalid("decimations", format!("{:?}", self.decimations), "must be distinct");
+            return invalid(
+                "decimations",
+                format!("{:?}", self.decimations),
+                "must be distinct",
+            );
         }
         if self.max_samples < 2 {
             return invalid("max_samples", self.max_samples.to_string(), "at least 2");
@@ -205,7 +229,11 @@ impl RunSettings {
             }
         }
         if i.big_r_factor <= 0.0 {
-            return invalid("initial.big_r_factor", i.big_r_factor.to_string(), "must be > 0");
+            return invalid(
+                "initial.big_r_factor",
+                i.big_r_factor.to_string(),
+                "must be > 0",
+            );
         }
         Ok(())
     }
@@ -555,7 +583,11 @@ pub fn integrate<O: OrbitSource>(
         });
     }
 
-    let wanted: Vec<usize> = settings.decimations.iter().map(|&d| settings.samples_for(d)).collect();
+    let wanted: Vec<usize> = settings
+        .decimations
+        .iter()
+        .map(|&d| settings.samples_for(d))
+        .collect();
     let mut series: Vec<SampleSeries> = settings
         .decimations
         .iter()

@@ -202,7 +202,10 @@ impl<O: OrbitSource> RotationSystem<O> {
         &mut self,
         t_years: f64,
         y: &[f64; STATE_DIMENSION],
-    ) -> ([f64; STATE_DIMENSION], [[f64; STATE_DIMENSION]; STATE_DIMENSION]) {
+    ) -> (
+        [f64; STATE_DIMENSION],
+        [[f64; STATE_DIMENSION]; STATE_DIMENSION],
+    ) {
         self.refresh(t_years);
         let seeded: [Dual6; 6] = std::array::from_fn(|j| Dual6::variable(y[j], j));
         let f = self
