@@ -337,7 +337,10 @@ impl RotationModel {
         let w12 = eta * k;
 
         // Through W: ξq, ηq and B = 1/(2P).
-        let inv_k = S::constant(1.0) / k;
+        // One division for both 1/k and 1/sin K.
+        let inv_sk = S::constant(1.0) / (s * k);
+        let inv_k = inv_sk * s;
+        let inv_s = inv_sk * k;
         let bb2_over_k = bb * bb * inv_k;
         // ∂k/∂ξ = −ξ B²/k, ∂k/∂η = −η B²/k, ∂k/∂B = (1 − mB)/k.
         let m = xi * xi + eta * eta;
@@ -371,7 +374,7 @@ impl RotationModel {
         let dkr2 = -(s * cr) * u0 + s * sr * u1;
         let v_r = gv0 * dkr0 + gv1 * dkr1 + gv2 * dkr2;
         // ∂Kr/∂A applied to u, A = 1 − cos K = R/P, ds/dA = (1 − A)/s = cos K / sin K.
-        let ds_da = (S::constant(1.0) - a) / s;
+        let ds_da = (S::constant(1.0) - a) * inv_s;
         let dka0 = -(sr * sr) * u0 - crsr * u1 + ds_da * sr * u2;
         let dka1 = -crsr * u0 - cr * cr * u1 + ds_da * cr * u2;
         let dka2 = -(ds_da * sr) * u0 - ds_da * cr * u1 - u2;
