@@ -312,19 +312,82 @@ fn jacobi_integral_is_conserved_on_the_circular_orbit() {
     );
 }
 
+/// The frequency of the term of `decomposition` nearest to `target` (in |ν|).
+fn nearest_frequency(decomposition: &naff::Decomposition, target: f64) -> f64 {
+    decomposition
+        .terms
+        .iter()
+        .map(|t| t.frequency)
+        .min_by(|a, b| (a.abs() - target).abs().total_cmp(&(b.abs() - target).abs()))
+        .unwrap()
+        .abs()
+}
+
+/// The full 9059.6-year run on the circular orbit: the Jacobi integral stays constant to
+/// 1e-12 relative, and NAFF on σ, ρ and ηq + iξq (every 864th step) finds the Floquet
+/// frequencies of the non-averaged problem to 3e-5 relative.
 #[test]
-#[ignore = "the full 9059.6-year run, 56.6 million steps (about a minute with a direct circular orbit)"]
-fn jacobi_integral_over_the_full_span() {
+#[ignore = "the full 9059.6-year run, 56.6 million steps (about 30 s)"]
+fn full_span_on_the_circular_orbit() {
     let m = model(ModelVariants::default());
     let eph = circular();
     let settings = RunSettings::default();
-    let out = run::integrate(m, DirectOrbit::new(&eph), &settings, &mut |_| {}).unwrap();
-    let (jacobi, h_minus_np) = jacobi_variation(&m, &eph, out.series(864).unwrap());
+    let source = GridOrbit::new(&eph, settings.start_years, settings.step_years).unwrap();
+    let out = run::integrate(m, source, &settings, &mut |_| {}).unwrap();
+    let s = out.series(864).unwrap();
+    let (jacobi, h_minus_np) = jacobi_variation(&m, &eph, s);
     println!(
-        "full span: Jacobi {jacobi:e}, H − nP {h_minus_np:e}, {} s",
-        out.elapsed_seconds
+        "full span: Jacobi {jacobi:e}, H − nP {h_minus_np:e}, {} steps in {:.1} s ({:.0} ns/step)",
+        out.steps,
+        out.elapsed_seconds,
+        out.elapsed_seconds * 1e9 / out.steps as f64
     );
     assert!(jacobi < 1e-12, "Jacobi integral varies by {jacobi:e}");
+
+    let mut sys = RotationSystem::new(m, DirectOrbit::new(&eph));
+    let t0 = settings.start_years;
+    let floquet = free_libration_frequencies(
+        &mut sys,
+        t0,
+        cassini_guess(&m, &eph.state(t0), t0),
+        &FloquetOptions::default(),
+    )
+    .unwrap();
+    let linear = [floquet.u_rad_per_year, floquet.v_rad_per_year, floquet.w_rad_per_year];
+    let (dt, t_first) = (s.dt_years, s.samples[0][0]);
+    let engine = naff::Naff::builder().max_terms(10).build(s.samples.len()).unwrap();
+    let sigma = naff::Series::real(s.column(Column::Sigma), dt, t_first).unwrap();
+    let rho = naff::Series::real(s.column(Column::Rho), dt, t_first).unwrap();
+    let wobble: Vec<naff::Complex64> = s
+        .column(Column::EtaQ)
+        .iter()
+        .zip(s.column(Column::XiQ))
+        .map(|(&eta, xi)| naff::Complex64::new(eta, xi))
+        .collect();
+    let wobble = naff::Series::complex(wobble, dt, t_first).unwrap();
+    let found = [
+        nearest_frequency(&engine.decompose(&sigma).unwrap(), linear[0]),
+        nearest_frequency(&engine.decompose(&rho).unwrap(), linear[1]),
+        nearest_frequency(&engine.decompose(&wobble).unwrap(), linear[2]),
+    ];
+    let analytic = naff::celestial::analytic::AnalyticTheory::new(&SatelliteParameters::titan_2008())
+        .unwrap()
+        .exact
+        .frequencies_rad_per_year
+        .to_array();
+    for (i, name) in ["u", "v", "w"].iter().enumerate() {
+        println!(
+            "ω_{name}: averaged {:.10} | Floquet {:.10} | NAFF {:.10} rad/yr; NAFF/Floquet − 1 = {:+.2e}, Floquet/averaged − 1 = {:+.2e}",
+            analytic[i],
+            linear[i],
+            found[i],
+            found[i] / linear[i] - 1.0,
+            linear[i] / analytic[i] - 1.0
+        );
+    }
+    for i in 0..3 {
+        assert!(((found[i] - linear[i]) / linear[i]).abs() < 3e-5, "mode {i}");
+    }
 }
 
 /// Table "Initial conditions" with K0 from eq. (hs) and from the printed eq. (kzero).
