@@ -315,6 +315,8 @@ impl RotationModel {
             cr,
             a,
             s,
+            e_dot_u,
+            e_cross_u,
             w,
             half_inv_p,
             k,
@@ -355,30 +357,33 @@ impl RotationModel {
         let v_eta = g0 * dbx_deta + g1 * dby_deta;
         let v_bb = g0 * dbx_db + g1 * dby_db;
 
-        // Through R3(−p): ∂w/∂p = (w_y, −w_x, 0).
-        let v_p = g0 * (w00 * w[1] - w01 * w[0]) + g1 * (w10 * w[1] - w11 * w[0]);
-
-        // Through Kr(r, K): the gradient pulled back to v, gv = R3(p) Wᵀ g.
+        // The gradient pulled back to w: gw = Wᵀ g.
         let gw0 = g0 * w00 + g1 * w10;
         let gw1 = g0 * w01 + g1 * w11;
         let gw2 = g0 * w02 + g1 * w12;
+        // Through R3(−p): ∂w/∂p = (w_y, −w_x, 0).
+        let v_p = gw0 * w[1] - gw1 * w[0];
+
+        // Through Kr(r, K): pulled back to v, gv = R3(p) gw.
         let gv0 = cp * gw0 - sp * gw1;
         let gv1 = sp * gw0 + cp * gw1;
         let gv2 = gw2;
         let (u0, u1, u2) = (u[0], u[1], u[2]);
-        let cr2_minus_sr2 = cr * cr - sr * sr;
-        let crsr = cr * sr;
-        // ∂Kr/∂r applied to u, row by row.
-        let dkr0 = crsr * a * (-2.0) * u0 - a * cr2_minus_sr2 * u1 + s * cr * u2;
-        let dkr1 = -(a * cr2_minus_sr2) * u0 + crsr * a * 2.0 * u1 - s * sr * u2;
-        let dkr2 = -(s * cr) * u0 + s * sr * u1;
-        let v_r = gv0 * dkr0 + gv1 * dkr1 + gv2 * dkr2;
-        // ∂Kr/∂A applied to u, A = 1 − cos K = R/P, ds/dA = (1 − A)/s = cos K / sin K.
+        // ∂v/∂r = −sin K (e' × u) + A (e'·u) e + A (e·u) e', e' = ∂e/∂r = (−sin r, −cos r, 0),
+        // e'·u = −(e × u)_z, e' × u = (−cos r u_z, sin r u_z, e·u).
+        let a_ez = a * e_cross_u[2];
+        let a_eu = a * e_dot_u;
+        let dv_dr0 = s * cr * u2 - a_ez * cr - a_eu * sr;
+        let dv_dr1 = -(s * sr * u2) + a_ez * sr - a_eu * cr;
+        let dv_dr2 = -(s * e_dot_u);
+        let v_r = gv0 * dv_dr0 + gv1 * dv_dr1 + gv2 * dv_dr2;
+        // ∂v/∂A = −u + (e·u) e − (d sin K/dA)(e × u), A = 1 − cos K = R/P,
+        // d sin K/dA = (1 − A)/sin K.
         let ds_da = (S::constant(1.0) - a) * inv_s;
-        let dka0 = -(sr * sr) * u0 - crsr * u1 + ds_da * sr * u2;
-        let dka1 = -crsr * u0 - cr * cr * u1 + ds_da * cr * u2;
-        let dka2 = -(ds_da * sr) * u0 - ds_da * cr * u1 - u2;
-        let v_a = gv0 * dka0 + gv1 * dka1 + gv2 * dka2;
+        let dv_da0 = e_dot_u * cr - ds_da * e_cross_u[0] - u0;
+        let dv_da1 = -(e_dot_u * sr) - ds_da * e_cross_u[1] - u1;
+        let dv_da2 = -(ds_da * e_cross_u[2]) - u2;
+        let v_a = gv0 * dv_da0 + gv1 * dv_da1 + gv2 * dv_da2;
 
         // Free rotation.
         let xi2 = xi * xi;
@@ -449,6 +454,9 @@ struct Frame<S> {
     a: S,
     /// sin K.
     s: S,
+    /// e·u and e × u, e = (cos r, −sin r, 0) the axis of Kr.
+    e_dot_u: S,
+    e_cross_u: [S; 3],
     /// w = R3(−p) v.
     w: [S; 3],
     /// B = 1/(2P).
@@ -468,11 +476,15 @@ impl<S: Scalar> Frame<S> {
         let a = big_r * inv_p;
         let s = (a * (S::constant(2.0) - a)).sqrt();
         let (u0, u1, u2) = (u[0], u[1], u[2]);
-        let crsr = cr * sr;
+        // Kr = (1 − A) I − sin K [e]× + A e eᵀ with e = (cos r, −sin r, 0) (Rodrigues).
+        let e_dot_u = cr * u0 - sr * u1;
+        let e_cross_u = [-(sr * u2), -(cr * u2), cr * u1 + sr * u0];
+        let one_minus_a = S::constant(1.0) - a;
+        let a_eu = a * e_dot_u;
         let v = [
-            (S::constant(1.0) - a * sr * sr) * u0 - a * crsr * u1 + s * sr * u2,
-            -(a * crsr) * u0 + (S::constant(1.0) - a * cr * cr) * u1 + s * cr * u2,
-            -(s * sr) * u0 - s * cr * u1 + (S::constant(1.0) - a) * u2,
+            one_minus_a * u0 - s * e_cross_u[0] + a_eu * cr,
+            one_minus_a * u1 - s * e_cross_u[1] - a_eu * sr,
+            one_minus_a * u2 - s * e_cross_u[2],
         ];
         let w = [cp * v[0] + sp * v[1], cp * v[1] - sp * v[0], v[2]];
         let bb = inv_p * 0.5;
@@ -491,6 +503,8 @@ impl<S: Scalar> Frame<S> {
             cr,
             a,
             s,
+            e_dot_u,
+            e_cross_u,
             w,
             half_inv_p: bb,
             k,
