@@ -6,3 +6,4 @@ mod util;
 
 mod ephemeris;
 mod ode;
+mod rotation;

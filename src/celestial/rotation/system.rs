@@ -1,0 +1,244 @@
+//! The rotation model as an [`OdeSystem`]: Hamilton's equations of
+//! [`RotationModel::vector_field`] with Saturn's direction from an orbit source.
+
+use super::hamiltonian::{Angles, Forcing, RotationModel, STATE_DIMENSION};
+use super::scalar::Dual6;
+use crate::celestial::ephemeris::{Ephemeris, EphemerisError, GridCursor, OrbitState};
+use crate::ode::OdeSystem;
+
+/// Where the rotation model gets Titan's orbit. The system calls [`OrbitSource::saturn`]
+/// once per distinct time (a PECE step costs one call) and [`OrbitSource::orbit`] only
+/// where the full elements are needed (samples, initial conditions).
+pub trait OrbitSource {
+    /// A short name for reports.
+    fn name(&self) -> &str;
+    /// Saturn's position seen from Titan (km) and its norm (km) at `t_years` (hot path).
+    fn saturn(&mut self, t_years: f64) -> ([f64; 3], f64);
+    /// The full orbit at `t_years`.
+    fn orbit(&mut self, t_years: f64) -> OrbitState;
+}
+
+/// An [`OrbitSource`] that evaluates an [`Ephemeris`] directly at every call.
+pub struct DirectOrbit<'a> {
+    ephemeris: &'a dyn Ephemeris,
+}
+
+impl<'a> DirectOrbit<'a> {
+    /// Direct evaluation of `ephemeris`.
+    pub fn new(ephemeris: &'a dyn Ephemeris) -> Self {
+        Self { ephemeris }
+    }
+}
+
+impl OrbitSource for DirectOrbit<'_> {
+    fn name(&self) -> &str {
+        self.ephemeris.name()
+    }
+    #[inline]
+    fn saturn(&mut self, t_years: f64) -> ([f64; 3], f64) {
+        let s = self.ephemeris.state(t_years);
+        (s.saturn_from_satellite_km, s.distance_km)
+    }
+    fn orbit(&mut self, t_years: f64) -> OrbitState {
+        self.ephemeris.state(t_years)
+    }
+}
+
+/// The hot-path [`OrbitSource`]: the ephemeris' stepper on the integration grid
+/// `t0 + n·h` (phasor recurrences, see [`crate::celestial::ephemeris`]) through a
+/// [`GridCursor`]; off-grid times (the ABM starter) are evaluated directly.
+pub struct GridOrbit<'a> {
+    name: String,
+    cursor: GridCursor<'a>,
+}
+
+impl<'a> GridOrbit<'a> {
+    /// A cursor on the grid `t0_years + n·step_years` of `ephemeris`.
+    pub fn new(
+        ephemeris: &'a dyn Ephemeris,
+        t0_years: f64,
+        step_years: f64,
+    ) -> Result<Self, EphemerisError> {
+        Ok(Self {
+            name: ephemeris.name().to_owned(),
+            cursor: GridCursor::new(ephemeris, t0_years, step_years)?,
+        })
+    }
+
+    /// Off-grid (direct) evaluations so far.
+    pub fn direct_evaluations(&self) -> u64 {
+        self.cursor.direct_evaluations()
+    }
+}
+
+impl OrbitSource for GridOrbit<'_> {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    #[inline]
+    fn saturn(&mut self, t_years: f64) -> ([f64; 3], f64) {
+        self.cursor.at(t_years)
+    }
+    fn orbit(&mut self, t_years: f64) -> OrbitState {
+        self.cursor.state_at(t_years)
+    }
+}
+
+/// sin and cos of an angle that moves little between calls: from the last directly
+/// evaluated neighbour x0 by the addition formulas with sin δ, cos δ as Taylor
+/// polynomials (|δ| ≤ 1e-3: truncation below 3e-25), else directly (and x0 := x).
+/// The angles φ = p − n t and r move by ~1e-6 rad per step, so libm is called about
+/// once per thousand steps instead of twice per step.
+#[derive(Debug, Clone, Copy)]
+struct NearbySinCos {
+    x0: f64,
+    sin0: f64,
+    cos0: f64,
+}
+
+impl NearbySinCos {
+    const WINDOW: f64 = 1e-3;
+
+    fn new() -> Self {
+        Self {
+            x0: 0.0,
+            sin0: 0.0,
+            cos0: 1.0,
+        }
+    }
+
+    #[inline(always)]
+    fn sin_cos(&mut self, x: f64) -> (f64, f64) {
+        let d = x - self.x0;
+        if d.abs() <= Self::WINDOW {
+            let d2 = d * d;
+            let sin_d = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0));
+            let cos_d = 1.0 - d2 * 0.5 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+            (
+                self.sin0 * cos_d + self.cos0 * sin_d,
+                self.cos0 * cos_d - self.sin0 * sin_d,
+            )
+        } else {
+            let (s, c) = x.sin_cos();
+            *self = Self {
+                x0: x,
+                sin0: s,
+                cos0: c,
+            };
+            (s, c)
+        }
+    }
+}
+
+/// Hamilton's equations of the rotation (eq. hamilton) for the state vector
+/// `[p − n t, P, r, R, ξq, ηq]` (see [`super::hamiltonian`]), time in Julian years.
+///
+/// Per distinct time it calls the orbit source once and evaluates sin, cos of n t once;
+/// per evaluation it needs no transcendental call (see `NearbySinCos`) beyond two
+/// square roots.
+pub struct RotationSystem<O> {
+    model: RotationModel,
+    source: O,
+    cached_t_years: f64,
+    cached_forcing: Forcing,
+    /// sin, cos of n t at the cached time.
+    cached_spin_phase: (f64, f64),
+    phi_angle: NearbySinCos,
+    r_angle: NearbySinCos,
+    orbit_calls: u64,
+}
+
+impl<O: OrbitSource> RotationSystem<O> {
+    /// The system of `model` forced by the orbit of `source`.
+    pub fn new(model: RotationModel, source: O) -> Self {
+        Self {
+            model,
+            source,
+            cached_t_years: f64::NAN,
+            cached_forcing: Forcing {
+                direction: [1.0, 0.0, 0.0],
+                distance_factor: 1.0,
+            },
+            cached_spin_phase: (0.0, 1.0),
+            phi_angle: NearbySinCos::new(),
+            r_angle: NearbySinCos::new(),
+            orbit_calls: 0,
+        }
+    }
+
+    /// The model.
+    pub fn model(&self) -> &RotationModel {
+        &self.model
+    }
+
+    /// The orbit source.
+    pub fn source(&self) -> &O {
+        &self.source
+    }
+
+    /// How many times the orbit source was called.
+    pub fn orbit_calls(&self) -> u64 {
+        self.orbit_calls
+    }
+
+    /// The full orbit at `t_years`, from the source (not cached; for samples).
+    pub fn orbit(&mut self, t_years: f64) -> OrbitState {
+        self.source.orbit(t_years)
+    }
+
+    #[inline]
+    fn refresh(&mut self, t_years: f64) {
+        if t_years.to_bits() != self.cached_t_years.to_bits() {
+            let (saturn_km, distance_km) = self.source.saturn(t_years);
+            self.cached_forcing = self.model.forcing_from(saturn_km, distance_km);
+            self.cached_spin_phase = (self.model.n_rad_per_year() * t_years).sin_cos();
+            self.cached_t_years = t_years;
+            self.orbit_calls += 1;
+        }
+    }
+
+    /// The vector field and its exact Jacobian ∂f_i/∂y_j (forward-mode AD) at (t, y).
+    pub fn vector_field_and_jacobian(
+        &mut self,
+        t_years: f64,
+        y: &[f64; STATE_DIMENSION],
+    ) -> (
+        [f64; STATE_DIMENSION],
+        [[f64; STATE_DIMENSION]; STATE_DIMENSION],
+    ) {
+        self.refresh(t_years);
+        let seeded: [Dual6; 6] = std::array::from_fn(|j| Dual6::variable(y[j], j));
+        let f = self
+            .model
+            .vector_field(t_years, &seeded, &self.cached_forcing);
+        (f.map(|x| x.v), f.map(|x| x.d))
+    }
+}
+
+impl<O: OrbitSource> OdeSystem for RotationSystem<O> {
+    fn dimension(&self) -> usize {
+        STATE_DIMENSION
+    }
+
+    #[inline]
+    fn derivatives(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        self.refresh(t);
+        let state: &[f64; STATE_DIMENSION] = y
+            .try_into()
+            .expect("the rotation state has 6 components (see STATE_DIMENSION)");
+        let (sin_phi, cos_phi) = self.phi_angle.sin_cos(state[0]);
+        let (sin_r, cos_r) = self.r_angle.sin_cos(state[2]);
+        let (sin_nt, cos_nt) = self.cached_spin_phase;
+        // p = φ + n t.
+        let angles = Angles {
+            sin_p: sin_phi * cos_nt + cos_phi * sin_nt,
+            cos_p: cos_phi * cos_nt - sin_phi * sin_nt,
+            sin_r,
+            cos_r,
+        };
+        let f = self
+            .model
+            .vector_field_with_angles(state, &self.cached_forcing, angles);
+        dydt[..STATE_DIMENSION].copy_from_slice(&f);
+    }
+}
