@@ -680,8 +680,7 @@ mod tests {
         assert_eq!(m1.k1 - titan.solution.k1, -53);
         assert_eq!(m1.k2 - titan.solution.k2, -54);
         assert!(
-            (m1.frequency_cycles - titan.solution.frequency_cycles - 1.0 / (16.0 * H)).abs()
-                < 1e-6
+            (m1.frequency_cycles - titan.solution.frequency_cycles - 1.0 / (16.0 * H)).abs() < 1e-6
         );
     }
 
@@ -751,7 +750,11 @@ mod tests {
         let a = folded(&lines, 848.0 * H, SignalKind::Real);
         // Second series starts at t0 = 0.37 yr: phase at its own start is φ + 2πν·0.37.
         let t0 = 0.37;
-        let mut b = folded(&[(nu, 1.0, 0.9 + TAU * nu * t0)], 864.0 * H, SignalKind::Real);
+        let mut b = folded(
+            &[(nu, 1.0, 0.9 + TAU * nu * t0)],
+            864.0 * H,
+            SignalKind::Real,
+        );
         b.t0 = t0;
         b.phase_origin = t0;
         let r = recover(&a, &b, &AliasOptions::default()).unwrap();
@@ -762,8 +765,16 @@ mod tests {
 
     #[test]
     fn mismatched_amplitudes_stay_unpaired() {
-        let a = folded(&[(titan_cycles_per_year(), 1.0, 0.4)], 848.0 * H, SignalKind::Real);
-        let b = folded(&[(titan_cycles_per_year(), 0.5, 0.4)], 864.0 * H, SignalKind::Real);
+        let a = folded(
+            &[(titan_cycles_per_year(), 1.0, 0.4)],
+            848.0 * H,
+            SignalKind::Real,
+        );
+        let b = folded(
+            &[(titan_cycles_per_year(), 0.5, 0.4)],
+            864.0 * H,
+            SignalKind::Real,
+        );
         let r = recover(&a, &b, &AliasOptions::default()).unwrap();
         assert!(r.lines.is_empty());
         assert_eq!(r.unpaired_first, vec![0]);
@@ -773,7 +784,11 @@ mod tests {
     #[test]
     fn wrong_pair_fails_integer_test() {
         // Same amplitude and phase, unrelated frequencies: the integers are not integers.
-        let a = folded(&[(titan_cycles_per_year(), 1.0, 0.4)], 848.0 * H, SignalKind::Real);
+        let a = folded(
+            &[(titan_cycles_per_year(), 1.0, 0.4)],
+            848.0 * H,
+            SignalKind::Real,
+        );
         let b = folded(&[(1.234_567, 1.0, 0.4)], 864.0 * H, SignalKind::Real);
         let r = recover(&a, &b, &AliasOptions::default()).unwrap();
         assert!(r.lines.is_empty());
@@ -798,6 +813,9 @@ mod tests {
         nan.terms[0].amplitude = f64::NAN;
         let e = recover(&a, &nan, &AliasOptions::default()).unwrap_err();
         assert!(e.to_string().contains("term 0: amplitude"), "{e}");
-        assert!(AliasOptions::builder().integer_tolerance(0.6).build().is_err());
+        assert!(AliasOptions::builder()
+            .integer_tolerance(0.6)
+            .build()
+            .is_err());
     }
 }

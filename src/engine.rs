@@ -205,10 +205,7 @@ impl Naff {
                 min: MIN_SAMPLES,
             });
         }
-        Ok(Naff {
-            options,
-            n_samples,
-        })
+        Ok(Naff { options, n_samples })
     }
 
     /// The length this plan was made for.
