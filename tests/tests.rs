@@ -2,3 +2,4 @@
 mod engine;
 mod signals;
 mod util;
+mod alias;
