@@ -737,18 +737,22 @@ impl Combination {
             .map_or(0, |&(_, k)| k)
     }
 
-    /// The coefficients, largest `|k_i ν_i|` first (the order of labels and causes).
+    /// The coefficients in label order: positive coefficients first, then each group by
+    /// decreasing `|ν_i|` (`φv − 2Φ6 − Φ8`, `2λ9 + Φ6`, `−2Φ6 − Φ8`, as the paper writes).
     fn display_order(&self, modes: &ModeSet) -> Vec<(usize, i32)> {
         let mut parts = self.coefficients.clone();
         parts.sort_by(|a, b| {
-            let fa = (a.1 as f64 * modes.modes[a.0].frequency).abs();
-            let fb = (b.1 as f64 * modes.modes[b.0].frequency).abs();
-            fb.total_cmp(&fa).then(a.0.cmp(&b.0))
+            let fa = modes.modes[a.0].frequency.abs();
+            let fb = modes.modes[b.0].frequency.abs();
+            (a.1 < 0)
+                .cmp(&(b.1 < 0))
+                .then(fb.total_cmp(&fa))
+                .then(a.0.cmp(&b.0))
         });
         parts
     }
 
-    /// Writes the combination, largest `|k_i ν_i|` first: `φv − 2Φ6 − Φ8`, `−Φ6`,
+    /// Writes the combination in label order: `φv − 2Φ6 − Φ8`, `−Φ6`,
     /// `constant`; ASCII: `phi_v - 2*Phi_6 - Phi_8`.
     pub fn format(&self, modes: &ModeSet, style: NameStyle) -> String {
         if self.is_constant() {

@@ -3,3 +3,4 @@ mod engine;
 mod signals;
 mod util;
 mod alias;
+mod identify;

@@ -1,9 +1,350 @@
-//! `naff identify` (placeholder).
+//! `naff identify`: name each term as an integer combination of proper modes. See
+//! `naff::identify`.
+//!
+//! TERMS.json is the output of `naff decompose --format json` (one object or an array) or
+//! of `naff alias --format json` (its recovered true frequencies are identified).
+
+use super::alias::{read_decompositions, Format, TimeUnitArg};
 use crate::error::CliError;
+use naff::identify::{Candidate, Identification, Identifier, ModeSet, NameStyle, TimeUnit};
+use naff::SignalKind;
+use serde_json::{json, Value};
+use std::collections::BTreeMap;
+use std::f64::consts::TAU;
+use std::io::Write;
+use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Terms to identify: JSON from `naff decompose` or `naff alias`.
+    pub terms: PathBuf,
+    /// Proper modes: a .csv or .toml file (name, frequency, unit, …), or `titan` for the
+    /// built-in set of the paper's Table "Proper modes of the system".
+    #[arg(long)]
+    pub modes: PathBuf,
+    /// Time unit of the data (converts rad/yr, rad/d and periods of the modes file).
+    #[arg(long, value_enum, default_value_t = TimeUnitArg::Years)]
+    pub time_unit: TimeUnitArg,
+    /// Largest total order |k|₁. By default, 8.
+    #[arg(long, default_value_t = 8)]
+    pub max_order: u32,
+    /// Largest number of modes in a combination. By default, 3.
+    #[arg(long, default_value_t = 3)]
+    pub max_modes: usize,
+    /// Absolute floor of the tolerance, rad per time unit. By default, 0 (only the terms'
+    /// frequency_sigma, the modes' sigma and --relative-tolerance count).
+    #[arg(long, default_value_t = 0.0)]
+    pub tolerance: f64,
+    /// Floor of the tolerance relative to |ν|. By default, 1e-10.
+    #[arg(long, default_value_t = 1e-10)]
+    pub relative_tolerance: f64,
+    /// Standard errors accepted. By default, 3.
+    #[arg(long, default_value_t = 3.0)]
+    pub n_sigma: f64,
+    /// Runners-up reported per term. By default, 3.
+    #[arg(long, default_value_t = 3)]
+    pub runners_up: usize,
+    /// ASCII names in the table and CSV (`phi_v - 2*Phi_6`).
+    #[arg(long)]
+    pub ascii: bool,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+}
 
-pub fn run(_args: Args) -> Result<(), CliError> {
-    Err(CliError::usage("naff identify is not implemented yet"))
+/// One term to identify.
+struct Input {
+    frequency: f64,
+    sigma: f64,
+    amplitude: f64,
+}
+
+struct Block {
+    name: Option<String>,
+    real: bool,
+    terms: Vec<Input>,
+}
+
+fn read_blocks(path: &Path) -> Result<Vec<Block>, CliError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| CliError::data(format!("{file}: {e}")))?;
+    let value: Value = serde_json::from_str(&text).map_err(|e| {
+        CliError::data(format!(
+            "{file}: line {}, column {}: {e}",
+            e.line(),
+            e.column()
+        ))
+    })?;
+    // Output of `naff alias`: identify the recovered true frequencies.
+    if let Some(lines) = value.get("lines").and_then(Value::as_array) {
+        let real = value.get("kind").and_then(Value::as_str) != Some("complex");
+        let mut terms = Vec::new();
+        for (i, l) in lines.iter().enumerate() {
+            let get = |k: &str| l.get(k).and_then(Value::as_f64);
+            let frequency = get("frequency").ok_or_else(|| {
+                CliError::data(format!(
+                    "{file}: line {}: missing number `frequency`",
+                    i + 1
+                ))
+            })?;
+            terms.push(Input {
+                frequency,
+                sigma: get("frequency_sigma").unwrap_or(0.0),
+                amplitude: get("amplitude").unwrap_or(f64::NAN),
+            });
+        }
+        return Ok(vec![Block {
+            name: None,
+            real,
+            terms,
+        }]);
+    }
+    Ok(read_decompositions(path)?
+        .into_iter()
+        .map(|(name, d)| Block {
+            name,
+            real: d.kind == SignalKind::Real,
+            terms: d
+                .terms
+                .iter()
+                .map(|t| Input {
+                    frequency: t.frequency,
+                    sigma: t.frequency_sigma,
+                    amplitude: t.amplitude,
+                })
+                .collect(),
+        })
+        .collect())
+}
+
+pub fn run(args: Args) -> Result<(), CliError> {
+    let time = match args.time_unit {
+        TimeUnitArg::Years => TimeUnit::Years,
+        TimeUnitArg::Days => TimeUnit::Days,
+    };
+    let modes =
+        ModeSet::from_path(&args.modes, time).map_err(|e| CliError::usage(e.to_string()))?;
+    let identifier = Identifier::builder(modes)
+        .max_order(args.max_order)
+        .max_modes(args.max_modes)
+        .tolerance(args.tolerance)
+        .relative_tolerance(args.relative_tolerance)
+        .n_sigma(args.n_sigma)
+        .max_runners_up(args.runners_up)
+        .build()
+        .map_err(|e| CliError::usage(e.to_string()))?;
+    let blocks = read_blocks(&args.terms)?;
+    let mut results = Vec::new();
+    for b in &blocks {
+        let mut ids = Vec::new();
+        for (i, t) in b.terms.iter().enumerate() {
+            let id = identifier
+                .identify_frequency(t.frequency, t.sigma, b.real)
+                .map_err(|e| {
+                    CliError::data(format!("{}: term {}: {e}", args.terms.display(), i + 1))
+                })?;
+            ids.push(id);
+        }
+        results.push(ids);
+    }
+    let style = if args.ascii {
+        NameStyle::Ascii
+    } else {
+        NameStyle::Unicode
+    };
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    match args.format {
+        Format::Json => {
+            let objects: Vec<Value> = blocks
+                .iter()
+                .zip(&results)
+                .map(|(b, ids)| block_json(b, ids, identifier.modes()))
+                .collect();
+            let v = if objects.len() == 1 {
+                objects.into_iter().next().expect("one")
+            } else {
+                Value::Array(objects)
+            };
+            serde_json::to_writer_pretty(&mut out, &v).map_err(std::io::Error::from)?;
+            writeln!(out)?;
+        }
+        Format::Csv => {
+            writeln!(
+                out,
+                "series,index,frequency,period,amplitude,status,combination,residual,tolerance,cause,alternatives"
+            )?;
+            for (b, ids) in blocks.iter().zip(&results) {
+                for (i, (t, id)) in b.terms.iter().zip(ids).enumerate() {
+                    let best = id.best.as_ref();
+                    writeln!(
+                        out,
+                        "{},{},{:e},{:e},{:e},{},{},{},{},{},{}",
+                        b.name.as_deref().unwrap_or(""),
+                        i + 1,
+                        id.frequency,
+                        TAU / id.frequency,
+                        t.amplitude,
+                        id.status,
+                        best.map(|c| label(c, style)).unwrap_or_default(),
+                        best.map(|c| format!("{:e}", c.residual))
+                            .unwrap_or_default(),
+                        best.map(|c| format!("{:e}", c.tolerance))
+                            .unwrap_or_default(),
+                        best.and_then(|c| c.cause.clone()).unwrap_or_default(),
+                        id.equally_good
+                            .iter()
+                            .map(|c| label(c, style))
+                            .collect::<Vec<_>>()
+                            .join(" | "),
+                    )?;
+                }
+            }
+        }
+        Format::Table => {
+            for (b, ids) in blocks.iter().zip(&results) {
+                if let Some(n) = &b.name {
+                    writeln!(out, "{n}")?;
+                }
+                writeln!(
+                    out,
+                    "{:>3} {:>18} {:>14} {:>12}  {:<28} {:>11} {:>10}  {:<16} also",
+                    "N",
+                    "T",
+                    "amplitude",
+                    "status",
+                    "combination",
+                    "residual",
+                    "tolerance",
+                    "cause"
+                )?;
+                for (i, (t, id)) in b.terms.iter().zip(ids).enumerate() {
+                    let best = id.best.as_ref();
+                    let also: Vec<String> = id
+                        .equally_good
+                        .iter()
+                        .map(|c| label(c, style))
+                        .chain(
+                            id.runners_up
+                                .iter()
+                                .map(|c| format!("({})", label(c, style))),
+                        )
+                        .collect();
+                    writeln!(
+                        out,
+                        "{:>3} {:>18.10e} {:>14.8e} {:>12}  {:<28} {:>11} {:>10}  {:<16} {}",
+                        i + 1,
+                        TAU / id.frequency,
+                        t.amplitude,
+                        id.status.to_string(),
+                        best.map(|c| label(c, style))
+                            .unwrap_or_else(|| "unidentified".into()),
+                        best.map(|c| format!("{:.2e}", c.residual))
+                            .unwrap_or_default(),
+                        best.map(|c| format!("{:.1e}", c.tolerance))
+                            .unwrap_or_default(),
+                        best.and_then(|c| c.cause.clone()).unwrap_or_default(),
+                        also.join(", ")
+                    )?;
+                }
+            }
+        }
+    }
+    out.flush()?;
+    Ok(())
+}
+
+fn label(c: &Candidate, style: NameStyle) -> String {
+    match style {
+        NameStyle::Unicode => c.label.clone(),
+        NameStyle::Ascii => c.label_ascii.clone(),
+    }
+}
+
+fn candidate_json(c: &Candidate, modes: &ModeSet) -> Value {
+    let coefficients: BTreeMap<String, i64> = c
+        .combination
+        .coefficients
+        .iter()
+        .map(|&(i, k)| (modes.modes()[i].name.clone(), k as i64))
+        .collect();
+    let coefficients_ascii: BTreeMap<String, i64> = c
+        .combination
+        .coefficients
+        .iter()
+        .map(|&(i, k)| (modes.modes()[i].ascii_name.clone(), k as i64))
+        .collect();
+    json!({
+        "combination": c.label,
+        "combination_ascii": c.label_ascii,
+        "coefficients": coefficients,
+        "coefficients_ascii": coefficients_ascii,
+        "order": c.combination.order(),
+        "frequency": c.frequency,
+        "residual": c.residual,
+        "tolerance": c.tolerance,
+        "cause": c.cause,
+        "plausibility": c.plausibility,
+    })
+}
+
+fn block_json(b: &Block, ids: &[Identification], modes: &ModeSet) -> Value {
+    let terms: Vec<Value> = b
+        .terms
+        .iter()
+        .zip(ids)
+        .enumerate()
+        .map(|(i, (t, id))| {
+            let mut v = match &id.best {
+                Some(c) => candidate_json(c, modes),
+                None => json!({
+                    "combination": Value::Null,
+                    "combination_ascii": Value::Null,
+                    "coefficients": Value::Null,
+                    "residual": Value::Null,
+                }),
+            };
+            let o = v.as_object_mut().expect("object");
+            o.insert("index".into(), json!(i + 1));
+            o.insert("term_frequency".into(), json!(id.frequency));
+            o.insert("term_frequency_sigma".into(), json!(id.frequency_sigma));
+            o.insert(
+                "amplitude".into(),
+                if t.amplitude.is_finite() {
+                    json!(t.amplitude)
+                } else {
+                    Value::Null
+                },
+            );
+            o.insert("status".into(), json!(id.status.to_string()));
+            o.insert("ambiguous".into(), json!(!id.equally_good.is_empty()));
+            o.insert(
+                "equally_good".into(),
+                Value::Array(
+                    id.equally_good
+                        .iter()
+                        .map(|c| candidate_json(c, modes))
+                        .collect(),
+                ),
+            );
+            o.insert(
+                "runners_up".into(),
+                Value::Array(
+                    id.runners_up
+                        .iter()
+                        .map(|c| candidate_json(c, modes))
+                        .collect(),
+                ),
+            );
+            v
+        })
+        .collect();
+    json!({
+        "name": b.name,
+        "kind": if b.real { "real" } else { "complex" },
+        "modes": modes.modes().iter().map(|m| json!({
+            "name": m.name, "ascii": m.ascii_name, "frequency": m.frequency, "sigma": m.sigma,
+        })).collect::<Vec<_>>(),
+        "terms": terms,
+    })
 }
