@@ -54,7 +54,7 @@ pub struct Args {
     #[arg(long)]
     pub column: Option<String>,
     /// The two decimation factors q1,q2 (steps h1 = q1·dt, h2 = q2·dt), e.g. 848,864.
-    #[arg(long, value_delimiter = ',', num_args = 2)]
+    #[arg(long, value_delimiter = ',')]
     pub decimations: Option<Vec<usize>>,
     /// Time step of the CSV rows.
     #[arg(long)]
@@ -304,10 +304,12 @@ fn parse_record(r: &Value, at: &str) -> Result<(Option<String>, Decomposition), 
     let mut terms = Vec::new();
     for (i, t) in terms_json.iter().enumerate() {
         let at = format!("{at}, term {}", i + 1);
+        let frequency = required(t, "frequency", &at)?;
+        let amplitude = required(t, "amplitude", &at)?;
         let phase = required(t, "phase", &at)?;
         terms.push(Term {
-            frequency: required(t, "frequency", &at)?,
-            amplitude: required(t, "amplitude", &at)?,
+            frequency,
+            amplitude,
             // A·sin(x + φ_s) = A·cos(x + φ_s − π/2).
             phase: if sine {
                 wrap_phase(phase - FRAC_PI_2)
