@@ -358,17 +358,29 @@ fn validate(first: &Decomposition, second: &Decomposition) -> Result<()> {
     Ok(())
 }
 
-/// Solves the two relations for branch `m` (frequencies in cycles per time unit).
-fn solve_branch(
+/// One candidate pair, in cycles per time unit, with the steps and the integer threshold.
+#[derive(Debug, Clone, Copy)]
+struct Pair {
     nu1: f64,
     nu2: f64,
     sigma1: f64,
     sigma2: f64,
     h1: f64,
     h2: f64,
-    m: i64,
     threshold: f64,
-) -> AliasBranch {
+}
+
+/// Solves the two relations for branch `m` (see the module docs for the formulas).
+fn solve_branch(p: &Pair, m: i64) -> AliasBranch {
+    let Pair {
+        nu1,
+        nu2,
+        sigma1,
+        sigma2,
+        h1,
+        h2,
+        threshold,
+    } = *p;
     let d = (nu2 * h2 - nu1 * h1).round();
     let inner_h2 = (nu2 - nu1) * h2 - d + m as f64;
     let inner_h1 = (nu2 - nu1) * h1 - d + m as f64;
@@ -459,16 +471,16 @@ pub fn recover(
                 let phi2 = s * b.phase;
                 let sigma_k = k_gain * a.sigma_cycles.hypot(b.sigma_cycles);
                 let threshold = (n * sigma_k).max(options.integer_tolerance);
-                let main = solve_branch(
-                    a.frequency_cycles,
+                let pair = Pair {
+                    nu1: a.frequency_cycles,
                     nu2,
-                    a.sigma_cycles,
-                    b.sigma_cycles,
+                    sigma1: a.sigma_cycles,
+                    sigma2: b.sigma_cycles,
                     h1,
                     h2,
-                    0,
                     threshold,
-                );
+                };
+                let main = solve_branch(&pair, 0);
                 // Phase of the second line carried back to the first series' start.
                 let phi2_at_t0 = phi2 - TAU * main.frequency_cycles * dt0;
                 let phase_diff = wrap_phase(a.phase - phi2_at_t0).abs();
@@ -484,16 +496,7 @@ pub fn recover(
                 let mut alternatives = Vec::new();
                 for m in 1..=options.max_branch as i64 {
                     for mm in [m, -m] {
-                        alternatives.push(solve_branch(
-                            a.frequency_cycles,
-                            nu2,
-                            a.sigma_cycles,
-                            b.sigma_cycles,
-                            h1,
-                            h2,
-                            mm,
-                            threshold,
-                        ));
+                        alternatives.push(solve_branch(&pair, mm));
                     }
                 }
                 // Branch 0 when it passes; otherwise the smallest |m| that does.
@@ -794,6 +797,29 @@ mod tests {
         assert!(r.lines.is_empty());
         assert_eq!(r.rejected.len(), 1, "{r:#?}");
         assert!(r.rejected[0].k1_residual.abs() > 1e-3);
+    }
+
+    proptest::proptest! {
+        /// Folding a line into both Nyquist bands and recovering it round-trips, for any
+        /// frequency inside the validity limit `|ν(h2 − h1)| < 1/2`.
+        #[test]
+        fn folding_round_trips(
+            fraction in 0.001f64..0.98,
+            amplitude in 0.1f64..10.0,
+            phase in -3.1f64..3.1,
+        ) {
+            let limit = 0.5 / (16.0 * H);
+            let nu = fraction * limit;
+            let lines = [(nu, amplitude, phase)];
+            let a = folded(&lines, 848.0 * H, SignalKind::Real);
+            let b = folded(&lines, 864.0 * H, SignalKind::Real);
+            let r = recover(&a, &b, &AliasOptions::default()).unwrap();
+            proptest::prop_assert_eq!(r.lines.len(), 1);
+            let l = &r.lines[0];
+            proptest::prop_assert!((l.solution.frequency_cycles - nu).abs() <= 1e-9 * nu.max(1.0));
+            proptest::prop_assert!(l.solution.k1_residual.abs() < 1e-6);
+            proptest::prop_assert!(wrap_phase(l.phase - phase).abs() < 1e-6);
+        }
     }
 
     #[test]

@@ -714,6 +714,24 @@ impl Combination {
             coefficients: self.coefficients.iter().map(|&(i, k)| (i, -k)).collect(),
         }
     }
+    /// `{mode name: coefficient}` with the Unicode or ASCII names (for JSON output).
+    pub fn coefficients_by_name(
+        &self,
+        modes: &ModeSet,
+        style: NameStyle,
+    ) -> std::collections::BTreeMap<String, i64> {
+        self.coefficients
+            .iter()
+            .map(|&(i, k)| {
+                let m = &modes.modes[i];
+                let name = match style {
+                    NameStyle::Unicode => m.name.clone(),
+                    NameStyle::Ascii => m.ascii_name.clone(),
+                };
+                (name, k as i64)
+            })
+            .collect()
+    }
     /// `k·ν`, rad per time unit.
     pub fn frequency(&self, modes: &ModeSet) -> f64 {
         self.coefficients
@@ -1192,7 +1210,7 @@ impl Identifier {
         sigma: f64,
         real: bool,
     ) -> Result<Identification> {
-        if !frequency.is_finite() || !(sigma.is_finite() && sigma >= 0.0) {
+        if !(frequency.is_finite() && sigma.is_finite() && sigma >= 0.0) {
             return Err(modes_error(format!(
                 "term frequency {frequency} or sigma {sigma} is not finite and ≥ 0"
             )));

@@ -238,10 +238,22 @@ fn cli_alias_two_json_files() {
     }
     let out = naff_bin()
         .current_dir(dir.path())
-        .args(["alias", "first.json", "second.json", "--format", "json", "--time-unit", "years"])
+        .args([
+            "alias",
+            "first.json",
+            "second.json",
+            "--format",
+            "json",
+            "--time-unit",
+            "years",
+        ])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let lines = v["lines"].as_array().unwrap();
     let short = lines.iter().find(|l| l["aliased"] == true).unwrap();
@@ -281,24 +293,61 @@ fn cli_alias_csv_with_two_decimations_then_identify() {
     std::fs::write(dir.path().join("p.csv"), csv).unwrap();
     let out = naff_bin()
         .current_dir(dir.path())
-        .args(["alias", "--csv", "p.csv", "--column", "x", "--decimations", "53,54"])
-        .args(["--dt", &grid.to_string(), "--max-terms", "3", "--format", "json"])
+        .args([
+            "alias",
+            "--csv",
+            "p.csv",
+            "--column",
+            "x",
+            "--decimations",
+            "53,54",
+        ])
+        .args([
+            "--dt",
+            &grid.to_string(),
+            "--max-terms",
+            "3",
+            "--format",
+            "json",
+        ])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     std::fs::write(dir.path().join("alias.json"), &out.stdout).unwrap();
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!((v["h1"].as_f64().unwrap() - 848.0 * H_YEARS).abs() < 1e-15);
-    let short = v["lines"].as_array().unwrap().iter().find(|l| l["aliased"] == true).unwrap();
+    let short = v["lines"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["aliased"] == true)
+        .unwrap();
     let nu = short["frequency"].as_f64().unwrap();
     assert!((nu - lambda6).abs() / lambda6 < 1e-8, "{nu}");
     // The recovered frequencies go straight into the identifier.
     let out = naff_bin()
         .current_dir(dir.path())
-        .args(["identify", "alias.json", "--modes", "titan", "--tolerance", "1e-6", "--format", "json"])
+        .args([
+            "identify",
+            "alias.json",
+            "--modes",
+            "titan",
+            "--tolerance",
+            "1e-6",
+            "--format",
+            "json",
+        ])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let labels: Vec<&str> = v["terms"]
         .as_array()
@@ -314,7 +363,11 @@ fn cli_alias_csv_with_two_decimations_then_identify() {
 #[test]
 fn cli_alias_errors_are_one_line_with_exit_codes() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("bad.json"), r#"{"dt": 1.0, "terms": [{"frequency": 1.0}]}"#).unwrap();
+    std::fs::write(
+        dir.path().join("bad.json"),
+        r#"{"dt": 1.0, "terms": [{"frequency": 1.0}]}"#,
+    )
+    .unwrap();
     let out = naff_bin()
         .current_dir(dir.path())
         .args(["alias", "bad.json", "bad.json"])
@@ -322,12 +375,30 @@ fn cli_alias_errors_are_one_line_with_exit_codes() {
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8(out.stderr).unwrap();
-    assert!(err.contains("bad.json, decomposition 1, term 1: missing number `amplitude`"), "{err}");
+    assert!(
+        err.contains("bad.json, decomposition 1, term 1: missing number `amplitude`"),
+        "{err}"
+    );
     assert_eq!(err.lines().count(), 1);
     let out = naff_bin()
         .current_dir(dir.path())
-        .args(["alias", "--csv", "x.csv", "--column", "x", "--decimations", "848,848", "--dt", "1"])
+        .args([
+            "alias",
+            "--csv",
+            "x.csv",
+            "--column",
+            "x",
+            "--decimations",
+            "848,848",
+            "--dt",
+            "1",
+        ])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }

@@ -331,19 +331,36 @@ fn cli_identify_json_gives_combination_coefficients_and_residual() {
         "n_samples": 1000, "phase_origin": 0.0, "terms": terms, "extra": "ignored"});
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("terms.json"), doc.to_string()).unwrap();
-    let fixture = concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/modes/titan_modes.csv");
+    let fixture = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/fixtures/modes/titan_modes.csv"
+    );
     for modes_arg in ["titan", fixture] {
         let out = std::process::Command::new(env!("CARGO_BIN_EXE_naff"))
             .current_dir(dir.path())
-            .args(["identify", "terms.json", "--modes", modes_arg, "--format", "json"])
+            .args([
+                "identify",
+                "terms.json",
+                "--modes",
+                modes_arg,
+                "--format",
+                "json",
+            ])
             .output()
             .unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         let t = v["terms"].as_array().unwrap();
         assert_eq!(t[0]["combination"], "φv − 2Φ6 − Φ8");
         assert_eq!(t[0]["combination_ascii"], "phi_v - 2*Phi_6 - Phi_8");
-        assert_eq!(t[0]["coefficients"], serde_json::json!({"φv": 1, "Φ6": -2, "Φ8": -1}));
+        assert_eq!(
+            t[0]["coefficients"],
+            serde_json::json!({"φv": 1, "Φ6": -2, "Φ8": -1})
+        );
         assert!(t[0]["residual"].as_f64().unwrap().abs() < 1e-12);
         assert_eq!(t[0]["cause"], "√V·γ6²·γ8");
         assert_eq!(t[1]["combination"], "2λ9 + Φ6");
@@ -365,7 +382,11 @@ fn cli_identify_json_gives_combination_coefficients_and_residual() {
 #[test]
 fn cli_identify_bad_modes_file_is_a_usage_error() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("m.csv"), "name,frequency,unit\nphi,abc,rad\n").unwrap();
+    std::fs::write(
+        dir.path().join("m.csv"),
+        "name,frequency,unit\nphi,abc,rad\n",
+    )
+    .unwrap();
     std::fs::write(dir.path().join("t.json"), r#"{"dt":1,"terms":[]}"#).unwrap();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_naff"))
         .current_dir(dir.path())
@@ -374,5 +395,8 @@ fn cli_identify_bad_modes_file_is_a_usage_error() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
-    assert!(err.contains("m.csv: line 2, column frequency: `abc`"), "{err}");
+    assert!(
+        err.contains("m.csv: line 2, column frequency: `abc`"),
+        "{err}"
+    );
 }

@@ -467,6 +467,15 @@ fn write_csv<W: Write>(out: &mut W, r: &AliasReport, days: Option<f64>) -> std::
     Ok(())
 }
 
+/// Fixed notation for moderate numbers (a period in days), scientific otherwise.
+fn readable(x: f64) -> String {
+    if x.is_finite() && x.abs() < 1e6 && x.abs() >= 1e-3 {
+        format!("{x:.8}")
+    } else {
+        format!("{x:.6e}")
+    }
+}
+
 fn write_table<W: Write>(out: &mut W, r: &AliasReport, days: Option<f64>) -> std::io::Result<()> {
     writeln!(
         out,
@@ -511,7 +520,7 @@ fn write_table<W: Write>(out: &mut W, r: &AliasReport, days: Option<f64>) -> std
     for l in &r.lines {
         let s = &l.solution;
         let pd = days
-            .map(|d| format!("{:>16.8}", s.period * d))
+            .map(|d| format!("{:>16}", readable(s.period * d)))
             .unwrap_or_default();
         writeln!(
             out,

@@ -9,7 +9,6 @@ use crate::error::CliError;
 use naff::identify::{Candidate, Identification, Identifier, ModeSet, NameStyle, TimeUnit};
 use naff::SignalKind;
 use serde_json::{json, Value};
-use std::collections::BTreeMap;
 use std::f64::consts::TAU;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -262,18 +261,10 @@ fn label(c: &Candidate, style: NameStyle) -> String {
 }
 
 fn candidate_json(c: &Candidate, modes: &ModeSet) -> Value {
-    let coefficients: BTreeMap<String, i64> = c
+    let coefficients = c
         .combination
-        .coefficients
-        .iter()
-        .map(|&(i, k)| (modes.modes()[i].name.clone(), k as i64))
-        .collect();
-    let coefficients_ascii: BTreeMap<String, i64> = c
-        .combination
-        .coefficients
-        .iter()
-        .map(|&(i, k)| (modes.modes()[i].ascii_name.clone(), k as i64))
-        .collect();
+        .coefficients_by_name(modes, NameStyle::Unicode);
+    let coefficients_ascii = c.combination.coefficients_by_name(modes, NameStyle::Ascii);
     json!({
         "combination": c.label,
         "combination_ascii": c.label_ascii,
