@@ -271,14 +271,28 @@ impl ModeSet {
     }
 
     /// The Titan set of the paper's Table "Proper modes of the system" (Noyelles,
-    /// Lemaître & Vienne 2008, Sect. 4.2), in rad per `time` unit.
+    /// Lemaître & Vienne 2008, Sect. 4.2), in rad per `time` unit, taken as exact (σ = 0):
+    /// the basis is defined by the printed values, and only the terms' uncertainties and
+    /// the user's floor set the tolerance (see [`titan_with_printed_sigma`](Self::titan_with_printed_sigma)
+    /// for the table's own precision).
     ///
     /// λ5…λ9 and the secular modes φ5…Φ8 are the printed frequencies (8 decimals, rad/yr,
     /// from Vienne & Duriez 1995); the free librations φu, φv, φw are taken from their
     /// printed periods (2.09773, 167.4883, 306.3360 yr), which carry more digits than the
-    /// printed frequencies (2.995, 0.0375, 0.0205 rad/yr, consistent after rounding). Each
-    /// σ is half a unit of the last printed digit of the column used.
+    /// printed frequencies (2.995, 0.0375, 0.0205 rad/yr, consistent after rounding).
     pub fn titan(time: TimeUnit) -> Self {
+        let mut set = Self::titan_with_printed_sigma(time);
+        for m in &mut set.modes {
+            m.sigma = 0.0;
+        }
+        set
+    }
+
+    /// [`titan`](Self::titan) with each mode's σ set to half a unit of the last printed
+    /// digit of the column used (5e-9 rad/yr for the frequencies; for the periods of φu,
+    /// φv, φw, 5e-6, 5e-5 and 5e-5 yr, i.e. 7.1e-6, 1.1e-8 and 3.3e-9 rad/yr). With it,
+    /// φu + 2Φ6 and φu − 2φ6 (2.6e-6 rad/yr apart) are, honestly, ambiguous.
+    pub fn titan_with_printed_sigma(time: TimeUnit) -> Self {
         let modes = TITAN_MODES
             .iter()
             .map(|r| {

@@ -154,7 +154,7 @@ fn printed_frequency(text: &str) -> (f64, f64) {
 /// (σ ≈ 1e-9 rad/yr) are far tighter than the paper's analysis: with them even ρ1 = φv
 /// (2e-6 rad/yr off) would be unidentified.
 fn paper_basis() -> ModeSet {
-    let mut modes = ModeSet::titan(TimeUnit::Years);
+    let mut modes = ModeSet::titan_with_printed_sigma(TimeUnit::Years);
     let single: &[(&str, i32, &[&str])] = &[
         (
             "φv",
@@ -281,6 +281,13 @@ fn fixture_csv_equals_builtin_titan_set() {
     let text = std::fs::read_to_string(path).unwrap();
     let from_csv = ModeSet::from_csv_str(&text, TimeUnit::Years).unwrap();
     assert_eq!(from_csv, ModeSet::titan(TimeUnit::Years));
+    let with_sigma = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/fixtures/modes/titan_modes_printed_sigma.csv"
+    );
+    let text = std::fs::read_to_string(with_sigma).unwrap();
+    let from_csv = ModeSet::from_csv_str(&text, TimeUnit::Years).unwrap();
+    assert_eq!(from_csv, ModeSet::titan_with_printed_sigma(TimeUnit::Years));
     let days = ModeSet::titan(TimeUnit::Days);
     let lambda6 = &days.modes()[days.find("lambda_6").unwrap()];
     // λ6 = 143.92404729 rad/yr is Titan's 15.9455-day orbit.
@@ -399,4 +406,79 @@ fn cli_identify_bad_modes_file_is_a_usage_error() {
         err.contains("m.csv: line 2, column frequency: `abc`"),
         "{err}"
     );
+}
+
+// ---------------------------------------------------------------------------------------
+// End to end: a signal built from known combinations, decomposed by the engine.
+
+#[test]
+fn engine_terms_of_known_combinations_are_identified() {
+    use naff::{Naff, Series};
+    let modes = ModeSet::titan(TimeUnit::Years);
+    // (combination, amplitude, phase): the largest terms of the paper's Table ρ.
+    let truth = [
+        ("φv", 0.18, 0.3),
+        ("−Φ6", 0.157, -2.9),
+        ("φv − Φ6", 0.118, 1.1),
+        ("−2Φ6", 0.09, -0.7),
+        ("φv − 2Φ6 − Φ8", 0.0058, 2.2),
+        ("2λ9 + Φ6", 0.009, 0.5),
+        ("φu + 2Φ6", 0.009, -1.4),
+        ("φu − 2Φ6", 0.0089, 0.4),
+    ];
+    let lines: Vec<(Combination, f64, f64)> = truth
+        .iter()
+        .map(|&(s, a, p)| (Combination::parse(s, &modes).unwrap(), a, p))
+        .collect();
+    let dt = 848.0 * 1.6e-4;
+    let n = 65536;
+    let x: Vec<f64> = (0..n)
+        .map(|i| {
+            let t = i as f64 * dt;
+            lines
+                .iter()
+                .map(|(c, a, p)| a * (c.frequency(&modes) * t + p).cos())
+                .sum()
+        })
+        .collect();
+    let series = Series::real(x, dt, 0.0).unwrap();
+    let d = Naff::builder()
+        .max_terms(truth.len())
+        .build(n)
+        .unwrap()
+        .decompose(&series)
+        .unwrap();
+    let id = Identifier::builder(modes.clone()).build().unwrap();
+    let ids = id.identify(&d).unwrap();
+    for (term, got) in d.terms.iter().zip(&ids) {
+        let (c, _, _) = lines
+            .iter()
+            .min_by(|a, b| {
+                let da = (a.0.frequency(&modes).abs() - term.frequency).abs();
+                let db = (b.0.frequency(&modes).abs() - term.frequency).abs();
+                da.total_cmp(&db)
+            })
+            .unwrap();
+        let error = term.frequency - c.frequency(&modes).abs();
+        eprintln!(
+            "{:<16} error {:+.2e} rad/yr, engine σ {:.2e}: {} {}",
+            c.format(&modes, naff::identify::NameStyle::Unicode),
+            error,
+            term.frequency_sigma,
+            got.status,
+            got.best.as_ref().map_or("-", |b| b.label.as_str())
+        );
+        let class: Vec<&Combination> = got
+            .best
+            .iter()
+            .chain(&got.equally_good)
+            .map(|b| &b.combination)
+            .collect();
+        // The basis is exact (σ = 0) and the engine at round-off: one answer each.
+        assert_eq!(got.status, IdentificationStatus::Identified);
+        assert!(
+            class.iter().any(|k| *k == c || k.negated() == *c),
+            "{c:?} not among {class:?}"
+        );
+    }
 }
