@@ -1352,6 +1352,14 @@ mod tests {
         // 2.6e-6 rad/yr: φu + 2Φ6 and φu − 2φ6 cannot be told apart. Honestly ambiguous.
         let c = Combination::parse("φu + 2Φ6", &m).unwrap();
         let r = id.identify_frequency(c.frequency(&m), 0.0, false).unwrap();
+        assert_eq!(r.status, IdentificationStatus::Identified);
+        let printed = Identifier::builder(ModeSet::titan_with_printed_sigma(TimeUnit::Years))
+            .tolerance(1e-12)
+            .build()
+            .unwrap();
+        let r = printed
+            .identify_frequency(c.frequency(&m), 0.0, false)
+            .unwrap();
         assert_eq!(r.status, IdentificationStatus::Ambiguous);
         assert_eq!(r.best.as_ref().unwrap().combination, c);
         assert!(
