@@ -1498,6 +1498,30 @@ mod tests {
     }
 
     #[test]
+    fn plausibility_is_the_product_of_small_parameters() {
+        let csv = "name,frequency,unit,cause,small,cause_value\n\
+                   Φ6,-0.00893124,rad/yr,γ6,true,0.003\n\
+                   φv,167.4883,yr,√V,true,0.1\n\
+                   λ9,0.21329912,rad/yr,Sun,false,\n";
+        let m = ModeSet::from_csv_str(csv, TimeUnit::Years).unwrap();
+        let c = Combination::parse("φv − 2Φ6", &m).unwrap();
+        let (cause, value) = c.cause(&m);
+        assert_eq!(cause.as_deref(), Some("√V·γ6²"));
+        assert!((value.unwrap() - 0.1 * 0.003f64.powi(2)).abs() < 1e-18);
+        let c = Combination::parse("2λ9 + Φ6", &m).unwrap();
+        let (cause, value) = c.cause(&m);
+        assert_eq!(cause.as_deref(), Some("Sun, γ6"));
+        assert!((value.unwrap() - 0.003).abs() < 1e-15);
+        // Shown, not used to rank: the identifier still prefers the lower order.
+        let id = Identifier::builder(m.clone())
+            .tolerance(1e-12)
+            .build()
+            .unwrap();
+        let r = id.identify_frequency(c.frequency(&m), 0.0, false).unwrap();
+        assert_eq!(r.best.unwrap().plausibility, value);
+    }
+
+    #[test]
     fn units_convert() {
         let csv = "name,frequency,unit,sigma\n\
                    # comment\n\

@@ -72,6 +72,53 @@ fn fifteen_day_line_recovered_from_steps_848h_and_864h() {
     assert!(r.branches_indistinguishable);
 }
 
+#[test]
+fn several_short_lines_including_equal_amplitudes_are_all_recovered() {
+    // Titan-like forcing (Table "Proper modes", rad/yr): λ6, 2λ6, 3λ6, λ5, λ6 − λ8, the last
+    // two with the same amplitude and phase so that only the integer test can pair them,
+    // plus the slow φu and φv.
+    let lines: [(f64, f64, f64); 7] = [
+        (143.92404729, 1.0, 0.4),
+        (2.0 * 143.92404729, 0.1, -1.3),
+        (3.0 * 143.92404729, 0.02, 2.9),
+        (508.00932017, 0.05, 0.0),
+        (143.92404729 - 28.92852233, 0.05, 0.0),
+        (TAU / 2.09773, 0.5, 1.0),
+        (TAU / 167.4883, 0.2, -2.0),
+    ];
+    let n = 16384;
+    let sample = |q: usize| {
+        let dt = q as f64 * H_YEARS;
+        let x = (0..n)
+            .map(|i| {
+                let t = i as f64 * dt;
+                lines.iter().map(|(w, a, p)| a * (w * t + p).cos()).sum()
+            })
+            .collect();
+        let s = Series::real(x, dt, 0.0).unwrap();
+        Naff::builder()
+            .max_terms(lines.len())
+            .build(n)
+            .unwrap()
+            .decompose(&s)
+            .unwrap()
+    };
+    let r = recover(&sample(Q1), &sample(Q2), &AliasOptions::default()).unwrap();
+    assert_eq!(r.lines.len(), lines.len(), "{r:#?}");
+    for (w, a, p) in lines {
+        let l = r
+            .lines
+            .iter()
+            .find(|l| (l.solution.frequency - w).abs() < 1e-6 * w)
+            .unwrap_or_else(|| panic!("{w} rad/yr not recovered: {r:#?}"));
+        let rel = (l.solution.frequency - w).abs() / w;
+        assert!(rel < 1e-8, "{w}: relative error {rel:e}");
+        assert!(l.solution.k1_residual.abs() < 1e-6);
+        assert!((l.amplitude - a).abs() < 1e-8);
+        assert!(naff::term::wrap_phase(l.phase - p).abs() < 1e-6);
+    }
+}
+
 /// A hand-made decomposition holding one line per `(period in years, amplitude, phase°)`.
 fn table(dt: f64, lines: &[(f64, f64, f64)]) -> Decomposition {
     Decomposition {
