@@ -36,6 +36,8 @@
 //! choose, and branch 0 is the only one inside the validity limit. Otherwise the other
 //! branches leave a non-integer `k1` and are rejected by the integer test. Both cases are
 //! reported ([`AliasBranch::consistent`], [`AliasReport::branches_indistinguishable`]).
+//! (The paper's "5.22008 days" for its σ term 5 is `2π/55.1128` rad/d plus `54/h1`
+//! cycles/d: rad and cycles mixed; see `tests/alias.rs`.)
 //! The validity limit `|ν·(h2 − h1)| < 1/2` means periods longer than `2·|h2 − h1|`
 //! (1.87 days for the paper's steps; the paper's "0.54 d⁻¹ … 11.75 days" reads the
 //! limit in cycles as if it were in rad, which is 2π too strict).

@@ -224,6 +224,21 @@ fn next_branch_moves_by_one_over_h2_minus_h1() {
     }
 }
 
+#[test]
+fn paper_k11_value_5_22008_days_mixes_rad_and_cycles() {
+    // The paper's σ term 5: 55.1128 d with eq. (k1), "5.22008 days" with eq. (k11). That
+    // number is reproduced by adding 54/h1 (the k1 shift of the printed h2/(h1 − h2) form,
+    // in cycles per day) to the frequency 2π/55.1128 in rad per day: the two are mixed.
+    // The consistent branch shift is 1/(h2 − h1) in cycles (module docs of naff::alias),
+    // and |m| = 1 lands below the validity limit of 1.87 d, so no 5.2 d line follows.
+    let h1_days = 49.55712;
+    let mixed = TAU / (TAU / 55.1128 + 54.0 / h1_days);
+    assert!((mixed - 5.22008).abs() < 1e-5, "{mixed}");
+    let h2_days = 50.49216;
+    let consistent = 1.0 / (1.0 / 55.1128 + 1.0 / (h2_days - h1_days));
+    assert!(consistent < 2.0 * (h2_days - h1_days), "{consistent}");
+}
+
 // ---------------------------------------------------------------------------------------
 // Command line
 
