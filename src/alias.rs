@@ -226,7 +226,7 @@ pub struct AliasedLine {
     /// Amplitude in the second decomposition.
     pub amplitude_second: f64,
     /// Phase of the true line (rad) at [`AliasReport::phase_origin`], for the sign of
-    /// [`frequency`](Self::frequency).
+    /// `solution.frequency`.
     pub phase: f64,
     /// Detected frequency in the first sample, rad per time unit, with the sign used in
     /// `ν1 = ν + k1/h1`.

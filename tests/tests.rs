@@ -1,7 +1,7 @@
 //! The single integration-test binary. Each area has its own module file.
+mod alias;
 mod analytic;
 mod engine;
+mod identify;
 mod signals;
 mod util;
-mod alias;
-mod identify;
