@@ -1,0 +1,92 @@
+//! Structured errors of CSV/JSON input and output. Each variant names the file and, where
+//! it applies, the line, the column and the offending text, so the binary prints one line
+//! that says what was wrong and where.
+
+use thiserror::Error;
+
+/// Errors raised while reading or writing series and decompositions.
+///
+/// `line` is the 1-based line number in the file (comment and header lines counted), which
+/// is what an editor shows.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum IoError {
+    /// The file could not be opened or read.
+    #[error("{file}: {source}")]
+    Open {
+        file: String,
+        #[source]
+        source: std::io::Error,
+    },
+    /// The CSV is malformed (for example a row with a different number of fields).
+    #[error("{file}: line {line}: {message}")]
+    Malformed {
+        file: String,
+        line: u64,
+        message: String,
+    },
+    /// A cell of a selected column is not a number.
+    #[error("{file}: line {line}, column {column}: not a number: {text:?}")]
+    NotNumeric {
+        file: String,
+        line: u64,
+        column: String,
+        text: String,
+    },
+    /// A cell of a selected column is NaN or infinite.
+    #[error("{file}: line {line}, column {column}: value is not finite: {text:?}")]
+    NonFinite {
+        file: String,
+        line: u64,
+        column: String,
+        text: String,
+    },
+    /// No data rows at all (only a header, comments or nothing).
+    #[error("{file}: no data rows")]
+    Empty { file: String },
+    /// Exactly one data row: no time step and no series can come from it.
+    #[error("{file}: line {line}: only one data row; a series needs at least two samples")]
+    SingleRow { file: String, line: u64 },
+    /// A selected column does not exist.
+    #[error("{file}: unknown column {column:?}; available: {available}")]
+    UnknownColumn {
+        file: String,
+        column: String,
+        available: String,
+    },
+    /// The time column is not uniformly spaced (or not increasing).
+    #[error(
+        "{file}: line {line}, column {column}: time {text} is not uniformly spaced: \
+         step {step:e} differs from dt = {dt:e} by more than {relative_tolerance:e} relative"
+    )]
+    NonUniformTime {
+        file: String,
+        line: u64,
+        column: String,
+        text: String,
+        step: f64,
+        dt: f64,
+        relative_tolerance: f64,
+    },
+    /// The time column does not increase.
+    #[error("{file}: line {line}, column {column}: time does not increase (dt = {dt:e})")]
+    NonIncreasingTime {
+        file: String,
+        line: u64,
+        column: String,
+        dt: f64,
+    },
+    /// A decomposition JSON file is malformed or inconsistent.
+    #[error("{file}: {message}")]
+    Json { file: String, message: String },
+    /// Writing the output failed.
+    #[error("{0}")]
+    Write(#[from] std::io::Error),
+}
+
+impl IoError {
+    /// True when the writer's reader went away (`EPIPE`): not an error for a CLI.
+    pub fn is_broken_pipe(&self) -> bool {
+        matches!(self, IoError::Write(e) if e.kind() == std::io::ErrorKind::BrokenPipe)
+    }
+}

@@ -1,0 +1,886 @@
+//! Writing decompositions as a paper-style table, CSV or JSON, and reading the JSON back.
+//!
+//! Every format reports the terms in one of three forms ([`SeriesForm`]):
+//! - `cos`: `A·cos(ν(t − t_origin) + φ)` (real input only),
+//! - `sin`: `A·sin(ν(t − t_origin) + φ_s)` with `φ_s = φ + π/2` (real input only; the
+//!   paper's tables for σ and ρ use it),
+//! - `exp`: `A·exp(i(ν(t − t_origin) + φ))`. For real input each cosine of frequency ν > 0
+//!   becomes two exponentials, at `+ν` with phase `φ` and at `−ν` with phase `−φ`, each of
+//!   amplitude `A/2`.
+//!
+//! Frequencies are angular, in rad per time unit of the input; `frequency_cycles` is
+//! `ν/2π`; the period is `2π/ν` (signed) in the time unit of the input. Phases are in rad
+//! (`phase_deg` in degrees), referred to `phase_origin`.
+
+use super::error::IoError;
+use crate::term::{
+    wrap_phase, Decomposition, RefinementReport, RefinementStop, SignalKind, StopReason, Term,
+};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::f64::consts::FRAC_PI_2;
+use std::io::Write;
+
+/// The form in which terms are reported (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SeriesForm {
+    /// Cosine series (real input).
+    Cos,
+    /// Sine series (real input).
+    Sin,
+    /// Complex exponentials.
+    Exp,
+}
+
+impl SeriesForm {
+    /// The natural form of a decomposition: `cos` for real input, `exp` for complex input.
+    pub fn natural(kind: SignalKind) -> SeriesForm {
+        match kind {
+            SignalKind::Real => SeriesForm::Cos,
+            SignalKind::Complex => SeriesForm::Exp,
+        }
+    }
+    /// Whether a decomposition of `kind` can be written in this form.
+    pub fn allowed_for(self, kind: SignalKind) -> bool {
+        kind == SignalKind::Real || self == SeriesForm::Exp
+    }
+    fn name(self) -> &'static str {
+        match self {
+            SeriesForm::Cos => "cosine",
+            SeriesForm::Sin => "sine",
+            SeriesForm::Exp => "exponential",
+        }
+    }
+}
+
+/// Identification of one term as an integer combination of named fundamental frequencies
+/// (the identifier of issue 3 fills it; every writer shows it when present).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TermLabel {
+    /// Human-readable combination, such as `φv − 2Φ6 − Φ8`.
+    pub combination: String,
+    /// Integer coefficient of every mode in the combination.
+    pub coefficients: BTreeMap<String, i64>,
+    /// `ν_term − k·ν`, rad per time unit.
+    pub residual: f64,
+}
+
+impl TermLabel {
+    /// The label of the conjugate line at `−ν`: every coefficient negated.
+    fn conjugate(&self) -> TermLabel {
+        TermLabel {
+            combination: format!("−({})", self.combination),
+            coefficients: self.coefficients.iter().map(|(k, v)| (k.clone(), -v)).collect(),
+            residual: -self.residual,
+        }
+    }
+}
+
+/// One decomposition with what the writers need to present it.
+#[derive(Debug, Clone)]
+pub struct Report<'a> {
+    /// Name of the analysed series (the column name), if any.
+    pub name: Option<String>,
+    /// The decomposition.
+    pub decomposition: &'a Decomposition,
+    /// The form of the terms; must be allowed for the decomposition's kind.
+    pub form: SeriesForm,
+    /// One optional identification per term of `decomposition.terms` (same order), or none.
+    pub labels: Option<&'a [Option<TermLabel>]>,
+    /// Name of the input's time unit (such as `years`), shown in headers.
+    pub time_unit: Option<String>,
+    /// Table only: show periods in this unit, `(name, length of one input time unit in it)`.
+    pub period_unit: Option<(String, f64)>,
+}
+
+/// One output row: a term in the chosen form.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// 1-based position.
+    pub index: usize,
+    /// The term in the chosen form (phase is the sine phase for `sin`).
+    pub term: Term,
+    /// Its identification, if any.
+    pub label: Option<TermLabel>,
+}
+
+impl Report<'_> {
+    /// The rows in the chosen form.
+    pub fn rows(&self) -> Vec<Row> {
+        let label = |i: usize| self.labels.and_then(|l| l.get(i).cloned().flatten());
+        let real = self.decomposition.kind == SignalKind::Real;
+        let mut rows = Vec::with_capacity(self.decomposition.terms.len() * 2);
+        for (i, t) in self.decomposition.terms.iter().enumerate() {
+            match self.form {
+                SeriesForm::Cos => rows.push((*t, label(i))),
+                SeriesForm::Sin => rows.push((
+                    Term {
+                        phase: t.sine_phase(),
+                        ..*t
+                    },
+                    label(i),
+                )),
+                SeriesForm::Exp if real && t.frequency != 0.0 => {
+                    let half = Term {
+                        amplitude: 0.5 * t.amplitude,
+                        amplitude_sigma: 0.5 * t.amplitude_sigma,
+                        ..*t
+                    };
+                    rows.push((half, label(i)));
+                    let conjugate = Term {
+                        frequency: -t.frequency,
+                        phase: wrap_phase(-t.phase),
+                        ..half
+                    };
+                    rows.push((conjugate, label(i).map(|l| l.conjugate())));
+                }
+                SeriesForm::Exp => rows.push((*t, label(i))),
+            }
+        }
+        rows.into_iter()
+            .enumerate()
+            .map(|(i, (term, label))| Row {
+                index: i + 1,
+                term,
+                label,
+            })
+            .collect()
+    }
+
+    fn unit(&self) -> &str {
+        self.time_unit.as_deref().unwrap_or("time unit")
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// JSON
+
+/// The JSON form of one decomposition, as `naff decompose --format json` writes it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DecompositionJson {
+    /// Name of the analysed series, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// `real` or `complex`.
+    pub kind: String,
+    /// Form of the terms: `cos`, `sin` or `exp`.
+    pub series: SeriesForm,
+    /// Time step, in the time unit of the input.
+    pub dt: f64,
+    /// Time of the first sample.
+    pub t0: f64,
+    /// Number of samples.
+    pub n_samples: usize,
+    /// Name of the time unit, if given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_unit: Option<String>,
+    /// Hann order p of the window.
+    pub window_order: u32,
+    /// Time to which phases refer.
+    pub phase_origin: f64,
+    /// Frequency resolution `2π/(N·dt)`, rad per time unit.
+    pub resolution: f64,
+    /// Why the term search stopped.
+    pub stop_reason: StopReasonJson,
+    /// What the iterative re-refinement did.
+    pub refinement: RefinementJson,
+    /// Whether the final least-squares polish was applied.
+    pub polished: bool,
+    /// RMS of the residual.
+    pub residual_rms: f64,
+    /// RMS of the input.
+    pub signal_rms: f64,
+    /// The terms.
+    pub terms: Vec<TermJson>,
+}
+
+/// The stop reason: a machine code, its numbers and a sentence.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StopReasonJson {
+    /// `max_terms`, `amplitude_floor`, `duplicate_frequency`, `noise_floor`,
+    /// `residual_exhausted` or `data_exhausted`.
+    pub code: String,
+    /// The same in words.
+    pub text: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub amplitude: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floor: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frequency: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub signal_to_noise: Option<f64>,
+}
+
+/// The refinement report.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RefinementJson {
+    /// Number of passes.
+    pub iterations: usize,
+    /// `converged`, `iteration_cap` or `disabled`.
+    pub stop: String,
+    /// Largest frequency change in the last pass, rad per time unit.
+    pub last_max_shift: f64,
+}
+
+/// One term. Non-finite numbers (a period of a zero frequency, an unknown σ) are `null`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TermJson {
+    /// 1-based position.
+    pub index: usize,
+    /// Angular frequency ν, rad per time unit.
+    pub frequency: f64,
+    /// ν/2π, cycles per time unit.
+    pub frequency_cycles: f64,
+    /// 2π/ν, time units (null for ν = 0).
+    pub period: Option<f64>,
+    /// Amplitude A.
+    pub amplitude: f64,
+    /// Phase, rad, in the form of `series`.
+    pub phase: f64,
+    /// Phase, degrees.
+    pub phase_deg: f64,
+    /// Real part of the complex amplitude `A·exp(iφ)`.
+    pub re: f64,
+    /// Imaginary part of the complex amplitude.
+    pub im: f64,
+    /// Standard error of ν, rad per time unit.
+    pub frequency_sigma: Option<f64>,
+    /// Standard error of A.
+    pub amplitude_sigma: Option<f64>,
+    /// Standard error of φ, rad.
+    pub phase_sigma: Option<f64>,
+    /// Identification, when the run had `--modes`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub combination: Option<String>,
+    /// Integer coefficient per mode, when identified.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coefficients: Option<BTreeMap<String, i64>>,
+    /// `ν − k·ν_modes`, rad per time unit, when identified.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub identification_residual: Option<f64>,
+}
+
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+impl DecompositionJson {
+    /// The JSON record of a report.
+    pub fn from_report(report: &Report<'_>) -> DecompositionJson {
+        let d = report.decomposition;
+        let terms = report
+            .rows()
+            .into_iter()
+            .map(|row| {
+                let t = row.term;
+                let c = t.complex_amplitude();
+                TermJson {
+                    index: row.index,
+                    frequency: t.frequency,
+                    frequency_cycles: t.frequency_cycles(),
+                    period: finite(t.period()),
+                    amplitude: t.amplitude,
+                    phase: t.phase,
+                    phase_deg: t.phase.to_degrees(),
+                    re: c.re,
+                    im: c.im,
+                    frequency_sigma: finite(t.frequency_sigma),
+                    amplitude_sigma: finite(t.amplitude_sigma),
+                    phase_sigma: finite(t.phase_sigma),
+                    combination: row.label.as_ref().map(|l| l.combination.clone()),
+                    coefficients: row.label.as_ref().map(|l| l.coefficients.clone()),
+                    identification_residual: row.label.as_ref().map(|l| l.residual),
+                }
+            })
+            .collect();
+        DecompositionJson {
+            name: report.name.clone(),
+            kind: match d.kind {
+                SignalKind::Real => "real",
+                SignalKind::Complex => "complex",
+            }
+            .to_string(),
+            series: report.form,
+            dt: d.dt,
+            t0: d.t0,
+            n_samples: d.n_samples,
+            time_unit: report.time_unit.clone(),
+            window_order: d.window_order,
+            phase_origin: d.phase_origin,
+            resolution: d.resolution(),
+            stop_reason: stop_reason_json(&d.stop_reason),
+            refinement: RefinementJson {
+                iterations: d.refinement.iterations,
+                stop: match d.refinement.stop {
+                    RefinementStop::Converged => "converged",
+                    RefinementStop::IterationCap => "iteration_cap",
+                    RefinementStop::Disabled => "disabled",
+                }
+                .to_string(),
+                last_max_shift: d.refinement.last_max_shift,
+            },
+            polished: d.polished,
+            residual_rms: d.residual_rms,
+            signal_rms: d.signal_rms,
+            terms,
+        }
+    }
+
+    /// Back to a [`Decomposition`] in its natural form (cosines for real input), with the
+    /// identifications of its terms. `file` names the source in errors.
+    pub fn to_decomposition(
+        &self,
+        file: &str,
+    ) -> Result<(Decomposition, Vec<Option<TermLabel>>), IoError> {
+        let bad = |message: String| IoError::Json {
+            file: file.to_string(),
+            message,
+        };
+        let kind = match self.kind.as_str() {
+            "real" => SignalKind::Real,
+            "complex" => SignalKind::Complex,
+            other => return Err(bad(format!("kind must be \"real\" or \"complex\", got {other:?}"))),
+        };
+        if !self.series.allowed_for(kind) {
+            return Err(bad(format!(
+                "a complex decomposition cannot be a {} series",
+                self.series.name()
+            )));
+        }
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return Err(bad(format!("dt must be finite and > 0, got {}", self.dt)));
+        }
+        let mut terms = Vec::with_capacity(self.terms.len());
+        let mut labels = Vec::with_capacity(self.terms.len());
+        for t in &self.terms {
+            // A real series written as exponentials: keep ν ≥ 0 and undo the halving.
+            let split = kind == SignalKind::Real && self.series == SeriesForm::Exp;
+            if split && t.frequency < 0.0 {
+                continue;
+            }
+            let scale = if split && t.frequency > 0.0 { 2.0 } else { 1.0 };
+            let phase = match self.series {
+                SeriesForm::Sin => wrap_phase(t.phase - FRAC_PI_2),
+                _ => t.phase,
+            };
+            if !(t.frequency.is_finite() && t.amplitude.is_finite() && phase.is_finite()) {
+                return Err(bad(format!("term {} is not finite", t.index)));
+            }
+            terms.push(Term {
+                frequency: t.frequency,
+                amplitude: scale * t.amplitude,
+                phase,
+                frequency_sigma: t.frequency_sigma.unwrap_or(f64::NAN),
+                amplitude_sigma: scale * t.amplitude_sigma.unwrap_or(f64::NAN),
+                phase_sigma: t.phase_sigma.unwrap_or(f64::NAN),
+            });
+            labels.push(t.combination.as_ref().map(|c| TermLabel {
+                combination: c.clone(),
+                coefficients: t.coefficients.clone().unwrap_or_default(),
+                residual: t.identification_residual.unwrap_or(f64::NAN),
+            }));
+        }
+        let s = &self.stop_reason;
+        let need = |x: Option<f64>, what: &str| {
+            x.ok_or_else(|| bad(format!("stop_reason {} lacks {what}", s.code)))
+        };
+        let stop_reason = match s.code.as_str() {
+            "max_terms" => StopReason::MaxTerms,
+            "amplitude_floor" => StopReason::AmplitudeFloor {
+                amplitude: need(s.amplitude, "amplitude")?,
+                floor: need(s.floor, "floor")?,
+            },
+            "duplicate_frequency" => StopReason::DuplicateFrequency {
+                frequency: need(s.frequency, "frequency")?,
+            },
+            "noise_floor" => StopReason::NoiseFloor {
+                signal_to_noise: need(s.signal_to_noise, "signal_to_noise")?,
+            },
+            "residual_exhausted" => StopReason::ResidualExhausted,
+            "data_exhausted" => StopReason::DataExhausted,
+            other => return Err(bad(format!("unknown stop_reason code {other:?}"))),
+        };
+        let stop = match self.refinement.stop.as_str() {
+            "converged" => RefinementStop::Converged,
+            "iteration_cap" => RefinementStop::IterationCap,
+            "disabled" => RefinementStop::Disabled,
+            other => return Err(bad(format!("unknown refinement stop {other:?}"))),
+        };
+        Ok((
+            Decomposition {
+                terms,
+                kind,
+                dt: self.dt,
+                t0: self.t0,
+                n_samples: self.n_samples,
+                window_order: self.window_order,
+                phase_origin: self.phase_origin,
+                stop_reason,
+                refinement: RefinementReport {
+                    iterations: self.refinement.iterations,
+                    stop,
+                    last_max_shift: self.refinement.last_max_shift,
+                },
+                polished: self.polished,
+                residual_rms: self.residual_rms,
+                signal_rms: self.signal_rms,
+            },
+            labels,
+        ))
+    }
+}
+
+fn stop_reason_json(s: &StopReason) -> StopReasonJson {
+    let mut j = StopReasonJson {
+        code: String::new(),
+        text: s.to_string(),
+        amplitude: None,
+        floor: None,
+        frequency: None,
+        signal_to_noise: None,
+    };
+    j.code = match *s {
+        StopReason::MaxTerms => "max_terms",
+        StopReason::AmplitudeFloor { amplitude, floor } => {
+            j.amplitude = Some(amplitude);
+            j.floor = Some(floor);
+            "amplitude_floor"
+        }
+        StopReason::DuplicateFrequency { frequency } => {
+            j.frequency = Some(frequency);
+            "duplicate_frequency"
+        }
+        StopReason::NoiseFloor { signal_to_noise } => {
+            j.signal_to_noise = Some(signal_to_noise);
+            "noise_floor"
+        }
+        StopReason::ResidualExhausted => "residual_exhausted",
+        StopReason::DataExhausted => "data_exhausted",
+    }
+    .to_string();
+    j
+}
+
+/// Writes one report as a JSON object, or several as a JSON array of objects.
+pub fn write_json<W: Write>(mut out: W, reports: &[Report<'_>]) -> Result<(), IoError> {
+    let records: Vec<DecompositionJson> =
+        reports.iter().map(DecompositionJson::from_report).collect();
+    let result = if records.len() == 1 {
+        serde_json::to_writer_pretty(&mut out, &records[0])
+    } else {
+        serde_json::to_writer_pretty(&mut out, &records)
+    };
+    result.map_err(|e| IoError::Write(e.into()))?;
+    writeln!(out)?;
+    Ok(())
+}
+
+/// A decomposition read back from JSON.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedDecomposition {
+    /// The series name recorded in the file, if any.
+    pub name: Option<String>,
+    /// The decomposition, in its natural form (cosines for real input).
+    pub decomposition: Decomposition,
+    /// One optional identification per term.
+    pub labels: Vec<Option<TermLabel>>,
+    /// The time unit recorded in the file, if any.
+    pub time_unit: Option<String>,
+}
+
+/// Parses the JSON written by [`write_json`] (an object, or an array of objects).
+pub fn parse_decompositions_json(
+    file: &str,
+    text: &str,
+) -> Result<Vec<LoadedDecomposition>, IoError> {
+    let bad = |e: serde_json::Error| IoError::Json {
+        file: file.to_string(),
+        message: format!("line {}, column {}: {e}", e.line(), e.column()),
+    };
+    let value: serde_json::Value = serde_json::from_str(text).map_err(bad)?;
+    let records: Vec<DecompositionJson> = if value.is_array() {
+        serde_json::from_value(value).map_err(bad)?
+    } else {
+        vec![serde_json::from_value(value).map_err(bad)?]
+    };
+    records
+        .iter()
+        .map(|r| {
+            let (decomposition, labels) = r.to_decomposition(file)?;
+            Ok(LoadedDecomposition {
+                name: r.name.clone(),
+                decomposition,
+                labels,
+                time_unit: r.time_unit.clone(),
+            })
+        })
+        .collect()
+}
+
+/// Reads every decomposition of a JSON file written by `naff decompose --format json`.
+pub fn read_decompositions_json(
+    path: &std::path::Path,
+) -> Result<Vec<LoadedDecomposition>, IoError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| IoError::Open {
+        file: file.clone(),
+        source,
+    })?;
+    parse_decompositions_json(&file, &text)
+}
+
+/// Reads the single decomposition of a JSON file written by `naff decompose --format json`
+/// (the input of `naff alias`). A file with several (a `--batch` run) is an error naming
+/// them.
+pub fn read_decomposition_json(path: &std::path::Path) -> Result<Decomposition, IoError> {
+    let mut all = read_decompositions_json(path)?;
+    if all.len() != 1 {
+        let names: Vec<String> = all
+            .iter()
+            .map(|d| d.name.clone().unwrap_or_else(|| "?".into()))
+            .collect();
+        return Err(IoError::Json {
+            file: path.display().to_string(),
+            message: format!(
+                "expected one decomposition, found {} ({})",
+                all.len(),
+                names.join(", ")
+            ),
+        });
+    }
+    Ok(all.remove(0).decomposition)
+}
+
+// ---------------------------------------------------------------------------------------
+// CSV
+
+/// The CSV columns, in order (a leading `series` column is added for several reports).
+pub const CSV_COLUMNS: [&str; 13] = [
+    "index",
+    "frequency",
+    "frequency_cycles",
+    "period",
+    "amplitude",
+    "phase",
+    "phase_deg",
+    "re",
+    "im",
+    "frequency_sigma",
+    "amplitude_sigma",
+    "phase_sigma",
+    "combination",
+];
+
+/// Writes reports as CSV: `#` comment lines with the metadata, one header, one row per
+/// term. Numbers are written with 17 significant digits, so they read back exactly.
+pub fn write_csv<W: Write>(mut out: W, reports: &[Report<'_>]) -> Result<(), IoError> {
+    let several = reports.len() > 1;
+    for r in reports {
+        let d = r.decomposition;
+        writeln!(
+            out,
+            "# series {}: {} input, {} form, n_samples {}, dt {:e}, t0 {:e}, window_order {}, \
+             phase_origin {:e}, time_unit {}",
+            r.name.as_deref().unwrap_or("-"),
+            kind_name(d.kind),
+            r.form.name(),
+            d.n_samples,
+            d.dt,
+            d.t0,
+            d.window_order,
+            d.phase_origin,
+            r.unit()
+        )?;
+        writeln!(
+            out,
+            "# stop: {}; refinement: {} after {} iterations",
+            d.stop_reason, d.refinement.stop, d.refinement.iterations
+        )?;
+    }
+    let mut w = csv::WriterBuilder::new().from_writer(out);
+    let csv_err = |e: csv::Error| match e.into_kind() {
+        csv::ErrorKind::Io(io) => IoError::Write(io),
+        other => IoError::Write(std::io::Error::other(format!("{other:?}"))),
+    };
+    let mut header: Vec<&str> = Vec::new();
+    if several {
+        header.push("series");
+    }
+    header.extend(CSV_COLUMNS);
+    w.write_record(&header).map_err(csv_err)?;
+    let num = |x: f64| {
+        if x.is_finite() {
+            format!("{x:.16e}")
+        } else {
+            String::new()
+        }
+    };
+    for r in reports {
+        for row in r.rows() {
+            let t = row.term;
+            let c = t.complex_amplitude();
+            let mut record = Vec::with_capacity(14);
+            if several {
+                record.push(r.name.clone().unwrap_or_default());
+            }
+            record.push(row.index.to_string());
+            for x in [
+                t.frequency,
+                t.frequency_cycles(),
+                t.period(),
+                t.amplitude,
+                t.phase,
+                t.phase.to_degrees(),
+                c.re,
+                c.im,
+                t.frequency_sigma,
+                t.amplitude_sigma,
+                t.phase_sigma,
+            ] {
+                record.push(num(x));
+            }
+            record.push(row.label.map(|l| l.combination).unwrap_or_default());
+            w.write_record(&record).map_err(csv_err)?;
+        }
+    }
+    w.flush()?;
+    Ok(())
+}
+
+fn kind_name(kind: SignalKind) -> &'static str {
+    match kind {
+        SignalKind::Real => "real",
+        SignalKind::Complex => "complex",
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Table
+
+/// Length of one `unit` in days, for the units a period can be shown in (`s`, `min`, `h`,
+/// `d`, `yr` as the Julian year of 365.25 d, `kyr`, with common spellings).
+pub fn unit_in_days(unit: &str) -> Option<f64> {
+    Some(match unit.trim().to_ascii_lowercase().as_str() {
+        "s" | "sec" | "second" | "seconds" => 1.0 / 86_400.0,
+        "min" | "minute" | "minutes" => 1.0 / 1_440.0,
+        "h" | "hour" | "hours" => 1.0 / 24.0,
+        "d" | "day" | "days" => 1.0,
+        "y" | "yr" | "year" | "years" | "a" => 365.25,
+        "kyr" | "ka" => 365_250.0,
+        _ => return None,
+    })
+}
+
+/// Writes reports as a table laid out like the paper's tables: N°, amplitude, phase (°),
+/// frequency, period, σ(frequency) and the identification when present.
+pub fn write_table<W: Write>(mut out: W, reports: &[Report<'_>]) -> Result<(), IoError> {
+    for (k, r) in reports.iter().enumerate() {
+        if k > 0 {
+            writeln!(out)?;
+        }
+        let d = r.decomposition;
+        let unit = r.unit().to_string();
+        let (period_unit, period_scale) = match &r.period_unit {
+            Some((name, scale)) => (name.clone(), *scale),
+            None => (unit.clone(), 1.0),
+        };
+        writeln!(
+            out,
+            "# {}{} input, {} series: N = {}, dt = {} {unit}, t0 = {}, window p = {}, \
+             phases at t = {}",
+            r.name.as_ref().map_or(String::new(), |n| format!("{n}: ")),
+            kind_name(d.kind),
+            r.form.name(),
+            d.n_samples,
+            d.dt,
+            d.t0,
+            d.window_order,
+            d.phase_origin
+        )?;
+        writeln!(
+            out,
+            "# stop: {}; refinement: {} after {} iterations{}; residual rms {:.3e} of {:.3e}",
+            d.stop_reason,
+            d.refinement.stop,
+            d.refinement.iterations,
+            if d.polished { ", polished" } else { "" },
+            d.residual_rms,
+            d.signal_rms
+        )?;
+        let rows = r.rows();
+        let identified = rows.iter().any(|row| row.label.is_some());
+        let frequency_header = format!("frequency (rad/{unit})");
+        let period_header = format!("period ({period_unit})");
+        write!(
+            out,
+            "{:>4}  {:>22}  {:>12}  {:>24}  {:>16}  {:>10}",
+            "N°", "amplitude", "phase (°)", frequency_header, period_header, "σ(freq)"
+        )?;
+        if identified {
+            write!(out, "  identification")?;
+        }
+        writeln!(out)?;
+        for row in &rows {
+            let t = row.term;
+            write!(
+                out,
+                "{:>4}  {:>22.15e}  {:>12.6}  {:>24.16e}  {:>16.9e}  {:>10.2e}",
+                row.index,
+                t.amplitude,
+                t.phase.to_degrees(),
+                t.frequency,
+                t.period() * period_scale,
+                t.frequency_sigma
+            )?;
+            if identified {
+                let label = row
+                    .label
+                    .as_ref()
+                    .map_or("unknown", |l| l.combination.as_str());
+                write!(out, "  {label}")?;
+            }
+            writeln!(out)?;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> Decomposition {
+        Decomposition {
+            terms: vec![
+                Term {
+                    frequency: 0.3,
+                    amplitude: 1.0,
+                    phase: 0.5,
+                    frequency_sigma: 1e-15,
+                    amplitude_sigma: 1e-14,
+                    phase_sigma: 1e-13,
+                },
+                Term {
+                    frequency: 1.1,
+                    amplitude: 0.25,
+                    phase: -1.0,
+                    frequency_sigma: f64::NAN,
+                    amplitude_sigma: 2e-14,
+                    phase_sigma: 2e-13,
+                },
+            ],
+            kind: SignalKind::Real,
+            dt: 0.5,
+            t0: 0.0,
+            n_samples: 512,
+            window_order: 1,
+            phase_origin: 0.0,
+            stop_reason: StopReason::AmplitudeFloor {
+                amplitude: 1e-12,
+                floor: 1e-10,
+            },
+            refinement: RefinementReport {
+                iterations: 3,
+                stop: RefinementStop::Converged,
+                last_max_shift: 1e-17,
+            },
+            polished: false,
+            residual_rms: 1e-15,
+            signal_rms: 0.73,
+        }
+    }
+
+    fn report(d: &Decomposition, form: SeriesForm) -> Report<'_> {
+        Report {
+            name: Some("x".into()),
+            decomposition: d,
+            form,
+            labels: None,
+            time_unit: Some("days".into()),
+            period_unit: None,
+        }
+    }
+
+    #[test]
+    fn json_round_trips_in_every_form() {
+        let d = sample();
+        for form in [SeriesForm::Cos, SeriesForm::Sin, SeriesForm::Exp] {
+            let mut buf = Vec::new();
+            write_json(&mut buf, &[report(&d, form)]).unwrap();
+            let text = String::from_utf8(buf).unwrap();
+            let back = parse_decompositions_json("mem", &text).unwrap();
+            assert_eq!(back.len(), 1);
+            let b = &back[0].decomposition;
+            assert_eq!(b.terms.len(), 2, "{form:?}");
+            for (x, y) in b.terms.iter().zip(&d.terms) {
+                assert_eq!(x.frequency, y.frequency);
+                assert!((x.amplitude - y.amplitude).abs() <= 1e-16, "{form:?}");
+                assert!((x.phase - y.phase).abs() <= 1e-15, "{form:?}");
+            }
+            assert_eq!(b.stop_reason, d.stop_reason);
+            assert_eq!(b.refinement, d.refinement);
+            assert!(b.terms[1].frequency_sigma.is_nan());
+        }
+    }
+
+    #[test]
+    fn exp_form_of_real_input_splits_each_cosine() {
+        let d = sample();
+        let rows = report(&d, SeriesForm::Exp).rows();
+        assert_eq!(rows.len(), 4);
+        assert_eq!(rows[1].term.frequency, -0.3);
+        assert_eq!(rows[1].term.amplitude, 0.5);
+        assert_eq!(rows[1].term.phase, -0.5);
+        // A·cos(νt+φ) = A/2·e^{i(νt+φ)} + A/2·e^{−i(νt+φ)} at any t.
+        let t = 3.7;
+        let sum: f64 = rows
+            .iter()
+            .map(|r| r.term.amplitude * (r.term.frequency * t + r.term.phase).cos())
+            .sum();
+        assert!((sum - d.evaluate(t).re).abs() < 1e-15);
+    }
+
+    #[test]
+    fn table_has_paper_columns_and_unit() {
+        let d = sample();
+        let mut r = report(&d, SeriesForm::Sin);
+        let labels = [
+            Some(TermLabel {
+                combination: "φv − 2Φ6".into(),
+                coefficients: BTreeMap::from([("φv".into(), 1), ("Φ6".into(), -2)]),
+                residual: 1e-12,
+            }),
+            None,
+        ];
+        r.labels = Some(&labels);
+        let mut buf = Vec::new();
+        write_table(&mut buf, &[r]).unwrap();
+        let text = String::from_utf8(buf).unwrap();
+        let header = text.lines().nth(2).unwrap();
+        for col in ["N°", "amplitude", "phase (°)", "frequency (rad/days)", "period (days)", "σ(freq)", "identification"] {
+            assert!(header.contains(col), "{header}");
+        }
+        let first = text.lines().nth(3).unwrap();
+        assert!(first.ends_with("φv − 2Φ6"), "{first}");
+        // Sine phase = cosine phase + 90°.
+        assert!(first.contains(&format!("{:.6}", 0.5f64.to_degrees() + 90.0)), "{first}");
+        assert!(text.lines().nth(4).unwrap().ends_with("unknown"));
+    }
+
+    #[test]
+    fn reads_one_or_rejects_several() {
+        let d = sample();
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("d.json");
+        let mut buf = Vec::new();
+        write_json(&mut buf, &[report(&d, SeriesForm::Cos), report(&d, SeriesForm::Cos)]).unwrap();
+        std::fs::write(&path, &buf).unwrap();
+        assert_eq!(read_decompositions_json(&path).unwrap().len(), 2);
+        let e = read_decomposition_json(&path).unwrap_err();
+        assert!(e.to_string().contains("expected one decomposition, found 2"), "{e}");
+        std::fs::write(&path, b"{\"kind\": 3}").unwrap();
+        assert!(matches!(read_decomposition_json(&path), Err(IoError::Json { .. })));
+    }
+}

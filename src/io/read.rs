@@ -1,0 +1,621 @@
+//! Reading numeric columns from delimited text (CSV, TSV, whitespace-separated tables).
+//!
+//! The whole input is read into memory once, then only the selected columns are parsed,
+//! so a text column elsewhere in the file does no harm. Numbers are parsed with the
+//! standard library's correctly rounded `f64` parser; Fortran `D` exponents
+//! (`1.5D-03`) are accepted.
+
+use super::error::IoError;
+use std::io::Read;
+use std::path::Path;
+
+/// How fields are separated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Delimiter {
+    /// One byte, such as `,`, `;` or a tab. Quoted fields follow RFC 4180.
+    Byte(u8),
+    /// Runs of spaces and tabs, as in Fortran output.
+    Whitespace,
+}
+
+impl Delimiter {
+    /// Parses a user's choice: `,` `comma`, `;` `semicolon`, `tab` `\t`, `space`
+    /// `whitespace`, or any other single ASCII byte.
+    pub fn parse(text: &str) -> Option<Delimiter> {
+        match text {
+            "," | "comma" => Some(Delimiter::Byte(b',')),
+            ";" | "semicolon" => Some(Delimiter::Byte(b';')),
+            "tab" | "\\t" | "\t" => Some(Delimiter::Byte(b'\t')),
+            "space" | "spaces" | "whitespace" | " " => Some(Delimiter::Whitespace),
+            s if s.len() == 1 && s.as_bytes()[0].is_ascii() && s != "#" && s != "\"" => {
+                Some(Delimiter::Byte(s.as_bytes()[0]))
+            }
+            _ => None,
+        }
+    }
+
+    /// Guesses the delimiter: a `.tsv` file is tab-separated; otherwise the first line
+    /// that is not a comment decides (tab, then comma, then semicolon, else whitespace).
+    pub fn detect(file_name: &str, bytes: &[u8]) -> Delimiter {
+        if file_name.to_ascii_lowercase().ends_with(".tsv") {
+            return Delimiter::Byte(b'\t');
+        }
+        let first = bytes
+            .split(|&b| b == b'\n')
+            .map(trim_ascii)
+            .find(|l| !l.is_empty() && l[0] != b'#')
+            .unwrap_or(&[]);
+        for candidate in [b'\t', b',', b';'] {
+            if first.contains(&candidate) {
+                return Delimiter::Byte(candidate);
+            }
+        }
+        Delimiter::Whitespace
+    }
+}
+
+/// Options of [`read_columns`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CsvOptions {
+    /// The field separator. By default, `None`: detected by [`Delimiter::detect`].
+    pub delimiter: Option<Delimiter>,
+    /// Whether the first non-comment line holds column names. By default, `None`: it is a
+    /// header when any of its fields is not a number.
+    pub has_header: Option<bool>,
+}
+
+impl Default for CsvOptions {
+    fn default() -> Self {
+        Self {
+            delimiter: None,
+            has_header: None,
+        }
+    }
+}
+
+/// A column chosen by header name or by 1-based position (as in `cut` or gnuplot).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum ColumnRef {
+    /// A header name, matched exactly (after trimming spaces).
+    Name(String),
+    /// A 1-based column number.
+    Index(usize),
+}
+
+impl ColumnRef {
+    /// A positive integer is a position, anything else a name; a header name that is
+    /// itself a number still matches that name first (see [`read_columns`]).
+    pub fn parse(text: &str) -> ColumnRef {
+        match text.trim().parse::<usize>() {
+            Ok(i) if i >= 1 => ColumnRef::Index(i),
+            _ => ColumnRef::Name(text.trim().to_string()),
+        }
+    }
+}
+
+impl std::fmt::Display for ColumnRef {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ColumnRef::Name(n) => f.write_str(n),
+            ColumnRef::Index(i) => write!(f, "{i}"),
+        }
+    }
+}
+
+/// The raw bytes of an input and the name to show in messages.
+#[derive(Debug, Clone)]
+pub struct Source {
+    /// File name for messages (`<stdin>` for standard input).
+    pub name: String,
+    /// The whole content.
+    pub bytes: Vec<u8>,
+}
+
+impl Source {
+    /// Reads a whole file.
+    pub fn from_path(path: &Path) -> Result<Source, IoError> {
+        let name = path.display().to_string();
+        match std::fs::read(path) {
+            Ok(bytes) => Ok(Source { name, bytes }),
+            Err(source) => Err(IoError::Open { file: name, source }),
+        }
+    }
+    /// Reads standard input to its end.
+    pub fn stdin() -> Result<Source, IoError> {
+        let name = "<stdin>".to_string();
+        let mut bytes = Vec::new();
+        match std::io::stdin().lock().read_to_end(&mut bytes) {
+            Ok(_) => Ok(Source { name, bytes }),
+            Err(source) => Err(IoError::Open { file: name, source }),
+        }
+    }
+    /// `-` is standard input, anything else a path.
+    pub fn open(path_or_dash: &str) -> Result<Source, IoError> {
+        if path_or_dash == "-" {
+            Self::stdin()
+        } else {
+            Self::from_path(Path::new(path_or_dash))
+        }
+    }
+}
+
+/// Selected columns of a table, parsed as numbers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Columns {
+    /// File name for messages.
+    pub file: String,
+    /// Display name of each selected column (its header name, or its 1-based number).
+    pub names: Vec<String>,
+    /// `values[c][r]`: row `r` of selected column `c`.
+    pub values: Vec<Vec<f64>>,
+    /// 1-based file line of each data row, for messages.
+    pub lines: Vec<u64>,
+}
+
+impl Columns {
+    /// Number of data rows.
+    pub fn n_rows(&self) -> usize {
+        self.lines.len()
+    }
+
+    /// Time step and first time of selected column `index`, checked for uniform spacing:
+    /// `dt = (t_last − t_first)/(N − 1)`, and every step must be within
+    /// `relative_tolerance·dt` of it. The error names the first offending row.
+    pub fn uniform_time(&self, index: usize, relative_tolerance: f64) -> Result<(f64, f64), IoError> {
+        let t = &self.values[index];
+        let column = self.names[index].clone();
+        let n = t.len();
+        debug_assert!(n >= 2, "read_columns guarantees two rows");
+        let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
+        if !(dt > 0.0 && dt.is_finite()) {
+            let line = t
+                .windows(2)
+                .position(|w| w[1] <= w[0])
+                .map_or(self.lines[n - 1], |i| self.lines[i + 1]);
+            return Err(IoError::NonIncreasingTime {
+                file: self.file.clone(),
+                line,
+                column,
+                dt,
+            });
+        }
+        for (i, w) in t.windows(2).enumerate() {
+            let step = w[1] - w[0];
+            if (step - dt).abs() > relative_tolerance * dt {
+                return Err(IoError::NonUniformTime {
+                    file: self.file.clone(),
+                    line: self.lines[i + 1],
+                    column,
+                    text: format!("{}", w[1]),
+                    step,
+                    dt,
+                    relative_tolerance,
+                });
+            }
+        }
+        Ok((dt, t[0]))
+    }
+}
+
+/// The header names of a source (or `1`, `2`, … when it has none).
+pub fn column_names(source: &Source, options: &CsvOptions) -> Result<Vec<String>, IoError> {
+    let mut names = None;
+    let delimiter = options
+        .delimiter
+        .unwrap_or_else(|| Delimiter::detect(&source.name, &source.bytes));
+    for_each_record(source, delimiter, |_, fields| {
+        let header = is_header(options, fields);
+        names = Some(if header {
+            fields
+                .iter()
+                .map(|f| String::from_utf8_lossy(trim_ascii(f)).into_owned())
+                .collect()
+        } else {
+            (1..=fields.len()).map(|i| i.to_string()).collect()
+        });
+        Ok(false)
+    })?;
+    Ok(names.unwrap_or_default())
+}
+
+fn is_header(options: &CsvOptions, fields: &[&[u8]]) -> bool {
+    options
+        .has_header
+        .unwrap_or_else(|| fields.iter().any(|f| parse_number(f).is_none()))
+}
+
+/// Reads the selected columns of `source` as numbers.
+///
+/// Errors: [`IoError::Empty`] without data rows, [`IoError::SingleRow`] with only one,
+/// [`IoError::UnknownColumn`] (listing the available names), [`IoError::NotNumeric`] and
+/// [`IoError::NonFinite`] naming line, column and text, [`IoError::Malformed`] for a
+/// short row or broken quoting.
+pub fn read_columns(
+    source: &Source,
+    options: &CsvOptions,
+    select: &[ColumnRef],
+) -> Result<Columns, IoError> {
+    let delimiter = options
+        .delimiter
+        .unwrap_or_else(|| Delimiter::detect(&source.name, &source.bytes));
+    let file = source.name.clone();
+    let mut state: Option<Selection> = None;
+    let mut values: Vec<Vec<f64>> = vec![Vec::new(); select.len()];
+    let mut lines = Vec::new();
+
+    for_each_record(source, delimiter, |line, fields| {
+        if state.is_none() {
+            let header = is_header(options, fields);
+            let selection = Selection::resolve(&file, fields, header, select)?;
+            let capacity = source.bytes.len() / (fields.len().max(1) * 8 + 1);
+            for v in values.iter_mut() {
+                v.reserve(capacity);
+            }
+            lines.reserve(capacity);
+            state = Some(selection);
+            if header {
+                return Ok(true);
+            }
+        }
+        let selection = state.as_ref().expect("resolved on the first record");
+        if fields.len() < selection.min_fields {
+            return Err(IoError::Malformed {
+                file: file.clone(),
+                line,
+                message: format!(
+                    "{} fields, but column {} needs at least {}",
+                    fields.len(),
+                    selection.widest_name,
+                    selection.min_fields
+                ),
+            });
+        }
+        for (c, &index) in selection.indices.iter().enumerate() {
+            let cell = fields[index];
+            let value = parse_number(cell).ok_or_else(|| IoError::NotNumeric {
+                file: file.clone(),
+                line,
+                column: selection.names[c].clone(),
+                text: String::from_utf8_lossy(trim_ascii(cell)).into_owned(),
+            })?;
+            if !value.is_finite() {
+                return Err(IoError::NonFinite {
+                    file: file.clone(),
+                    line,
+                    column: selection.names[c].clone(),
+                    text: String::from_utf8_lossy(trim_ascii(cell)).into_owned(),
+                });
+            }
+            values[c].push(value);
+        }
+        lines.push(line);
+        Ok(true)
+    })?;
+
+    let names = match state {
+        Some(s) => s.names,
+        None => return Err(IoError::Empty { file }),
+    };
+    match lines.len() {
+        0 => Err(IoError::Empty { file }),
+        1 => Err(IoError::SingleRow {
+            file,
+            line: lines[0],
+        }),
+        _ => Ok(Columns {
+            file,
+            names,
+            values,
+            lines,
+        }),
+    }
+}
+
+/// The resolved column selection.
+struct Selection {
+    indices: Vec<usize>,
+    names: Vec<String>,
+    min_fields: usize,
+    widest_name: String,
+}
+
+impl Selection {
+    fn resolve(
+        file: &str,
+        first: &[&[u8]],
+        header: bool,
+        select: &[ColumnRef],
+    ) -> Result<Selection, IoError> {
+        let header_names: Vec<String> = if header {
+            first
+                .iter()
+                .map(|f| String::from_utf8_lossy(trim_ascii(f)).into_owned())
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let n = first.len();
+        let available = || {
+            if header {
+                format!(
+                    "{} (or a column number 1..={n})",
+                    header_names
+                        .iter()
+                        .map(|s| format!("{s:?}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            } else {
+                format!("column numbers 1..={n} (the file has no header)")
+            }
+        };
+        let mut indices = Vec::with_capacity(select.len());
+        let mut names = Vec::with_capacity(select.len());
+        for column in select {
+            let by_name = |name: &str| header_names.iter().position(|h| h == name);
+            let index = match column {
+                ColumnRef::Name(name) => by_name(name),
+                ColumnRef::Index(i) => by_name(&i.to_string()).or(Some(i - 1).filter(|&j| j < n)),
+            };
+            let Some(index) = index else {
+                return Err(IoError::UnknownColumn {
+                    file: file.to_string(),
+                    column: column.to_string(),
+                    available: available(),
+                });
+            };
+            indices.push(index);
+            names.push(if header {
+                header_names[index].clone()
+            } else {
+                (index + 1).to_string()
+            });
+        }
+        let widest = indices.iter().copied().enumerate().max_by_key(|&(_, i)| i);
+        Ok(Selection {
+            min_fields: widest.map_or(0, |(_, i)| i + 1),
+            widest_name: widest.map_or_else(String::new, |(c, _)| names[c].clone()),
+            indices,
+            names,
+        })
+    }
+}
+
+/// Calls `f(line, fields)` for every record that is not blank or a `#` comment; `f`
+/// returns `Ok(false)` to stop early.
+fn for_each_record<F>(source: &Source, delimiter: Delimiter, mut f: F) -> Result<(), IoError>
+where
+    F: FnMut(u64, &[&[u8]]) -> Result<bool, IoError>,
+{
+    let mut fields: Vec<&[u8]> = Vec::with_capacity(16);
+    match delimiter {
+        Delimiter::Whitespace => {
+            for (i, raw) in source.bytes.split(|&b| b == b'\n').enumerate() {
+                let line = trim_ascii(raw);
+                if line.is_empty() || line[0] == b'#' {
+                    continue;
+                }
+                fields.clear();
+                fields.extend(
+                    line.split(|b| b.is_ascii_whitespace())
+                        .filter(|s| !s.is_empty()),
+                );
+                if !f(i as u64 + 1, &fields)? {
+                    break;
+                }
+            }
+        }
+        Delimiter::Byte(byte) => {
+            let mut reader = csv::ReaderBuilder::new()
+                .delimiter(byte)
+                .has_headers(false)
+                .comment(Some(b'#'))
+                .flexible(true)
+                .from_reader(source.bytes.as_slice());
+            let mut record = csv::ByteRecord::new();
+            let mut spare: Vec<&[u8]> = Vec::with_capacity(16);
+            // csv's positions skip comment lines, so a cursor walks the data lines alongside.
+            let mut lines = DataLines {
+                bytes: &source.bytes,
+                cursor: 0,
+                line: 1,
+            };
+            loop {
+                match reader.read_byte_record(&mut record) {
+                    Ok(false) => break,
+                    Ok(true) => {}
+                    Err(e) => {
+                        return Err(IoError::Malformed {
+                            file: source.name.clone(),
+                            line: e.position().map_or(0, |p| p.line()),
+                            message: e.to_string(),
+                        })
+                    }
+                }
+                // A line of blanks is a record of blank fields: skip it like an empty line.
+                if record.iter().all(|f| trim_ascii(f).is_empty()) {
+                    continue;
+                }
+                let line = lines.next_data_line();
+                // A quoted field may hold line breaks.
+                for _ in 0..record.iter().flatten().filter(|&&b| b == b'\n').count() {
+                    lines.skip_line();
+                }
+                let mut row = recycle(std::mem::take(&mut spare));
+                row.extend(record.iter());
+                let more = f(line, &row)?;
+                spare = recycle(row);
+                if !more {
+                    break;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Walks the lines of a text that are neither blank nor `#` comments, as csv sees them.
+struct DataLines<'a> {
+    bytes: &'a [u8],
+    cursor: usize,
+    line: u64,
+}
+
+impl DataLines<'_> {
+    fn skip_line(&mut self) {
+        let rest = &self.bytes[self.cursor.min(self.bytes.len())..];
+        let len = rest.iter().position(|&b| b == b'\n').map_or(rest.len(), |p| p + 1);
+        self.cursor += len;
+        self.line += 1;
+    }
+    /// The 1-based number of the next data line, consumed.
+    fn next_data_line(&mut self) -> u64 {
+        while self.cursor < self.bytes.len() {
+            let rest = &self.bytes[self.cursor..];
+            let end = rest.iter().position(|&b| b == b'\n').unwrap_or(rest.len());
+            let text = &rest[..end];
+            let this = self.line;
+            self.skip_line();
+            if !(text.trim_ascii().is_empty() || text[0] == b'#') {
+                return this;
+            }
+        }
+        self.line
+    }
+}
+
+/// An empty vector with the allocation of `v`, for borrows of another lifetime (the
+/// in-place `collect` reuses the buffer), so each CSV record costs no allocation.
+fn recycle<'b>(mut v: Vec<&[u8]>) -> Vec<&'b [u8]> {
+    v.clear();
+    v.into_iter().map(|_| -> &'b [u8] { unreachable!() }).collect()
+}
+
+fn trim_ascii(bytes: &[u8]) -> &[u8] {
+    bytes.trim_ascii()
+}
+
+/// Parses a number, accepting Fortran `D`/`d` exponents (`1.25D+02`). Returns `None` for
+/// text that is not a number; NaN and infinities parse (the caller rejects them by name).
+pub fn parse_number(cell: &[u8]) -> Option<f64> {
+    let cell = trim_ascii(cell);
+    if cell.is_empty() {
+        return None;
+    }
+    if let Some(pos) = cell.iter().position(|&b| b == b'D' || b == b'd') {
+        // Only a digit or a point before and a sign or digit after make a Fortran exponent.
+        let ok_before = pos > 0 && (cell[pos - 1].is_ascii_digit() || cell[pos - 1] == b'.');
+        let ok_after = cell
+            .get(pos + 1)
+            .is_some_and(|&b| b.is_ascii_digit() || b == b'+' || b == b'-');
+        if !(ok_before && ok_after) || cell.len() > 64 {
+            return None;
+        }
+        let mut buffer = [0u8; 64];
+        buffer[..cell.len()].copy_from_slice(cell);
+        buffer[pos] = b'e';
+        return std::str::from_utf8(&buffer[..cell.len()])
+            .ok()?
+            .parse()
+            .ok();
+    }
+    std::str::from_utf8(cell).ok()?.parse().ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn src(text: &str) -> Source {
+        Source {
+            name: "t.csv".into(),
+            bytes: text.as_bytes().to_vec(),
+        }
+    }
+
+    #[test]
+    fn parses_fortran_and_scientific_numbers() {
+        assert_eq!(parse_number(b" 1.5D-03 "), Some(1.5e-3));
+        assert_eq!(parse_number(b"-2.25d+02"), Some(-225.0));
+        assert_eq!(parse_number(b"3E2"), Some(300.0));
+        assert_eq!(parse_number(b".5"), Some(0.5));
+        assert_eq!(parse_number(b"abc"), None);
+        assert_eq!(parse_number(b"1.0Dx"), None);
+        assert_eq!(parse_number(b""), None);
+        assert!(parse_number(b"NaN").unwrap().is_nan());
+    }
+
+    #[test]
+    fn detects_delimiters() {
+        assert_eq!(Delimiter::detect("a.tsv", b"a b"), Delimiter::Byte(b'\t'));
+        assert_eq!(Delimiter::detect("a.csv", b"# x;y\na;b\n"), Delimiter::Byte(b';'));
+        assert_eq!(Delimiter::detect("a.csv", b"a,b\n"), Delimiter::Byte(b','));
+        assert_eq!(Delimiter::detect("a.dat", b"  1.0  2.0\n"), Delimiter::Whitespace);
+    }
+
+    #[test]
+    fn reads_by_name_and_index_with_comments() {
+        let s = src("# comment\nt, x ,y\n0,1,2\n# mid comment\n1,3,4\n\n2,5,6\n");
+        let c = read_columns(
+            &s,
+            &CsvOptions::default(),
+            &[ColumnRef::parse("y"), ColumnRef::parse("1")],
+        )
+        .unwrap();
+        assert_eq!(c.names, vec!["y", "t"]);
+        assert_eq!(c.values, vec![vec![2.0, 4.0, 6.0], vec![0.0, 1.0, 2.0]]);
+        assert_eq!(c.lines, vec![3, 5, 7]);
+        let x = read_columns(&s, &CsvOptions::default(), &[ColumnRef::parse("x")]).unwrap();
+        assert_eq!(x.values[0], vec![1.0, 3.0, 5.0]);
+    }
+
+    #[test]
+    fn headerless_whitespace_with_fortran_exponents() {
+        let s = src("# t x\n  0.0D+00   1.0D+00\n  1.0D+00  -2.5D-01\n");
+        let c = read_columns(&s, &CsvOptions::default(), &[ColumnRef::Index(2)]).unwrap();
+        assert_eq!(c.names, vec!["2"]);
+        assert_eq!(c.values[0], vec![1.0, -0.25]);
+    }
+
+    #[test]
+    fn errors_name_line_column_and_text() {
+        let s = src("t,x\n0,1\n1,abc\n");
+        let e = read_columns(&s, &CsvOptions::default(), &[ColumnRef::parse("x")]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "t.csv: line 3, column x: not a number: \"abc\""
+        );
+        let e = read_columns(&s, &CsvOptions::default(), &[ColumnRef::parse("z")]).unwrap_err();
+        assert!(e.to_string().contains("available: \"t\", \"x\""), "{e}");
+        let e = read_columns(&src("t,x\n0,inf\n1,2\n"), &CsvOptions::default(), &[ColumnRef::Index(2)])
+            .unwrap_err();
+        assert!(matches!(e, IoError::NonFinite { line: 2, .. }), "{e}");
+        let e = read_columns(&src("t,x\n"), &CsvOptions::default(), &[ColumnRef::Index(1)]).unwrap_err();
+        assert!(matches!(e, IoError::Empty { .. }), "{e}");
+        let e = read_columns(&src(""), &CsvOptions::default(), &[ColumnRef::Index(1)]).unwrap_err();
+        assert!(matches!(e, IoError::Empty { .. }), "{e}");
+        let e = read_columns(&src("t,x\n0,1\n"), &CsvOptions::default(), &[ColumnRef::Index(1)])
+            .unwrap_err();
+        assert!(matches!(e, IoError::SingleRow { line: 2, .. }), "{e}");
+        let e = read_columns(&src("t,x\n0,1\n1\n"), &CsvOptions::default(), &[ColumnRef::Index(2)])
+            .unwrap_err();
+        assert!(matches!(e, IoError::Malformed { line: 3, .. }), "{e}");
+    }
+
+    #[test]
+    fn uniform_time_names_first_bad_row() {
+        let s = src("t,x\n0,0\n1,0\n2,0\n3.5,0\n4,0\n5,0\n");
+        let c = read_columns(&s, &CsvOptions::default(), &[ColumnRef::parse("t")]).unwrap();
+        let e = c.uniform_time(0, 1e-6).unwrap_err();
+        assert!(matches!(e, IoError::NonUniformTime { line: 5, .. }), "{e}");
+        let s = src("t\n0\n0.5\n1.0\n1.5\n");
+        let c = read_columns(&s, &CsvOptions::default(), &[ColumnRef::parse("t")]).unwrap();
+        assert_eq!(c.uniform_time(0, 1e-9).unwrap(), (0.5, 0.0));
+        let s = src("t\n3\n2\n1\n");
+        let c = read_columns(&s, &CsvOptions::default(), &[ColumnRef::parse("t")]).unwrap();
+        assert!(matches!(
+            c.uniform_time(0, 1e-9).unwrap_err(),
+            IoError::NonIncreasingTime { line: 3, .. }
+        ));
+    }
+}
