@@ -57,7 +57,8 @@ pub enum IoError {
     /// The time column is not uniformly spaced (or not increasing).
     #[error(
         "{file}: line {line}, column {column}: time {text} is not uniformly spaced: \
-         step {step:e} differs from dt = {dt:e} by more than {relative_tolerance:e} relative"
+         step {step:e} differs from the median step {dt:e} by more than \
+         {relative_tolerance:e} relative"
     )]
     NonUniformTime {
         file: String,
@@ -69,7 +70,7 @@ pub enum IoError {
         relative_tolerance: f64,
     },
     /// The time column does not increase.
-    #[error("{file}: line {line}, column {column}: time does not increase (dt = {dt:e})")]
+    #[error("{file}: line {line}, column {column}: time does not increase (step {dt:e})")]
     NonIncreasingTime {
         file: String,
         line: u64,

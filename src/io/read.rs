@@ -159,36 +159,36 @@ impl Columns {
     }
 
     /// Time step and first time of selected column `index`, checked for uniform spacing:
-    /// `dt = (t_last − t_first)/(N − 1)`, and every step must be within
-    /// `relative_tolerance·dt` of it. The error names the first offending row.
+    /// every step must be within `relative_tolerance` of the median step (so one glitch is
+    /// blamed on its own row), and the returned `dt = (t_last − t_first)/(N − 1)`. The
+    /// error names the first offending row.
     pub fn uniform_time(&self, index: usize, relative_tolerance: f64) -> Result<(f64, f64), IoError> {
         let t = &self.values[index];
         let column = self.names[index].clone();
         let n = t.len();
         debug_assert!(n >= 2, "read_columns guarantees two rows");
-        let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
-        if !(dt > 0.0 && dt.is_finite()) {
-            let line = t
-                .windows(2)
-                .position(|w| w[1] <= w[0])
-                .map_or(self.lines[n - 1], |i| self.lines[i + 1]);
+        if let Some(i) = t.windows(2).position(|w| !(w[1] > w[0])) {
             return Err(IoError::NonIncreasingTime {
                 file: self.file.clone(),
-                line,
+                line: self.lines[i + 1],
                 column,
-                dt,
+                dt: t[i + 1] - t[i],
             });
         }
+        let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+        let middle = steps.len() / 2;
+        let median = *steps.select_nth_unstable_by(middle, f64::total_cmp).1;
+        let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
         for (i, w) in t.windows(2).enumerate() {
             let step = w[1] - w[0];
-            if (step - dt).abs() > relative_tolerance * dt {
+            if (step - median).abs() > relative_tolerance * median {
                 return Err(IoError::NonUniformTime {
                     file: self.file.clone(),
                     line: self.lines[i + 1],
                     column,
                     text: format!("{}", w[1]),
                     step,
-                    dt,
+                    dt: median,
                     relative_tolerance,
                 });
             }
@@ -616,6 +616,13 @@ mod tests {
         assert!(matches!(
             c.uniform_time(0, 1e-9).unwrap_err(),
             IoError::NonIncreasingTime { line: 3, .. }
+        ));
+        // A shift from row 7 on: row 7 is blamed, not the first row.
+        let s = src("t\n0\n1\n2\n3\n4\n5.5\n6.5\n7.5\n");
+        let c = read_columns(&s, &CsvOptions::default(), &[ColumnRef::parse("t")]).unwrap();
+        assert!(matches!(
+            c.uniform_time(0, 1e-6).unwrap_err(),
+            IoError::NonUniformTime { line: 7, .. }
         ));
     }
 }

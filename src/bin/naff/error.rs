@@ -74,3 +74,26 @@ impl From<std::io::Error> for CliError {
         }
     }
 }
+
+impl From<naff::io::IoError> for CliError {
+    fn from(e: naff::io::IoError) -> Self {
+        match e {
+            e if e.is_broken_pipe() => Self {
+                kind: Kind::BrokenPipe,
+                message: String::new(),
+            },
+            // The file is fine; the argument names a column it does not have.
+            e @ naff::io::IoError::UnknownColumn { .. } => CliError::usage(e.to_string()),
+            e => CliError::data(e.to_string()),
+        }
+    }
+}
+
+impl From<naff::plot::PlotError> for CliError {
+    fn from(e: naff::plot::PlotError) -> Self {
+        match e {
+            e @ naff::plot::PlotError::InvalidSize { .. } => CliError::usage(e.to_string()),
+            e => CliError::data(e.to_string()),
+        }
+    }
+}

@@ -3,6 +3,7 @@
 //! Exit codes: 0 on success, 2 on usage errors, 1 on data errors. A broken pipe is not an
 //! error.
 
+mod args;
 mod cmd;
 mod error;
 
@@ -35,10 +36,22 @@ enum Command {
 fn main() {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
-        Err(e) => {
-            // clap prints help/version to stdout with exit 0, usage errors with exit 2.
+        Err(e) if !e.use_stderr() => {
+            // --help and --version go to stdout with exit 0.
             let _ = e.print();
-            std::process::exit(if e.use_stderr() { 2 } else { 0 });
+            std::process::exit(0);
+        }
+        Err(e) => {
+            // A usage error is one line (clap's first paragraph, joined), exit 2.
+            let rendered = e.render().to_string();
+            let line: Vec<&str> = rendered
+                .lines()
+                .map(str::trim)
+                .skip_while(|l| l.is_empty())
+                .take_while(|l| !l.is_empty() && !l.starts_with("Usage:"))
+                .collect();
+            eprintln!("naff: {}", line.join(" ").trim_start_matches("error: "));
+            std::process::exit(2);
         }
     };
     let result = match cli.command {
