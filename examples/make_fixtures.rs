@@ -101,7 +101,10 @@ fn big() -> String {
                     if nu.abs() < 1e-3 || nu.abs() > 3.0 {
                         continue;
                     }
-                    if terms.iter().any(|&(m, _, _): &(f64, f64, f64)| (m - nu).abs() < 0.01) {
+                    if terms
+                        .iter()
+                        .any(|&(m, _, _): &(f64, f64, f64)| (m - nu).abs() < 0.01)
+                    {
                         continue;
                     }
                     let index = terms.len() as f64;
@@ -155,6 +158,8 @@ fn main() {
     write(
         &dir,
         "nonuniform.csv",
-        &small("t,x", |n| (n >= 7).then(|| format!("{},{n}", n as f64 + 0.5))),
+        &small("t,x", |n| {
+            (n >= 7).then(|| format!("{},{n}", n as f64 + 0.5))
+        }),
     );
 }

@@ -17,11 +17,19 @@ impl Jet {
         Self { v, d1, d2 }
     }
     pub const fn constant(v: f64) -> Self {
-        Self { v, d1: 0.0, d2: 0.0 }
+        Self {
+            v,
+            d1: 0.0,
+            d2: 0.0,
+        }
     }
     /// The independent variable itself at `x`.
     pub const fn variable(x: f64) -> Self {
-        Self { v: x, d1: 1.0, d2: 0.0 }
+        Self {
+            v: x,
+            d1: 1.0,
+            d2: 0.0,
+        }
     }
     pub fn scale(self, k: f64) -> Self {
         Self::new(self.v * k, self.d1 * k, self.d2 * k)
@@ -89,8 +97,7 @@ mod tests {
         let f = s / (x * x);
         let xv: f64 = 0.7;
         let d1 = xv.cos() / xv.powi(2) - 2.0 * xv.sin() / xv.powi(3);
-        let d2 = -xv.sin() / xv.powi(2) - 4.0 * xv.cos() / xv.powi(3)
-            + 6.0 * xv.sin() / xv.powi(4);
+        let d2 = -xv.sin() / xv.powi(2) - 4.0 * xv.cos() / xv.powi(3) + 6.0 * xv.sin() / xv.powi(4);
         assert!((f.v - xv.sin() / xv.powi(2)).abs() < 1e-15);
         assert!((f.d1 - d1).abs() < 1e-14);
         assert!((f.d2 - d2).abs() < 1e-13);

@@ -5,18 +5,18 @@
 
 pub mod alias;
 pub mod engine;
+pub mod error;
+pub mod identify;
+mod jet;
 mod naff_loop;
+pub mod ode;
 mod orthogonal;
 mod polish;
 mod refine;
-mod spectrum;
-mod jet;
-pub mod window;
-pub mod error;
-pub mod identify;
-pub mod ode;
 pub mod series;
+mod spectrum;
 pub mod term;
+pub mod window;
 
 #[cfg(feature = "titan")]
 pub mod celestial;

@@ -61,7 +61,10 @@ impl Basis {
         let (new, previous) = found.split_last().expect("a term to add");
         let w = new.omega;
         if !self.real {
-            let overlaps: Vec<f64> = previous.iter().map(|f| window.overlap(w - f.omega)).collect();
+            let overlaps: Vec<f64> = previous
+                .iter()
+                .map(|f| window.overlap(w - f.omega))
+                .collect();
             return self.main.push(&overlaps, 1.0);
         }
         let cos_overlaps: Vec<f64> = previous
@@ -248,7 +251,15 @@ pub(crate) fn run(naff: &Naff, series: &Series) -> Result<Decomposition> {
         leak = spectrum.update(&components);
     }
 
-    let refinement = rerefine(naff, &projector, window, real, bin, &mut found, &mut components);
+    let refinement = rerefine(
+        naff,
+        &projector,
+        window,
+        real,
+        bin,
+        &mut found,
+        &mut components,
+    );
 
     let mut residual_samples = residual(series, &components);
     let mut polished = false;

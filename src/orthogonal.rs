@@ -122,6 +122,9 @@ mod tests {
         for (g, w) in got.iter().zip(x) {
             assert!((g - w).norm() < 1e-14);
         }
-        assert!(gs.push(&[4.0, 1.0, 0.5], 4.0).is_err(), "a repeated function is dependent");
+        assert!(
+            gs.push(&[4.0, 1.0, 0.5], 4.0).is_err(),
+            "a repeated function is dependent"
+        );
     }
 }

@@ -91,7 +91,9 @@ impl Projector {
         };
         // Phasors are anchor × table with both factors from sin_cos, so no error accumulates;
         // a block near √N balances the two tables.
-        let block = ((len as f64).sqrt() as usize).next_power_of_two().clamp(16, 4096);
+        let block = ((len as f64).sqrt() as usize)
+            .next_power_of_two()
+            .clamp(16, 4096);
         Self {
             len,
             half,
@@ -425,7 +427,9 @@ pub(crate) fn maximize(
 /// Phasors are anchor × table, both from `sin_cos`, so the error does not grow with N.
 pub(crate) fn synthesize(components: &[Component], len: usize) -> Vec<Complex64> {
     let half = 0.5 * (len as f64 - 1.0);
-    let block = ((len as f64).sqrt() as usize).next_power_of_two().clamp(16, 4096);
+    let block = ((len as f64).sqrt() as usize)
+        .next_power_of_two()
+        .clamp(16, 4096);
     let mut out = vec![Complex64::new(0.0, 0.0); len];
     let mut table = vec![Complex64::new(0.0, 0.0); block];
     for c in components {

@@ -73,7 +73,10 @@ impl CoarseSpectrum {
         let half_width =
             local_update_half_width_bins(window.order()) * fft_len.div_ceil(len).max(1);
         let edge = TAU * (half_width as f64 + 0.5) / fft_len as f64;
-        let edge_kernel = window.overlap(edge).abs().max(window.overlap(edge * 1.01).abs());
+        let edge_kernel = window
+            .overlap(edge)
+            .abs()
+            .max(window.overlap(edge * 1.01).abs());
         let mut out = Self {
             real,
             fft_len,
@@ -166,7 +169,10 @@ impl CoarseSpectrum {
         let centre = (omega.rem_euclid(TAU) / self.bin_width()).round() as i64;
         let half = self.half_width as i64;
         let (lo, hi) = if self.real {
-            ((centre - half).max(0), (centre + half).min(self.n_bins() as i64 - 1))
+            (
+                (centre - half).max(0),
+                (centre + half).min(self.n_bins() as i64 - 1),
+            )
         } else {
             (centre - half, centre + half)
         };

@@ -48,7 +48,10 @@ impl HannWindow {
     /// # Panics
     /// If `len < 2·p + 2` (the engine validates lengths before planning).
     pub fn new(order: u32, len: usize) -> Self {
-        assert!(len >= 2 * order as usize + 2, "window longer than the series");
+        assert!(
+            len >= 2 * order as usize + 2,
+            "window longer than the series"
+        );
         let p = order;
         let central = binomial(2 * p, p);
         let harmonics: Vec<f64> = (0..=p).map(|m| binomial(2 * p, p + m) / central).collect();
@@ -210,9 +213,16 @@ mod tests {
                 let jet = w.overlap_jet(Jet::variable(delta));
                 let (g, g1, g2) = direct_overlap(&w, delta);
                 let scale = len as f64;
-                assert!((jet.v - g).abs() < 1e-13, "p={p} bins={bins}: {} vs {g}", jet.v);
+                assert!(
+                    (jet.v - g).abs() < 1e-13,
+                    "p={p} bins={bins}: {} vs {g}",
+                    jet.v
+                );
                 assert!((jet.d1 - g1).abs() < 1e-13 * scale, "p={p} bins={bins} d1");
-                assert!((jet.d2 - g2).abs() < 1e-13 * scale * scale, "p={p} bins={bins} d2");
+                assert!(
+                    (jet.d2 - g2).abs() < 1e-13 * scale * scale,
+                    "p={p} bins={bins} d2"
+                );
             }
         }
     }

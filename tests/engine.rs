@@ -30,7 +30,11 @@ fn check_complex(lines: &[Line], len: usize, freq_tol: f64, amp_tol: f64) {
     let d = naff.decompose(&series).unwrap();
     assert_eq!(d.terms.len(), lines.len(), "{:?}", d.stop_reason);
     let (df, da) = worst_errors(lines, &d.terms);
-    eprintln!("complex K={} N={len}: df={df:.2e} da={da:.2e} iters={}", lines.len(), d.refinement.iterations);
+    eprintln!(
+        "complex K={} N={len}: df={df:.2e} da={da:.2e} iters={}",
+        lines.len(),
+        d.refinement.iterations
+    );
     assert!(df < freq_tol, "N={len} frequency error {df:e}");
     assert!(da < amp_tol, "N={len} amplitude error {da:e}");
 }

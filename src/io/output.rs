@@ -71,7 +71,11 @@ impl TermLabel {
     fn conjugate(&self) -> TermLabel {
         TermLabel {
             combination: format!("−({})", self.combination),
-            coefficients: self.coefficients.iter().map(|(k, v)| (k.clone(), -v)).collect(),
+            coefficients: self
+                .coefficients
+                .iter()
+                .map(|(k, v)| (k.clone(), -v))
+                .collect(),
             residual: -self.residual,
         }
     }
@@ -341,7 +345,11 @@ impl DecompositionJson {
         let kind = match self.kind.as_str() {
             "real" => SignalKind::Real,
             "complex" => SignalKind::Complex,
-            other => return Err(bad(format!("kind must be \"real\" or \"complex\", got {other:?}"))),
+            other => {
+                return Err(bad(format!(
+                    "kind must be \"real\" or \"complex\", got {other:?}"
+                )))
+            }
         };
         if !self.series.allowed_for(kind) {
             return Err(bad(format!(
@@ -715,7 +723,7 @@ pub fn write_table<W: Write>(mut out: W, reports: &[Report<'_>]) -> Result<(), I
         let period_header = format!("period ({period_unit})");
         write!(
             out,
-            "{:>4}  {:>22}  {:>12}  {:>24}  {:>16}  {:>10}",
+            "{:>4}  {:>22}  {:>16}  {:>24}  {:>16}  {:>10}",
             "N°", "amplitude", "phase (°)", frequency_header, period_header, "σ(freq)"
         )?;
         if identified {
@@ -726,13 +734,13 @@ pub fn write_table<W: Write>(mut out: W, reports: &[Report<'_>]) -> Result<(), I
             let t = row.term;
             write!(
                 out,
-                "{:>4}  {:>22.15e}  {:>12.6}  {:>24.16e}  {:>16.9e}  {:>10.2e}",
+                "{:>4}  {:>22}  {:>16.10}  {:>24}  {:>16}  {:>10}",
                 row.index,
-                t.amplitude,
+                sci(t.amplitude, 15),
                 t.phase.to_degrees(),
-                t.frequency,
-                t.period() * period_scale,
-                t.frequency_sigma
+                sci(t.frequency, 16),
+                sci(t.period() * period_scale, 9),
+                sci(t.frequency_sigma, 2)
             )?;
             if identified {
                 let label = row
@@ -745,6 +753,19 @@ pub fn write_table<W: Write>(mut out: W, reports: &[Report<'_>]) -> Result<(), I
         }
     }
     Ok(())
+}
+
+/// Scientific notation with a signed two-digit exponent, as in Fortran and C
+/// (`1.500e-03`); non-finite values print as `inf`, `-inf` or `NaN`.
+fn sci(x: f64, digits: usize) -> String {
+    if !x.is_finite() {
+        return x.to_string();
+    }
+    let text = format!("{x:.digits$e}");
+    let (mantissa, exponent) = text.split_once('e').expect("`e` format has an exponent");
+    let exponent: i32 = exponent.parse().expect("an integer exponent");
+    let sign = if exponent < 0 { '-' } else { '+' };
+    format!("{mantissa}e{sign}{:02}", exponent.abs())
 }
 
 #[cfg(test)]
@@ -804,6 +825,14 @@ mod tests {
     }
 
     #[test]
+    fn scientific_notation_has_signed_exponents() {
+        assert_eq!(sci(1.5e-3, 3), "1.500e-03");
+        assert_eq!(sci(-2.0, 1), "-2.0e+00");
+        assert_eq!(sci(6.02e123, 2), "6.02e+123");
+        assert_eq!(sci(f64::INFINITY, 2), "inf");
+    }
+
+    #[test]
     fn json_round_trips_in_every_form() {
         let d = sample();
         for form in [SeriesForm::Cos, SeriesForm::Sin, SeriesForm::Exp] {
@@ -859,13 +888,24 @@ mod tests {
         write_table(&mut buf, &[r]).unwrap();
         let text = String::from_utf8(buf).unwrap();
         let header = text.lines().nth(2).unwrap();
-        for col in ["N°", "amplitude", "phase (°)", "frequency (rad/days)", "period (days)", "σ(freq)", "identification"] {
+        for col in [
+            "N°",
+            "amplitude",
+            "phase (°)",
+            "frequency (rad/days)",
+            "period (days)",
+            "σ(freq)",
+            "identification",
+        ] {
             assert!(header.contains(col), "{header}");
         }
         let first = text.lines().nth(3).unwrap();
         assert!(first.ends_with("φv − 2Φ6"), "{first}");
         // Sine phase = cosine phase + 90°.
-        assert!(first.contains(&format!("{:.6}", 0.5f64.to_degrees() + 90.0)), "{first}");
+        assert!(
+            first.contains(&format!("{:.10}", 0.5f64.to_degrees() + 90.0)),
+            "{first}"
+        );
         assert!(text.lines().nth(4).unwrap().ends_with("unknown"));
     }
 
@@ -875,12 +915,23 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("d.json");
         let mut buf = Vec::new();
-        write_json(&mut buf, &[report(&d, SeriesForm::Cos), report(&d, SeriesForm::Cos)]).unwrap();
+        write_json(
+            &mut buf,
+            &[report(&d, SeriesForm::Cos), report(&d, SeriesForm::Cos)],
+        )
+        .unwrap();
         std::fs::write(&path, &buf).unwrap();
         assert_eq!(read_decompositions_json(&path).unwrap().len(), 2);
         let e = read_decomposition_json(&path).unwrap_err();
-        assert!(e.to_string().contains("expected one decomposition, found 2"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("expected one decomposition, found 2"),
+            "{e}"
+        );
         std::fs::write(&path, b"{\"kind\": 3}").unwrap();
-        assert!(matches!(read_decomposition_json(&path), Err(IoError::Json { .. })));
+        assert!(matches!(
+            read_decomposition_json(&path),
+            Err(IoError::Json { .. })
+        ));
     }
 }

@@ -162,7 +162,11 @@ impl Columns {
     /// every step must be within `relative_tolerance` of the median step (so one glitch is
     /// blamed on its own row), and the returned `dt = (t_last − t_first)/(N − 1)`. The
     /// error names the first offending row.
-    pub fn uniform_time(&self, index: usize, relative_tolerance: f64) -> Result<(f64, f64), IoError> {
+    pub fn uniform_time(
+        &self,
+        index: usize,
+        relative_tolerance: f64,
+    ) -> Result<(f64, f64), IoError> {
         let t = &self.values[index];
         let column = self.names[index].clone();
         let n = t.len();
@@ -464,7 +468,10 @@ struct DataLines<'a> {
 impl DataLines<'_> {
     fn skip_line(&mut self) {
         let rest = &self.bytes[self.cursor.min(self.bytes.len())..];
-        let len = rest.iter().position(|&b| b == b'\n').map_or(rest.len(), |p| p + 1);
+        let len = rest
+            .iter()
+            .position(|&b| b == b'\n')
+            .map_or(rest.len(), |p| p + 1);
         self.cursor += len;
         self.line += 1;
     }
@@ -488,7 +495,9 @@ impl DataLines<'_> {
 /// in-place `collect` reuses the buffer), so each CSV record costs no allocation.
 fn recycle<'b>(mut v: Vec<&[u8]>) -> Vec<&'b [u8]> {
     v.clear();
-    v.into_iter().map(|_| -> &'b [u8] { unreachable!() }).collect()
+    v.into_iter()
+        .map(|_| -> &'b [u8] { unreachable!() })
+        .collect()
 }
 
 fn trim_ascii(bytes: &[u8]) -> &[u8] {
@@ -548,9 +557,15 @@ mod tests {
     #[test]
     fn detects_delimiters() {
         assert_eq!(Delimiter::detect("a.tsv", b"a b"), Delimiter::Byte(b'\t'));
-        assert_eq!(Delimiter::detect("a.csv", b"# x;y\na;b\n"), Delimiter::Byte(b';'));
+        assert_eq!(
+            Delimiter::detect("a.csv", b"# x;y\na;b\n"),
+            Delimiter::Byte(b';')
+        );
         assert_eq!(Delimiter::detect("a.csv", b"a,b\n"), Delimiter::Byte(b','));
-        assert_eq!(Delimiter::detect("a.dat", b"  1.0  2.0\n"), Delimiter::Whitespace);
+        assert_eq!(
+            Delimiter::detect("a.dat", b"  1.0  2.0\n"),
+            Delimiter::Whitespace
+        );
     }
 
     #[test]
@@ -587,18 +602,35 @@ mod tests {
         );
         let e = read_columns(&s, &CsvOptions::default(), &[ColumnRef::parse("z")]).unwrap_err();
         assert!(e.to_string().contains("available: \"t\", \"x\""), "{e}");
-        let e = read_columns(&src("t,x\n0,inf\n1,2\n"), &CsvOptions::default(), &[ColumnRef::Index(2)])
-            .unwrap_err();
+        let e = read_columns(
+            &src("t,x\n0,inf\n1,2\n"),
+            &CsvOptions::default(),
+            &[ColumnRef::Index(2)],
+        )
+        .unwrap_err();
         assert!(matches!(e, IoError::NonFinite { line: 2, .. }), "{e}");
-        let e = read_columns(&src("t,x\n"), &CsvOptions::default(), &[ColumnRef::Index(1)]).unwrap_err();
+        let e = read_columns(
+            &src("t,x\n"),
+            &CsvOptions::default(),
+            &[ColumnRef::Index(1)],
+        )
+        .unwrap_err();
         assert!(matches!(e, IoError::Empty { .. }), "{e}");
         let e = read_columns(&src(""), &CsvOptions::default(), &[ColumnRef::Index(1)]).unwrap_err();
         assert!(matches!(e, IoError::Empty { .. }), "{e}");
-        let e = read_columns(&src("t,x\n0,1\n"), &CsvOptions::default(), &[ColumnRef::Index(1)])
-            .unwrap_err();
+        let e = read_columns(
+            &src("t,x\n0,1\n"),
+            &CsvOptions::default(),
+            &[ColumnRef::Index(1)],
+        )
+        .unwrap_err();
         assert!(matches!(e, IoError::SingleRow { line: 2, .. }), "{e}");
-        let e = read_columns(&src("t,x\n0,1\n1\n"), &CsvOptions::default(), &[ColumnRef::Index(2)])
-            .unwrap_err();
+        let e = read_columns(
+            &src("t,x\n0,1\n1\n"),
+            &CsvOptions::default(),
+            &[ColumnRef::Index(2)],
+        )
+        .unwrap_err();
         assert!(matches!(e, IoError::Malformed { line: 3, .. }), "{e}");
     }
 

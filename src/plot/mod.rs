@@ -153,7 +153,10 @@ mod tests {
     #[test]
     fn rejects_silly_sizes() {
         assert!(check_size(1600, 1000).is_ok());
-        assert!(matches!(check_size(10, 1000), Err(PlotError::InvalidSize { .. })));
+        assert!(matches!(
+            check_size(10, 1000),
+            Err(PlotError::InvalidSize { .. })
+        ));
         assert!(check_size(1600, 100_000).is_err());
     }
 
@@ -167,15 +170,22 @@ mod tests {
         {
             let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
             root.fill(&WHITE).unwrap();
-            root.draw_text("φv − 2Φ6 10°", &(FONT, 30).into_font().color(&BLACK), (10, 30))
-                .unwrap();
+            root.draw_text(
+                "φv − 2Φ6 10°",
+                &(FONT, 30).into_font().color(&BLACK),
+                (10, 30),
+            )
+            .unwrap();
             root.present().unwrap();
         }
         let dark = |x: u32, y: u32| {
             let i = ((y * w + x) * 3) as usize;
             buffer[i] < 128 && buffer[i + 1] < 128 && buffer[i + 2] < 128
         };
-        let inside = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).filter(|&(x, y)| dark(x, y)).count();
+        let inside = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .filter(|&(x, y)| dark(x, y))
+            .count();
         assert!(inside > 200, "only {inside} text pixels");
         // Nothing above the text's line box.
         assert!((0..w).all(|x| (0..20).all(|y| !dark(x, y))));

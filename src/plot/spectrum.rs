@@ -51,13 +51,19 @@ pub fn amplitude_spectrum(series: &Series, window_order: u32, padding: usize) ->
             true
         }
     };
-    rustfft::FftPlanner::new().plan_fft_forward(m).process(&mut buffer);
+    rustfft::FftPlanner::new()
+        .plan_fft_forward(m)
+        .process(&mut buffer);
     let step = TAU / (m as f64 * series.dt());
     let (mut frequency, mut amplitude) = (Vec::new(), Vec::new());
     if complex {
         // Reorder to ascending frequency: bins m/2+1..m are the negative ones.
         for k in (m / 2 + 1..m).chain(0..=m / 2) {
-            let signed = if k > m / 2 { k as f64 - m as f64 } else { k as f64 };
+            let signed = if k > m / 2 {
+                k as f64 - m as f64
+            } else {
+                k as f64
+            };
             frequency.push(signed * step);
             amplitude.push(buffer[k].norm() / weight);
         }
@@ -197,7 +203,15 @@ where
         }
         let y = (y_lo..y_hi).log_scale();
         if figure.log_x {
-            draw_panel(area, (x_lo..x_hi).log_scale(), y, panel, figure, &curves, &markers)?;
+            draw_panel(
+                area,
+                (x_lo..x_hi).log_scale(),
+                y,
+                panel,
+                figure,
+                &curves,
+                &markers,
+            )?;
         } else {
             draw_panel(area, x_lo..x_hi, y, panel, figure, &curves, &markers)?;
         }
@@ -237,7 +251,15 @@ fn curves(s: &AmplitudeSpectrum, figure: &SpectrumFigure<'_>, y_floor: f64) -> V
     let key: fn(f64) -> f64 = if figure.log_x { f64::ln } else { |x| x };
     let mut out = Vec::new();
     for (name, mut points, color) in [
-        (if s.complex && !signed { "ν > 0" } else { "spectrum" }, positive, POSITIVE),
+        (
+            if s.complex && !signed {
+                "ν > 0"
+            } else {
+                "spectrum"
+            },
+            positive,
+            POSITIVE,
+        ),
         ("ν < 0", negative, NEGATIVE),
     ] {
         if points.is_empty() {
@@ -317,23 +339,34 @@ where
     for (name, points, color) in curves {
         let color = *color;
         chart
-            .draw_series(LineSeries::new(points.iter().copied(), color.stroke_width(1)))?
+            .draw_series(LineSeries::new(
+                points.iter().copied(),
+                color.stroke_width(1),
+            ))?
             .label(*name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3))
+            });
     }
     if !markers.is_empty() {
         let radius = (text * 0.35) as i32;
         chart
-            .draw_series(markers.iter().map(|&(x, a, _)| {
-                Circle::new((x, a), radius, MARKER.stroke_width(2))
-            }))?
+            .draw_series(
+                markers
+                    .iter()
+                    .map(|&(x, a, _)| Circle::new((x, a), radius, MARKER.stroke_width(2))),
+            )?
             .label("extracted lines")
             .legend(move |(x, y)| Circle::new((x + 10, y), radius, MARKER.stroke_width(2)));
         let style = TextStyle::from((FONT, text * 0.9).into_font()).color(&BLACK);
         chart.draw_series(markers.iter().filter_map(|(x, a, label)| {
             label.as_ref().map(|l| {
                 EmptyElement::at((*x, *a))
-                    + Text::new(l.clone(), (radius + 2, -(text as i32) - radius), style.clone())
+                    + Text::new(
+                        l.clone(),
+                        (radius + 2, -(text as i32) - radius),
+                        style.clone(),
+                    )
             })
         }))?;
     }
@@ -356,7 +389,9 @@ mod tests {
         // x = 0.7·cos(0.9 t + 0.3) with dt = 0.5: the one-sided peak sits at 0.9 rad/unit,
         // with height 0.7 to within the grid's scalloping (< 1e-2 at padding 8 with Hann).
         let n = 1024;
-        let x: Vec<f64> = (0..n).map(|k| 0.7 * (0.9 * 0.5 * k as f64 + 0.3).cos()).collect();
+        let x: Vec<f64> = (0..n)
+            .map(|k| 0.7 * (0.9 * 0.5 * k as f64 + 0.3).cos())
+            .collect();
         let s = amplitude_spectrum(&Series::real(x, 0.5, 0.0).unwrap(), 1, 8);
         let (i, &a) = s
             .amplitude
@@ -374,8 +409,9 @@ mod tests {
     #[test]
     fn complex_spectrum_is_signed_and_ascending() {
         let n = 512;
-        let z: Vec<Complex64> =
-            (0..n).map(|k| Complex64::from_polar(2.0, -1.3 * k as f64)).collect();
+        let z: Vec<Complex64> = (0..n)
+            .map(|k| Complex64::from_polar(2.0, -1.3 * k as f64))
+            .collect();
         let s = amplitude_spectrum(&Series::complex(z, 1.0, 0.0).unwrap(), 2, 4);
         assert!(s.frequency.windows(2).all(|w| w[0] < w[1]));
         let (i, &a) = s
@@ -407,8 +443,16 @@ mod tests {
         let series = Series::real(x, 1.0, 0.0).unwrap();
         let s = amplitude_spectrum(&series, 1, 4);
         let lines = [
-            LineMarker { frequency: 0.9, amplitude: 1.0, label: Some("λ9".into()) },
-            LineMarker { frequency: 2.1, amplitude: 1e-3, label: None },
+            LineMarker {
+                frequency: 0.9,
+                amplitude: 1.0,
+                label: Some("λ9".into()),
+            },
+            LineMarker {
+                frequency: 2.1,
+                amplitude: 1e-3,
+                label: None,
+            },
         ];
         for (x_axis, log_x) in [
             (XAxis::Frequency, false),
@@ -418,8 +462,16 @@ mod tests {
         ] {
             let figure = SpectrumFigure {
                 panels: vec![
-                    SpectrumPanel { title: "x".into(), spectrum: &s, lines: &lines },
-                    SpectrumPanel { title: "residual".into(), spectrum: &s, lines: &[] },
+                    SpectrumPanel {
+                        title: "x".into(),
+                        spectrum: &s,
+                        lines: &lines,
+                    },
+                    SpectrumPanel {
+                        title: "residual".into(),
+                        spectrum: &s,
+                        lines: &[],
+                    },
                 ],
                 x_axis,
                 log_x,
@@ -429,7 +481,10 @@ mod tests {
             let (w, h) = (800, 600);
             let buffer = render(&figure, w, h);
             assert_eq!(buffer.len(), (w * h * 3) as usize);
-            let dark = buffer.chunks(3).filter(|p| p.iter().all(|&c| c < 100)).count();
+            let dark = buffer
+                .chunks(3)
+                .filter(|p| p.iter().all(|&c| c < 100))
+                .count();
             let red = buffer
                 .chunks(3)
                 .filter(|p| p[0] > 180 && p[1] < 80 && p[2] < 80)
@@ -443,7 +498,9 @@ mod tests {
     #[test]
     fn residual_of_exact_terms_is_zero() {
         use crate::term::{RefinementReport, RefinementStop, SignalKind, StopReason, Term};
-        let x: Vec<f64> = (0..64).map(|k| 2.0 * (0.4 * k as f64 + 0.1).cos()).collect();
+        let x: Vec<f64> = (0..64)
+            .map(|k| 2.0 * (0.4 * k as f64 + 0.1).cos())
+            .collect();
         let series = Series::real(x, 1.0, 0.0).unwrap();
         let d = Decomposition {
             terms: vec![Term {
@@ -471,7 +528,9 @@ mod tests {
             signal_rms: 1.0,
         };
         let r = residual_series(&series, &d);
-        let Samples::Real(r) = r.samples() else { panic!() };
+        let Samples::Real(r) = r.samples() else {
+            panic!()
+        };
         assert!(r.iter().all(|v| v.abs() < 1e-12));
     }
 }

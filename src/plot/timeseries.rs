@@ -49,17 +49,27 @@ where
         let (mut y_lo, mut y_hi) = p
             .values
             .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
         if !(y_lo.is_finite() && y_hi.is_finite()) {
             return Err(PlotError::Empty(format!("series {} is not finite", p.name)));
         }
-        let pad = if y_hi > y_lo { 0.05 * (y_hi - y_lo) } else { 0.5 * y_lo.abs().max(1.0) };
+        let pad = if y_hi > y_lo {
+            0.05 * (y_hi - y_lo)
+        } else {
+            0.5 * y_lo.abs().max(1.0)
+        };
         y_lo -= pad;
         y_hi += pad;
         let last = i + 1 == panels.len();
         let mut chart = ChartBuilder::on(area)
             .margin((text * 0.6) as u32)
-            .x_label_area_size(if last { (text * 3.0) as u32 } else { (text * 1.5) as u32 })
+            .x_label_area_size(if last {
+                (text * 3.0) as u32
+            } else {
+                (text * 1.5) as u32
+            })
             .y_label_area_size((text * 6.0) as u32)
             .build_cartesian_2d(t_lo..t_hi, y_lo..y_hi)?;
         let mut mesh = chart.configure_mesh();
@@ -71,7 +81,12 @@ where
             mesh.x_desc(time_label);
         }
         mesh.draw()?;
-        let points: Vec<(f64, f64)> = p.time.iter().copied().zip(p.values.iter().copied()).collect();
+        let points: Vec<(f64, f64)> = p
+            .time
+            .iter()
+            .copied()
+            .zip(p.values.iter().copied())
+            .collect();
         let points = decimate(&points, 2 * w as usize, |x| x);
         chart.draw_series(LineSeries::new(points, TRACE.stroke_width(1)))?;
     }
@@ -92,14 +107,28 @@ mod tests {
         {
             let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
             let panels = [
-                TracePanel { name: "x", time: &t, values: &x },
-                TracePanel { name: "y", time: &t, values: &y },
+                TracePanel {
+                    name: "x",
+                    time: &t,
+                    values: &x,
+                },
+                TracePanel {
+                    name: "y",
+                    time: &t,
+                    values: &y,
+                },
             ];
             draw_time_series(&root, &panels, "two series", "time (days)").unwrap();
             root.present().unwrap();
         }
-        let blue = buffer.chunks(3).filter(|p| p[2] > 150 && p[0] < 100).count();
-        let dark = buffer.chunks(3).filter(|p| p.iter().all(|&c| c < 100)).count();
+        let blue = buffer
+            .chunks(3)
+            .filter(|p| p[2] > 150 && p[0] < 100)
+            .count();
+        let dark = buffer
+            .chunks(3)
+            .filter(|p| p.iter().all(|&c| c < 100))
+            .count();
         assert!(blue > 1000, "{blue} trace pixels");
         assert!(dark > 1000, "{dark} text and axis pixels");
         // Both halves hold a trace.

@@ -37,7 +37,12 @@ pub struct InputArgs {
     #[arg(long, value_name = "DT", allow_negative_numbers = true)]
     pub dt: Option<f64>,
     /// Time of the first sample, with --dt. By default, 0.
-    #[arg(long, value_name = "T0", allow_negative_numbers = true, conflicts_with = "time")]
+    #[arg(
+        long,
+        value_name = "T0",
+        allow_negative_numbers = true,
+        conflicts_with = "time"
+    )]
     pub t0: Option<f64>,
     /// Largest relative deviation of a time step from dt = (t_last − t_first)/(N − 1).
     #[arg(long, value_name = "REL", default_value_t = 1e-4)]
@@ -80,7 +85,9 @@ impl InputArgs {
     fn validate(&self) -> Result<(), CliError> {
         if let Some(dt) = self.dt {
             if !(dt.is_finite() && dt > 0.0) {
-                return Err(CliError::usage(format!("--dt must be finite and > 0, got {dt}")));
+                return Err(CliError::usage(format!(
+                    "--dt must be finite and > 0, got {dt}"
+                )));
             }
         }
         if let Some(t0) = self.t0 {
@@ -295,7 +302,9 @@ impl AnalysisArgs {
             b = b.min_signal_to_noise(s);
         }
         // Validate every option here, before any file is read.
-        b.clone().options().map_err(|e| CliError::usage(option_message(&e)))?;
+        b.clone()
+            .options()
+            .map_err(|e| CliError::usage(option_message(&e)))?;
         Ok(b)
     }
 
@@ -326,7 +335,11 @@ fn option_message(e: &naff::Error) -> String {
             format!("{flag} {reason}, got {value}")
         }
         naff::Error::NonFiniteParameter { name, value } => {
-            let flag = if *name == "phase_origin" { "--phase-origin" } else { name };
+            let flag = if *name == "phase_origin" {
+                "--phase-origin"
+            } else {
+                name
+            };
             format!("{flag} must be finite, got {value}")
         }
         other => other.to_string(),

@@ -79,7 +79,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
         ));
     }
     if !(args.decades.is_finite() && args.decades >= 1.0) {
-        return Err(CliError::usage(format!("--decades must be ≥ 1, got {}", args.decades)));
+        return Err(CliError::usage(format!(
+            "--decades must be ≥ 1, got {}",
+            args.decades
+        )));
     }
     let loaded = args.input.load(true)?;
     let named = args.input.series(&loaded)?.remove(0);
@@ -111,7 +114,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
         })
         .collect();
     let residual = match (&decomposition, args.residual) {
-        (Some(d), true) => Some(amplitude_spectrum(&residual_series(series, d), window, padding)),
+        (Some(d), true) => Some(amplitude_spectrum(
+            &residual_series(series, d),
+            window,
+            padding,
+        )),
         _ => None,
     };
     let mut panels = vec![SpectrumPanel {
@@ -141,9 +148,15 @@ pub fn run(args: Args) -> Result<(), CliError> {
             AxisArg::Period => XAxis::Period,
         },
         log_x: args.log_x,
-        time_unit: args.input.time_unit.clone().unwrap_or_else(|| "time unit".into()),
+        time_unit: args
+            .input
+            .time_unit
+            .clone()
+            .unwrap_or_else(|| "time unit".into()),
         decades: args.decades,
     };
-    render_png(&args.png, args.width, args.height, |root| draw_spectrum(root, &figure))?;
+    render_png(&args.png, args.width, args.height, |root| {
+        draw_spectrum(root, &figure)
+    })?;
     Ok(())
 }
