@@ -55,7 +55,7 @@ impl Delimiter {
 }
 
 /// Options of [`read_columns`].
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct CsvOptions {
     /// The field separator. By default, `None`: detected by [`Delimiter::detect`].
     pub delimiter: Option<Delimiter>,
@@ -64,14 +64,6 @@ pub struct CsvOptions {
     pub has_header: Option<bool>,
 }
 
-impl Default for CsvOptions {
-    fn default() -> Self {
-        Self {
-            delimiter: None,
-            has_header: None,
-        }
-    }
-}
 
 /// A column chosen by header name or by 1-based position (as in `cut` or gnuplot).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -171,7 +163,7 @@ impl Columns {
         let column = self.names[index].clone();
         let n = t.len();
         debug_assert!(n >= 2, "read_columns guarantees two rows");
-        if let Some(i) = t.windows(2).position(|w| !(w[1] > w[0])) {
+        if let Some(i) = t.windows(2).position(|w| w[1] <= w[0]) {
             return Err(IoError::NonIncreasingTime {
                 file: self.file.clone(),
                 line: self.lines[i + 1],

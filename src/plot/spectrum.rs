@@ -191,7 +191,7 @@ where
         let (mut x_lo, mut x_hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
             (a.min(x), b.max(x))
         });
-        if !(x_lo < x_hi) {
+        if x_lo.partial_cmp(&x_hi) != Some(std::cmp::Ordering::Less) {
             return Err(PlotError::Empty("the frequency range is empty".into()));
         }
         if figure.log_x {
