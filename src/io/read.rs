@@ -434,8 +434,10 @@ where
                 }
                 let line = lines.next_data_line();
                 // A quoted field may hold line breaks.
-                for _ in 0..record.iter().flatten().filter(|&&b| b == b'\n').count() {
+                let mut rest = record.as_slice();
+                while let Some(p) = find_newline(rest) {
                     lines.skip_line();
+                    rest = &rest[p + 1..];
                 }
                 let mut row = recycle(std::mem::take(&mut spare));
                 row.extend(record.iter());
@@ -458,29 +460,51 @@ struct DataLines<'a> {
 }
 
 impl DataLines<'_> {
+    /// End of the line starting at the cursor (index of its `\n`, or the end of the text).
+    fn line_end(&self) -> usize {
+        let start = self.cursor.min(self.bytes.len());
+        find_newline(&self.bytes[start..]).map_or(self.bytes.len(), |p| start + p)
+    }
     fn skip_line(&mut self) {
-        let rest = &self.bytes[self.cursor.min(self.bytes.len())..];
-        let len = rest
-            .iter()
-            .position(|&b| b == b'\n')
-            .map_or(rest.len(), |p| p + 1);
-        self.cursor += len;
+        self.cursor = self.line_end() + 1;
         self.line += 1;
     }
     /// The 1-based number of the next data line, consumed.
     fn next_data_line(&mut self) -> u64 {
         while self.cursor < self.bytes.len() {
-            let rest = &self.bytes[self.cursor..];
-            let end = rest.iter().position(|&b| b == b'\n').unwrap_or(rest.len());
-            let text = &rest[..end];
+            let end = self.line_end();
+            let text = &self.bytes[self.cursor..end];
             let this = self.line;
-            self.skip_line();
+            self.cursor = end + 1;
+            self.line += 1;
             if !(text.trim_ascii().is_empty() || text[0] == b'#') {
                 return this;
             }
         }
         self.line
     }
+}
+
+/// Position of the first `\n`, eight bytes at a time (the classic "has a zero byte" bit
+/// trick on `word ^ 0x0a0a…`), so counting lines costs little next to parsing.
+fn find_newline(bytes: &[u8]) -> Option<usize> {
+    const ONES: u64 = 0x0101_0101_0101_0101;
+    const HIGHS: u64 = 0x8080_8080_8080_8080;
+    const NEWLINES: u64 = 0x0a0a_0a0a_0a0a_0a0a;
+    let mut chunks = bytes.chunks_exact(8);
+    let mut offset = 0;
+    for chunk in &mut chunks {
+        let word = u64::from_le_bytes(chunk.try_into().expect("8 bytes")) ^ NEWLINES;
+        if word.wrapping_sub(ONES) & !word & HIGHS != 0 {
+            return chunk.iter().position(|&b| b == b'\n').map(|p| offset + p);
+        }
+        offset += 8;
+    }
+    chunks
+        .remainder()
+        .iter()
+        .position(|&b| b == b'\n')
+        .map(|p| offset + p)
 }
 
 /// An empty vector with the allocation of `v`, for borrows of another lifetime (the
@@ -544,6 +568,27 @@ mod tests {
         assert_eq!(parse_number(b"1.0Dx"), None);
         assert_eq!(parse_number(b""), None);
         assert!(parse_number(b"NaN").unwrap().is_nan());
+    }
+
+    #[test]
+    fn finds_newlines_at_every_offset() {
+        for len in 0..40 {
+            for at in 0..=len {
+                let mut v = vec![b'x'; len];
+                if at < len {
+                    v[at] = b'\n';
+                }
+                let want = (at < len).then_some(at);
+                assert_eq!(find_newline(&v), want, "len {len} at {at}");
+            }
+        }
+    }
+
+    #[test]
+    fn quoted_line_breaks_keep_line_numbers() {
+        let s = src("t,x\n0,\"1\"\n\"1\n\",2\n2,abc\n");
+        let e = read_columns(&s, &CsvOptions::default(), &[ColumnRef::Index(2)]).unwrap_err();
+        assert!(matches!(e, IoError::NotNumeric { line: 5, .. }), "{e}");
     }
 
     #[test]
