@@ -3,3 +3,5 @@ mod cli;
 mod engine;
 mod signals;
 mod util;
+mod alias;
+mod identify;
