@@ -75,6 +75,19 @@ fn tabs() -> String {
     s
 }
 
+/// Years: x(t) = 1.0·cos(0.5t + 0.1) + 0.1·cos(0.87t + 0.3) + 0.01·cos(1.7t − 0.5),
+/// t = 0.25n; with the modes α = 0.5, β = 0.13 rad/yr of `cli_modes.csv`, 0.87 = 2α − β
+/// and 1.7 is no combination of order ≤ 8.
+fn combination() -> String {
+    let mut s = String::from("t,x\n");
+    for n in 0..2048 {
+        let t = 0.25 * n as f64;
+        let x = (0.5 * t + 0.1).cos() + 0.1 * (0.87 * t + 0.3).cos() + 0.01 * (1.7 * t - 0.5).cos();
+        writeln!(s, "{t},{x:.16e}").unwrap();
+    }
+    s
+}
+
 /// 20 rows of t = n, x = n; `edit(n, t, x)` may replace a row's text.
 fn small(header: &str, edit: impl Fn(usize) -> Option<String>) -> String {
     let mut s = format!("{header}\n");
@@ -143,6 +156,13 @@ fn main() {
     write(&dir, "fortran.dat", &fortran());
     write(&dir, "semicolon.csv", &semicolon());
     write(&dir, "tabs.tsv", &tabs());
+    write(&dir, "combination.csv", &combination());
+    write(
+        &dir,
+        "cli_modes.csv",
+        "# two made-up modes for the CLI tests (fixtures/README.md)\n\
+         name,ascii,frequency,unit\nα,alpha,0.5,rad/yr\nβ,beta,0.13,rad/yr\n",
+    );
     write(
         &dir,
         "bad_cell.csv",

@@ -584,7 +584,26 @@ fn usage_errors_exit_2_with_one_line() {
     let e = naff
         .run(&["decompose", p, "-c", "x", "--modes", "m.csv"])
         .failure(2);
-    assert!(e.contains("not yet available"), "{e}");
+    assert!(e.contains("m.csv"), "{e}");
+    let modes = fixture("cli_modes.csv");
+    let modes = modes.to_str().unwrap();
+    let e = naff
+        .run(&[
+            "decompose",
+            p,
+            "-c",
+            "x",
+            "--modes",
+            modes,
+            "--time-unit",
+            "furlongs",
+        ])
+        .failure(2);
+    assert!(e.contains("--modes needs --time-unit years or days"), "{e}");
+    let e = naff
+        .run(&["decompose", p, "-c", "x", "--max-order", "3"])
+        .failure(2);
+    assert!(e.contains("--modes"), "{e}");
     let e = naff.run(&["decompose"]).failure(2);
     assert!(e.contains("<INPUT>"), "{e}");
 }
@@ -724,4 +743,73 @@ fn plot_png_stacks_the_columns() {
     ])
     .success();
     assert!(naff.path("q.png").exists());
+}
+
+/// combination.csv holds α, 2α − β and a line at 1.7 rad/yr that is no combination of
+/// the modes α = 0.5, β = 0.13 rad/yr of cli_modes.csv (fixtures/README.md).
+#[test]
+fn modes_identify_each_term_in_json_and_table() {
+    let naff = Naff::new();
+    let data = fixture("combination.csv");
+    let modes = fixture("cli_modes.csv");
+    let args = [
+        "decompose",
+        data.to_str().unwrap(),
+        "--time",
+        "t",
+        "-c",
+        "x",
+        "-k",
+        "3",
+        "--time-unit",
+        "years",
+        "--modes",
+        modes.to_str().unwrap(),
+    ];
+    let out = naff.run(&args).success();
+    let rows: Vec<&str> = out.stdout.lines().skip(3).collect();
+    assert!(
+        out.stdout
+            .lines()
+            .nth(2)
+            .unwrap()
+            .ends_with("identification"),
+        "{}",
+        out.stdout
+    );
+    assert!(
+        rows[0].ends_with("  α") && rows[1].ends_with("  2α − β"),
+        "{}",
+        out.stdout
+    );
+    assert!(rows[2].ends_with("  unidentified"), "{}", out.stdout);
+
+    let mut json_args = args.to_vec();
+    json_args.extend(["-f", "json", "--timings"]);
+    let out = naff.run(&json_args).success();
+    assert!(out.stderr.contains("identify: "), "{}", out.stderr);
+    let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
+    let t = &v["terms"];
+    assert_eq!(t[0]["combination"], "α");
+    assert_eq!(t[0]["coefficients"], serde_json::json!({"α": 1}));
+    assert_eq!(t[1]["identification"], "identified");
+    assert_eq!(t[1]["combination"], "2α − β");
+    assert_eq!(t[1]["coefficients"], serde_json::json!({"α": 2, "β": -1}));
+    assert!(t[1]["identification_residual"].as_f64().unwrap().abs() < 1e-12);
+    assert_eq!(t[2]["identification"], "unidentified");
+    assert!(t[2]["combination"].is_null());
+    assert_close("line 3", t[2]["frequency"].as_f64().unwrap(), 1.7, 1e-12);
+
+    // ASCII names, and the labels drawn on a spectrum.
+    let mut ascii = args.to_vec();
+    ascii.push("--ascii");
+    let out = naff.run(&ascii).success();
+    assert!(out.stdout.contains("2*alpha - beta"), "{}", out.stdout);
+    let mut spectrum = args.to_vec();
+    spectrum[0] = "spectrum";
+    spectrum.extend(["--png", "m.png", "--width", "900", "--height", "600"]);
+    naff.run(&spectrum).success();
+    let (w, h, ink, dark) = png_stats(&naff.path("m.png"));
+    assert_eq!((w, h), (900, 600));
+    assert!(ink > 0.01 && dark > 1000, "{ink} {dark}");
 }

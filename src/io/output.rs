@@ -54,29 +54,60 @@ impl SeriesForm {
     }
 }
 
+/// Verdict of the identifier on one term.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LabelStatus {
+    /// One combination is best.
+    Identified,
+    /// Several combinations are equally good; the best-fitting is shown, the others are
+    /// listed as alternatives.
+    Ambiguous,
+    /// Nothing fits: no label is forced.
+    Unidentified,
+}
+
 /// Identification of one term as an integer combination of named fundamental frequencies
-/// (the identifier of issue 3 fills it; every writer shows it when present).
+/// (filled from the identifier of issue 3; every writer shows it when present).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TermLabel {
-    /// Human-readable combination, such as `φv − 2Φ6 − Φ8`.
-    pub combination: String,
-    /// Integer coefficient of every mode in the combination.
+    /// The verdict.
+    pub status: LabelStatus,
+    /// Human-readable combination, such as `φv − 2Φ6 − Φ8` (`None` when unidentified).
+    pub combination: Option<String>,
+    /// Integer coefficient of every mode in the combination (empty when unidentified).
     pub coefficients: BTreeMap<String, i64>,
-    /// `ν_term − k·ν`, rad per time unit.
-    pub residual: f64,
+    /// `ν_term − k·ν`, rad per time unit (`None` when unidentified).
+    pub residual: Option<f64>,
+    /// The other, equally good combinations of an ambiguous term.
+    pub alternatives: Vec<String>,
 }
 
 impl TermLabel {
     /// The label of the conjugate line at `−ν`: every coefficient negated.
     fn conjugate(&self) -> TermLabel {
+        let negate = |c: &String| format!("−({c})");
         TermLabel {
-            combination: format!("−({})", self.combination),
+            status: self.status,
+            combination: self.combination.as_ref().map(negate),
             coefficients: self
                 .coefficients
                 .iter()
                 .map(|(k, v)| (k.clone(), -v))
                 .collect(),
-            residual: -self.residual,
+            residual: self.residual.map(|r| -r),
+            alternatives: self.alternatives.iter().map(negate).collect(),
+        }
+    }
+
+    /// What the table shows: the combination, marked when ambiguous.
+    pub fn display(&self) -> String {
+        match (self.status, &self.combination) {
+            (LabelStatus::Unidentified, _) | (_, None) => "unidentified".to_string(),
+            (LabelStatus::Identified, Some(c)) => c.clone(),
+            (LabelStatus::Ambiguous, Some(c)) => {
+                format!("{c} (ambiguous: also {})", self.alternatives.join(", "))
+            }
         }
     }
 }
@@ -255,7 +286,10 @@ pub struct TermJson {
     pub amplitude_sigma: Option<f64>,
     /// Standard error of φ, rad.
     pub phase_sigma: Option<f64>,
-    /// Identification, when the run had `--modes`.
+    /// `identified`, `ambiguous` or `unidentified`, when the run had `--modes`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub identification: Option<LabelStatus>,
+    /// The combination, when the run had `--modes` (null when unidentified).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub combination: Option<String>,
     /// Integer coefficient per mode, when identified.
@@ -264,6 +298,9 @@ pub struct TermJson {
     /// `ν − k·ν_modes`, rad per time unit, when identified.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub identification_residual: Option<f64>,
+    /// Equally good combinations of an ambiguous term.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alternatives: Option<Vec<String>>,
 }
 
 fn finite(x: f64) -> Option<f64> {
@@ -293,9 +330,15 @@ impl DecompositionJson {
                     frequency_sigma: finite(t.frequency_sigma),
                     amplitude_sigma: finite(t.amplitude_sigma),
                     phase_sigma: finite(t.phase_sigma),
-                    combination: row.label.as_ref().map(|l| l.combination.clone()),
+                    identification: row.label.as_ref().map(|l| l.status),
+                    combination: row.label.as_ref().and_then(|l| l.combination.clone()),
                     coefficients: row.label.as_ref().map(|l| l.coefficients.clone()),
-                    identification_residual: row.label.as_ref().map(|l| l.residual),
+                    identification_residual: row.label.as_ref().and_then(|l| l.residual),
+                    alternatives: row
+                        .label
+                        .as_ref()
+                        .filter(|l| !l.alternatives.is_empty())
+                        .map(|l| l.alternatives.clone()),
                 }
             })
             .collect();
@@ -384,10 +427,12 @@ impl DecompositionJson {
                 amplitude_sigma: scale * t.amplitude_sigma.unwrap_or(f64::NAN),
                 phase_sigma: t.phase_sigma.unwrap_or(f64::NAN),
             });
-            labels.push(t.combination.as_ref().map(|c| TermLabel {
-                combination: c.clone(),
+            labels.push(t.identification.map(|status| TermLabel {
+                status,
+                combination: t.combination.clone(),
                 coefficients: t.coefficients.clone().unwrap_or_default(),
-                residual: t.identification_residual.unwrap_or(f64::NAN),
+                residual: t.identification_residual,
+                alternatives: t.alternatives.clone().unwrap_or_default(),
             }));
         }
         let s = &self.stop_reason;
@@ -649,7 +694,7 @@ pub fn write_csv<W: Write>(mut out: W, reports: &[Report<'_>]) -> Result<(), IoE
             ] {
                 record.push(num(x));
             }
-            record.push(row.label.map(|l| l.combination).unwrap_or_default());
+            record.push(row.label.map(|l| l.display()).unwrap_or_default());
             w.write_record(&record).map_err(csv_err)?;
         }
     }
@@ -743,10 +788,7 @@ pub fn write_table<W: Write>(mut out: W, reports: &[Report<'_>]) -> Result<(), I
                 sci(t.frequency_sigma, 2)
             )?;
             if identified {
-                let label = row
-                    .label
-                    .as_ref()
-                    .map_or("unknown", |l| l.combination.as_str());
+                let label = row.label.as_ref().map_or_else(String::new, |l| l.display());
                 write!(out, "  {label}")?;
             }
             writeln!(out)?;
@@ -877,15 +919,23 @@ mod tests {
         let mut r = report(&d, SeriesForm::Sin);
         let labels = [
             Some(TermLabel {
-                combination: "φv − 2Φ6".into(),
+                status: LabelStatus::Identified,
+                combination: Some("φv − 2Φ6".into()),
                 coefficients: BTreeMap::from([("φv".into(), 1), ("Φ6".into(), -2)]),
-                residual: 1e-12,
+                residual: Some(1e-12),
+                alternatives: vec![],
             }),
-            None,
+            Some(TermLabel {
+                status: LabelStatus::Unidentified,
+                combination: None,
+                coefficients: BTreeMap::new(),
+                residual: None,
+                alternatives: vec![],
+            }),
         ];
         r.labels = Some(&labels);
         let mut buf = Vec::new();
-        write_table(&mut buf, &[r]).unwrap();
+        write_table(&mut buf, &[r.clone()]).unwrap();
         let text = String::from_utf8(buf).unwrap();
         let header = text.lines().nth(2).unwrap();
         for col in [
@@ -906,7 +956,36 @@ mod tests {
             first.contains(&format!("{:.10}", 0.5f64.to_degrees() + 90.0)),
             "{first}"
         );
-        assert!(text.lines().nth(4).unwrap().ends_with("unknown"));
+        assert!(text.lines().nth(4).unwrap().ends_with("unidentified"));
+        // The labels survive JSON, in the exponential form too (conjugates negated).
+        let mut buf = Vec::new();
+        write_json(
+            &mut buf,
+            &[Report {
+                form: SeriesForm::Exp,
+                ..r.clone()
+            }],
+        )
+        .unwrap();
+        let back = parse_decompositions_json("mem", &String::from_utf8(buf).unwrap()).unwrap();
+        assert_eq!(back[0].labels, labels);
+        let v: serde_json::Value = serde_json::from_slice(&{
+            let mut b = Vec::new();
+            write_json(
+                &mut b,
+                &[Report {
+                    form: SeriesForm::Exp,
+                    ..r
+                }],
+            )
+            .unwrap();
+            b
+        })
+        .unwrap();
+        assert_eq!(v["terms"][1]["combination"], "−(φv − 2Φ6)");
+        assert_eq!(v["terms"][1]["coefficients"]["Φ6"], 2);
+        assert_eq!(v["terms"][2]["identification"], "unidentified");
+        assert!(v["terms"][2]["combination"].is_null());
     }
 
     #[test]

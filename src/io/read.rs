@@ -64,7 +64,6 @@ pub struct CsvOptions {
     pub has_header: Option<bool>,
 }
 
-
 /// A column chosen by header name or by 1-based position (as in `cut` or gnuplot).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum ColumnRef {

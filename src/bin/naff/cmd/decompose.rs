@@ -1,6 +1,6 @@
 //! `naff decompose`: a CSV series in, its quasi-periodic terms out (table, CSV or JSON).
 
-use crate::args::{show_progress, with_spinner, AnalysisArgs, InputArgs};
+use crate::args::{show_progress, with_spinner, AnalysisArgs, InputArgs, ModesArgs};
 use crate::error::CliError;
 use naff::io::{unit_in_days, write_csv, write_json, write_table, Report, SeriesForm};
 use naff::Decomposition;
@@ -14,6 +14,7 @@ Examples:
   naff decompose orbit.csv --time t --re x --im y --format json -o terms.json
   naff decompose sigma.dat --no-header --dt 0.05 --column 2 --series sin --time-unit years
   naff decompose orbit.csv --time t --batch -c x -c y -c z --format csv
+  naff decompose rho.csv --time t -c rho --series sin --time-unit years --modes titan
   cat orbit.csv | naff decompose - --time t --column x --timings";
 
 /// Output format.
@@ -70,9 +71,8 @@ pub struct Args {
     /// --time-unit.
     #[arg(long, value_name = "UNIT", requires = "time_unit")]
     pub period_unit: Option<String>,
-    /// Identify each term as a combination of the proper modes in FILE.
-    #[arg(long, value_name = "FILE")]
-    pub modes: Option<PathBuf>,
+    #[command(flatten)]
+    pub modes: ModesArgs,
     /// Decompose every --column, in parallel (one result per column).
     #[arg(long)]
     pub batch: bool,
@@ -86,12 +86,7 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<(), CliError> {
     let builder = args.analysis.builder()?;
-    if args.modes.is_some() {
-        return Err(CliError::usage(
-            "--modes is not yet available: the proper-mode identifier (issue 3) is not wired \
-             into this build",
-        ));
-    }
+    let labeller = args.modes.labeller(args.input.time_unit.as_deref())?;
     if args.input.columns.len() > 1 && !args.batch {
         return Err(CliError::usage(format!(
             "{} columns given: add --batch to decompose them all, or give one --column",
@@ -154,9 +149,18 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     let decompose_s = clock.elapsed().as_secs_f64();
 
-    // The identifier (issue 3) hooks in here; without --modes there is nothing to do.
+    // The identifier of issue 3 (src/identify.rs), with --modes.
     let clock = Instant::now();
-    let labels: Vec<Option<Vec<Option<naff::io::TermLabel>>>> = vec![None; decompositions.len()];
+    let mut labels: Vec<Option<Vec<Option<naff::io::TermLabel>>>> =
+        vec![None; decompositions.len()];
+    if let Some(labeller) = &labeller {
+        for ((l, d), s) in labels.iter_mut().zip(&decompositions).zip(&series) {
+            *l =
+                Some(labeller.labels(d).map_err(|e| {
+                    CliError::data(format!("{}: series {}: {e}", loaded.file, s.name))
+                })?);
+        }
+    }
     let identify_s = clock.elapsed().as_secs_f64();
 
     let clock = Instant::now();

@@ -1,7 +1,7 @@
 //! `naff spectrum`: the windowed FFT amplitude spectrum of a series, with its extracted
 //! lines marked, to PNG.
 
-use crate::args::{show_progress, with_spinner, AnalysisArgs, InputArgs};
+use crate::args::{show_progress, with_spinner, AnalysisArgs, InputArgs, ModesArgs};
 use crate::error::CliError;
 use naff::plot::{
     amplitude_spectrum, draw_spectrum, render_png, residual_series, LineMarker, SpectrumFigure,
@@ -13,7 +13,8 @@ const EXAMPLES: &str = "\
 Examples:
   naff spectrum orbit.csv --time t --column x --png x.png
   naff spectrum orbit.csv --time t --re x --im y --terms 30 --residual --png z.png
-  naff spectrum orbit.csv --time t -c x --x-axis period --log-x --time-unit years --png p.png";
+  naff spectrum orbit.csv --time t -c x --x-axis period --log-x --time-unit years --png p.png
+  naff spectrum rho.csv --time t -c rho --time-unit years --modes titan --png rho.png";
 
 /// Horizontal axis.
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -56,9 +57,8 @@ pub struct Args {
     /// Decades of amplitude shown below the highest peak.
     #[arg(long, default_value_t = 12.0)]
     pub decades: f64,
-    /// Label each line by its identification from the proper modes in FILE.
-    #[arg(long, value_name = "FILE")]
-    pub modes: Option<PathBuf>,
+    #[command(flatten)]
+    pub modes: ModesArgs,
     /// No progress display.
     #[arg(short = 'q', long)]
     pub quiet: bool,
@@ -67,10 +67,10 @@ pub struct Args {
 pub fn run(args: Args) -> Result<(), CliError> {
     let builder = args.analysis.builder()?;
     naff::plot::check_size(args.width, args.height)?;
-    if args.modes.is_some() {
+    let labeller = args.modes.labeller(args.input.time_unit.as_deref())?;
+    if labeller.is_some() && args.no_lines {
         return Err(CliError::usage(
-            "--modes is not yet available: the proper-mode identifier (issue 3) is not wired \
-             into this build",
+            "--modes labels the lines: it cannot go with --no-lines",
         ));
     }
     if args.input.columns.len() > 1 {
@@ -104,13 +104,20 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .map_err(|e| CliError::data(format!("{}: series {}: {e}", loaded.file, named.name)))?;
         Some(d)
     };
+    let labels = match (&labeller, &decomposition) {
+        (Some(l), Some(d)) => l
+            .labels(d)
+            .map_err(|e| CliError::data(format!("{}: series {}: {e}", loaded.file, named.name)))?,
+        _ => Vec::new(),
+    };
     let lines: Vec<LineMarker> = decomposition
         .iter()
         .flat_map(|d| d.terms.iter())
-        .map(|t| LineMarker {
+        .enumerate()
+        .map(|(i, t)| LineMarker {
             frequency: t.frequency,
             amplitude: t.amplitude,
-            label: None,
+            label: labels.get(i).cloned().flatten().map(|l| l.display()),
         })
         .collect();
     let residual = match (&decomposition, args.residual) {
