@@ -5,4 +5,7 @@
 pub mod analytic;
 pub mod constants;
 pub mod ephemeris;
+pub mod paper_results;
+#[cfg(all(feature = "plot", feature = "parallel"))]
+pub mod pipeline;
 pub mod rotation;

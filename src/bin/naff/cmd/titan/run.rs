@@ -1,9 +1,162 @@
-//! `naff titan run` (placeholder).
+//! `naff titan run`: the whole of Sects. 4.2 and 5 of Noyelles, Lemaître & Vienne (2008)
+//! (integration, decompositions, short periods, identification, tables, figures, report)
+//! through [`naff::celestial::pipeline`].
+
 use crate::error::CliError;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use naff::celestial::pipeline::{self, EphemerisChoice, PipelineEvent, PipelineSettings};
+use naff::celestial::rotation::run::{InitialConditionSettings, ObliquityFormula, RunSettings};
+use naff::celestial::rotation::{DistanceFactor, FreeRotation, ModelVariants};
+use std::io::IsTerminal;
+use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Titan's orbit: `compact` (built-in TASS1.7 truncation) or `tass:DIR` (the full
+    /// TASS1.7 series read from DIR).
+    #[arg(long, default_value = "compact")]
+    ephemeris: String,
+    /// C/(MR²), Titan's normalised polar moment of inertia (the paper: 0.31, also 0.35).
+    #[arg(long = "c-mr2", default_value_t = 0.31)]
+    c_mr2: f64,
+    /// Output directory (samples, tables.txt, report.md, summary.json, PNG figures).
+    #[arg(long, default_value = "titan-run")]
+    out: PathBuf,
+    /// Reuse the integration written by `naff titan integrate` (or an earlier run's
+    /// `integration/`) in this directory instead of integrating.
+    #[arg(long)]
+    from: Option<PathBuf>,
+    /// Length of the run, years (shortened runs for tests; the paper: 9059.5584).
+    #[arg(long, default_value_t = 9059.5584)]
+    years: f64,
+    /// At most this many samples per decimation (the paper: 65536).
+    #[arg(long, default_value_t = 65536)]
+    max_samples: usize,
+    /// Free-rotation term: `derived` or `printed-tandomod` (variant runs).
+    #[arg(long, default_value = "derived")]
+    free_rotation: String,
+    /// Distance factor: `d0-over-d` or `printed-vsnc` ((d/d0)³ as printed; variant runs).
+    #[arg(long, default_value = "d0-over-d")]
+    distance_factor: String,
+    /// K0: `with-inclination` or `printed-kzero` (variant runs).
+    #[arg(long, default_value = "with-inclination")]
+    k0_formula: String,
+    /// Skip the figures.
+    #[arg(long)]
+    no_figures: bool,
+    /// Print only the timing summary.
+    #[arg(long)]
+    quiet: bool,
+}
 
-pub fn run(_args: Args) -> Result<(), CliError> {
-    Err(CliError::usage("naff titan run is not implemented yet"))
+fn variants(args: &Args) -> Result<(ModelVariants, ObliquityFormula), CliError> {
+    let free_rotation = match args.free_rotation.as_str() {
+        "derived" => FreeRotation::Derived,
+        "printed-tandomod" => FreeRotation::PrintedTandomod,
+        s => {
+            return Err(CliError::usage(format!(
+                "--free-rotation: expected derived or printed-tandomod, got {s:?}"
+            )))
+        }
+    };
+    let distance_factor = match args.distance_factor.as_str() {
+        "d0-over-d" => DistanceFactor::D0OverD,
+        "printed-vsnc" => DistanceFactor::PrintedVsnC,
+        s => {
+            return Err(CliError::usage(format!(
+                "--distance-factor: expected d0-over-d or printed-vsnc, got {s:?}"
+            )))
+        }
+    };
+    let k0 = match args.k0_formula.as_str() {
+        "with-inclination" => ObliquityFormula::WithInclination,
+        "printed-kzero" => ObliquityFormula::PrintedKzero,
+        s => {
+            return Err(CliError::usage(format!(
+                "--k0-formula: expected with-inclination or printed-kzero, got {s:?}"
+            )))
+        }
+    };
+    Ok((
+        ModelVariants {
+            free_rotation,
+            distance_factor,
+        },
+        k0,
+    ))
+}
+
+pub fn run(args: Args) -> Result<(), CliError> {
+    let ephemeris =
+        EphemerisChoice::parse(&args.ephemeris).map_err(|e| CliError::usage(e.to_string()))?;
+    let (model_variants, k0) = variants(&args)?;
+    let settings = PipelineSettings {
+        ephemeris,
+        c_over_mr2: args.c_mr2,
+        run: RunSettings {
+            span_years: args.years,
+            max_samples: args.max_samples,
+            initial: InitialConditionSettings {
+                obliquity_formula: k0,
+                ..Default::default()
+            },
+            ..Default::default()
+        },
+        variants: model_variants,
+        from_dir: args.from.clone(),
+        out_dir: Some(args.out.clone()),
+        figures: !args.no_figures,
+        ..Default::default()
+    };
+    settings
+        .validate()
+        .map_err(|e| CliError::usage(e.to_string()))?;
+
+    let bar = if args.quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        let bar = ProgressBar::with_draw_target(Some(settings.run.total_steps()), ProgressDrawTarget::stderr());
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{spinner} integrating [{bar:40}] {percent:>3}% {human_pos}/{human_len} steps, {elapsed} (eta {eta})",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        bar
+    };
+    let quiet = args.quiet;
+    let output = pipeline::run(&settings, &mut |event| match event {
+        PipelineEvent::Integration(p) => bar.set_position(p.steps_done),
+        PipelineEvent::StageStarted(_) => {}
+        PipelineEvent::StageFinished {
+            stage,
+            seconds,
+            summary,
+        } => {
+            if stage == "integrate" {
+                bar.finish_and_clear();
+            }
+            if !quiet {
+                eprintln!("{stage:>10} {seconds:>7.2} s  {summary}");
+            }
+        }
+    })
+    .map_err(|e| CliError::data(e.to_string()))?;
+    if !quiet {
+        println!("{}", output.tables_text);
+    }
+    let t = &output.timings;
+    println!(
+        "naff titan run: integrate {:.2} s, decompose {:.2} s, recover {:.3} s, identify {:.2} s, plot {:.2} s; total {:.2} s; wrote {} ({} files)",
+        t.integrate,
+        t.decompose,
+        t.recover,
+        t.identify,
+        t.plot,
+        t.total,
+        args.out.display(),
+        output.files.len()
+    );
+    Ok(())
 }

@@ -1,0 +1,953 @@
+//! `naff titan run` as a library: every step of Sects. 4.2 and 5 of Noyelles, Lemaître &
+//! Vienne (2008), from the integration to the tables, figures and a side-by-side report.
+//!
+//! 1. the analytical theory (Sect. 3; [`crate::celestial::analytic`]);
+//! 2. the integration (Sect. 4.1; [`crate::celestial::rotation::run`]), or an earlier run
+//!    read back from its directory;
+//! 3. the decomposition of P, R, ηq + iξq, σ, ρ, K for both samples (848 and 864 steps),
+//!    twelve decompositions, two engine plans, in parallel;
+//! 4. the two-sample recovery of the short periods ([`crate::alias`]);
+//! 5. the identification against the 13 proper modes ([`crate::identify`]): ten from the
+//!    ephemeris' own series ([`modes`]), φu, φv, φw measured here;
+//! 6. the tables in the paper's layout, the comparison table, `report.md`, `summary.json`
+//!    ([`report`]) and the figures ([`figures`]).
+//!
+//! The paper's printed values ([`crate::celestial::paper_results`]) are only compared
+//! with, never used as results.
+
+pub mod figures;
+pub mod modes;
+pub mod report;
+
+use crate::alias::{recover, AliasOptions, AliasReport};
+use crate::celestial::analytic::{AnalyticError, AnalyticTheory};
+use crate::celestial::constants::{HamiltonianCoefficients, ParametersError, SatelliteParameters};
+use crate::celestial::ephemeris::tass::TassTheory;
+use crate::celestial::ephemeris::{compact, EphemerisError, SeriesEphemeris};
+use crate::celestial::paper_results::{self, PaperTable, SeriesForm};
+use crate::celestial::rotation::run::{
+    integrate, Column, Progress, RunOutput, RunSettings, SampleSeries,
+};
+use crate::celestial::rotation::{GridOrbit, ModelVariants, RotationError, RotationModel};
+use crate::identify::{Identification, Identifier, ModeSet};
+use crate::series::Series;
+use crate::term::{wrap_phase, Decomposition, Term};
+use crate::{Complex64, Naff};
+use modes::ModeSource;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Errors of the pipeline; each carries what failed and where.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum PipelineError {
+    /// A setting is out of range.
+    #[error("invalid setting {name} = {value}: {reason}")]
+    InvalidSetting {
+        name: &'static str,
+        value: String,
+        reason: String,
+    },
+    /// The parameters are invalid.
+    #[error(transparent)]
+    Parameters(#[from] ParametersError),
+    /// The analytical theory failed.
+    #[error("analytic theory: {0}")]
+    Analytic(#[from] AnalyticError),
+    /// The ephemeris could not be loaded.
+    #[error("ephemeris: {0}")]
+    Ephemeris(#[from] EphemerisError),
+    /// The integration failed.
+    #[error("integration: {0}")]
+    Rotation(#[from] RotationError),
+    /// A decomposition, the recovery or the identification failed.
+    #[error("{stage} of {variable}: {source}")]
+    Engine {
+        stage: &'static str,
+        variable: &'static str,
+        source: crate::Error,
+    },
+    /// `--from DIR` is unusable.
+    #[error("{path}: {reason}")]
+    BadRunDirectory { path: String, reason: String },
+    /// Writing an output failed.
+    #[error("{path}: {message}")]
+    Io { path: String, message: String },
+    /// A figure failed.
+    #[error("{path}: {source}")]
+    Plot {
+        path: String,
+        source: crate::plot::PlotError,
+    },
+}
+
+/// Which orbit forces the rotation.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum EphemerisChoice {
+    /// The built-in truncation of TASS1.7 ([`compact::compact`]).
+    Compact,
+    /// The full TASS1.7 series read from a directory.
+    Tass(PathBuf),
+}
+
+impl EphemerisChoice {
+    /// Parses `compact` or `tass:DIR`.
+    pub fn parse(spec: &str) -> Result<Self, PipelineError> {
+        match spec {
+            "compact" => Ok(Self::Compact),
+            _ => match spec.strip_prefix("tass:") {
+                Some(dir) if !dir.is_empty() => Ok(Self::Tass(PathBuf::from(dir))),
+                _ => Err(PipelineError::InvalidSetting {
+                    name: "ephemeris",
+                    value: spec.to_string(),
+                    reason: "expected compact or tass:DIR".into(),
+                }),
+            },
+        }
+    }
+}
+
+/// The settings of a pipeline run. [`PipelineSettings::validate`] checks them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PipelineSettings {
+    /// By default, [`EphemerisChoice::Compact`].
+    pub ephemeris: EphemerisChoice,
+    /// C/MR². By default, 0.31 (Sect. 5.2: 0.31, also 0.35).
+    pub c_over_mr2: f64,
+    /// The integration. By default, [`RunSettings::default`] (9059.5584 yr, 848 & 864).
+    pub run: RunSettings,
+    /// Model variants. By default, the corrected forms ([`ModelVariants::default`]).
+    pub variants: ModelVariants,
+    /// Reuse the run written in this directory instead of integrating. By default, none.
+    pub from_dir: Option<PathBuf>,
+    /// Write samples, tables, report, summary and figures here. By default, none.
+    pub out_dir: Option<PathBuf>,
+    /// Draw the figures (needs `out_dir`). By default, true.
+    pub figures: bool,
+    /// Absolute floor of the identification tolerance for long-period terms, rad/yr.
+    /// By default, 2e-5 (1/35 of the 9000-year resolution 2π/T = 7e-4 rad/yr).
+    pub identify_tolerance_rad_per_year: f64,
+    /// The same for recovered short periods, rad/yr. By default, 2e-3 (the two-sample
+    /// relations amplify frequency errors by h1·h2/|h2 − h1| ≈ 54 h1).
+    pub short_period_tolerance_rad_per_year: f64,
+}
+
+impl Default for PipelineSettings {
+    fn default() -> Self {
+        Self {
+            ephemeris: EphemerisChoice::Compact,
+            c_over_mr2: 0.31,
+            run: RunSettings::default(),
+            variants: ModelVariants::default(),
+            from_dir: None,
+            out_dir: None,
+            figures: true,
+            identify_tolerance_rad_per_year: 2e-5,
+            short_period_tolerance_rad_per_year: 2e-3,
+        }
+    }
+}
+
+impl PipelineSettings {
+    /// Checks every setting; the one place where they are validated.
+    pub fn validate(&self) -> Result<(), PipelineError> {
+        let bad = |name, value: f64, reason: &str| {
+            Err(PipelineError::InvalidSetting {
+                name,
+                value: value.to_string(),
+                reason: reason.into(),
+            })
+        };
+        if !(self.c_over_mr2.is_finite() && self.c_over_mr2 > 0.0 && self.c_over_mr2 < 1.0) {
+            return bad("c_over_mr2", self.c_over_mr2, "must be in (0, 1)");
+        }
+        if !(self.identify_tolerance_rad_per_year.is_finite()
+            && self.identify_tolerance_rad_per_year >= 0.0)
+        {
+            return bad(
+                "identify_tolerance_rad_per_year",
+                self.identify_tolerance_rad_per_year,
+                "must be finite and ≥ 0",
+            );
+        }
+        if !(self.short_period_tolerance_rad_per_year.is_finite()
+            && self.short_period_tolerance_rad_per_year >= 0.0)
+        {
+            return bad(
+                "short_period_tolerance_rad_per_year",
+                self.short_period_tolerance_rad_per_year,
+                "must be finite and ≥ 0",
+            );
+        }
+        if self.from_dir.is_none() {
+            if self.run.decimations.len() != 2 {
+                return Err(PipelineError::InvalidSetting {
+                    name: "decimations",
+                    value: format!("{:?}", self.run.decimations),
+                    reason: "the two-sample method needs exactly two decimations".into(),
+                });
+            }
+            self.run.validate()?;
+        }
+        Ok(())
+    }
+}
+
+/// The six variables of Tables P to K.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+pub enum Variable {
+    /// P = G/(nC), cosine series (Table P).
+    BigP,
+    /// R, cosine series (Table R).
+    BigR,
+    /// ηq + iξq, complex series (Table etaxi).
+    EtaXi,
+    /// σ, sine series (Table sig).
+    Sigma,
+    /// ρ, sine series (Table rho).
+    Rho,
+    /// K, cosine series (Table K).
+    K,
+}
+
+impl Variable {
+    /// In the paper's order.
+    pub const ALL: [Variable; 6] = [
+        Variable::BigP,
+        Variable::BigR,
+        Variable::EtaXi,
+        Variable::Sigma,
+        Variable::Rho,
+        Variable::K,
+    ];
+    /// Short key for files and JSON.
+    pub fn key(self) -> &'static str {
+        match self {
+            Variable::BigP => "P",
+            Variable::BigR => "R",
+            Variable::EtaXi => "eta_xi",
+            Variable::Sigma => "sigma",
+            Variable::Rho => "rho",
+            Variable::K => "K",
+        }
+    }
+    /// Display name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Variable::BigP => "P",
+            Variable::BigR => "R",
+            Variable::EtaXi => "ηq + iξq",
+            Variable::Sigma => "σ",
+            Variable::Rho => "ρ",
+            Variable::K => "K",
+        }
+    }
+    /// The paper's table of this variable.
+    pub fn paper_table(self) -> &'static PaperTable {
+        match self {
+            Variable::BigP => &paper_results::TABLE_P,
+            Variable::BigR => &paper_results::TABLE_R,
+            Variable::EtaXi => &paper_results::TABLE_ETAXI,
+            Variable::Sigma => &paper_results::TABLE_SIGMA,
+            Variable::Rho => &paper_results::TABLE_RHO,
+            Variable::K => &paper_results::TABLE_K,
+        }
+    }
+    /// Terms extracted: more than the paper prints (so that the printed ones are all
+    /// there), 30 for ρ as the issue asks.
+    pub fn n_terms(self) -> usize {
+        match self {
+            Variable::BigP => 8,
+            Variable::BigR => 14,
+            Variable::EtaXi => 12,
+            Variable::Sigma => 16,
+            Variable::Rho => 30,
+            Variable::K => 10,
+        }
+    }
+    /// The series of this variable from one sample set (t0 = the first sample).
+    pub fn series(self, samples: &SampleSeries) -> crate::Result<Series> {
+        let t0 = samples.samples.first().map_or(0.0, |s| s[0]);
+        let dt = samples.dt_years;
+        let column = |c| samples.column(c);
+        match self {
+            Variable::EtaXi => {
+                let eta = column(Column::EtaQ);
+                let xi = column(Column::XiQ);
+                let z = eta
+                    .iter()
+                    .zip(&xi)
+                    .map(|(&e, &x)| Complex64::new(e, x))
+                    .collect();
+                Series::complex(z, dt, t0)
+            }
+            other => {
+                let c = match other {
+                    Variable::BigP => Column::BigP,
+                    Variable::BigR => Column::BigR,
+                    Variable::Sigma => Column::Sigma,
+                    Variable::Rho => Column::Rho,
+                    _ => Column::K,
+                };
+                Series::real(column(c), dt, t0)
+            }
+        }
+    }
+}
+
+/// A recovered short period (two-sample relations, paper eqs. nu1–k1).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ShortPeriod {
+    /// True period, days.
+    pub period_days: f64,
+    /// The integers of eqs. (nu1), (nu2).
+    pub k1: i64,
+    pub k2: i64,
+    /// k1, k2 as computed minus their nearest integers.
+    pub k1_residual: f64,
+    pub k2_residual: f64,
+    /// The detected (aliased) periods in the two samples, years.
+    pub detected_period_h1_years: f64,
+    pub detected_period_h2_years: f64,
+}
+
+/// The identification of one term.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TermLabel {
+    /// `identified`, `ambiguous` or `unidentified`.
+    pub status: String,
+    /// The best combination, e.g. `φv − Φ6` (`unknown` when unidentified).
+    pub label: String,
+    /// Its coefficients by mode name.
+    pub coefficients: std::collections::BTreeMap<String, i64>,
+    /// ν_term − k·ν, rad/yr.
+    pub residual_rad_per_year: Option<f64>,
+    /// The tolerance it was accepted with, rad/yr.
+    pub tolerance_rad_per_year: Option<f64>,
+    /// The d'Alembert cause.
+    pub cause: Option<String>,
+    /// The other combinations of the same class (when ambiguous).
+    pub alternatives: Vec<String>,
+}
+
+/// One term of a variable's final table.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TermResult {
+    /// True frequency, rad/yr (signed for ηq + iξq).
+    pub frequency: f64,
+    /// Its standard error, rad/yr.
+    pub frequency_sigma: f64,
+    /// 2π/ν, years.
+    pub period_years: f64,
+    /// Amplitude (rad for K, σ, ρ).
+    pub amplitude: f64,
+    /// Phase at J1980 in the table's form (sine phase for σ and ρ), degrees.
+    pub phase_deg: f64,
+    /// Set for a recovered short period.
+    pub short_period: Option<ShortPeriod>,
+    /// The identification.
+    pub identification: TermLabel,
+}
+
+/// The decomposition of one variable.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VariableResult {
+    /// Which variable.
+    pub variable: Variable,
+    /// The two decompositions (848, 864 steps), phases at J1980.
+    pub decompositions: [Decomposition; 2],
+    /// The two-sample recovery.
+    pub alias: AliasReport,
+    /// The final terms, in the order of the second (864-step) decomposition.
+    pub terms: Vec<TermResult>,
+}
+
+/// The comparison table (`tab:comptit`) of this run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Comparison {
+    /// K*: the constant term of K, rad.
+    pub k_star_rad: f64,
+    /// ε = K* − mean inclination, arcmin.
+    pub epsilon_arcmin: f64,
+    /// T_u, T_v, T_w measured: periods of the dominant free terms of P, ρ, ηq + iξq.
+    pub t_u_years: f64,
+    pub t_v_years: f64,
+    pub t_w_years: f64,
+    /// Mean of Titan's inclination over the samples, rad.
+    pub mean_inclination_rad: f64,
+    /// The analytical K* (Sect. 3.2), rad.
+    pub k_star_analytical_rad: f64,
+    /// The analytical periods: Appendix B as printed (the paper's tables).
+    pub periods_paper_formulas_years: [f64; 3],
+    /// The analytical periods: the exact Hessian route.
+    pub periods_exact_years: [f64; 3],
+}
+
+/// Wall-clock time of each stage, seconds.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct Timings {
+    pub analytic: f64,
+    pub integrate: f64,
+    pub decompose: f64,
+    pub recover: f64,
+    pub identify: f64,
+    pub tables: f64,
+    pub plot: f64,
+    pub total: f64,
+}
+
+/// Everything a run produces.
+#[derive(Debug, Clone)]
+pub struct PipelineOutput {
+    /// The settings used.
+    pub settings: PipelineSettings,
+    /// The analytical theory.
+    pub analytic: AnalyticTheory,
+    /// The integration (computed or read back).
+    pub run: RunOutput,
+    /// Where the 13 modes came from.
+    pub modes: Vec<ModeSource>,
+    /// The six variables.
+    pub variables: Vec<VariableResult>,
+    /// The comparison table.
+    pub comparison: Comparison,
+    /// The text tables (also written to `tables.txt`).
+    pub tables_text: String,
+    /// `report.md`.
+    pub report_markdown: String,
+    /// `summary.json`.
+    pub summary_json: String,
+    /// Files written.
+    pub files: Vec<PathBuf>,
+    /// Stage timings.
+    pub timings: Timings,
+}
+
+/// What the pipeline tells its caller as it goes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PipelineEvent {
+    /// A stage started.
+    StageStarted(&'static str),
+    /// A stage finished, with a one-line summary.
+    StageFinished {
+        stage: &'static str,
+        seconds: f64,
+        summary: String,
+    },
+    /// Integration progress.
+    Integration(Progress),
+}
+
+fn io_error(path: &Path, e: impl std::fmt::Display) -> PipelineError {
+    PipelineError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// The Titan orbit and, for the full theory, Rhea and Iapetus (for their modes).
+fn load_ephemerides(
+    choice: &EphemerisChoice,
+) -> Result<(SeriesEphemeris, Option<SeriesEphemeris>, Option<SeriesEphemeris>), PipelineError> {
+    match choice {
+        EphemerisChoice::Compact => Ok((compact::compact(), None, None)),
+        EphemerisChoice::Tass(dir) => {
+            let theory = TassTheory::load(dir)?;
+            Ok((
+                theory.titan()?,
+                Some(theory.satellite(5)?),
+                Some(theory.satellite(8)?),
+            ))
+        }
+    }
+}
+
+/// Reads `manifest.json` and the samples of an earlier `naff titan integrate` run.
+fn read_run_directory(
+    dir: &Path,
+    model: &RotationModel,
+) -> Result<RunOutput, PipelineError> {
+    let bad = |reason: String| PipelineError::BadRunDirectory {
+        path: dir.display().to_string(),
+        reason,
+    };
+    let manifest_path = dir.join("manifest.json");
+    let text = std::fs::read_to_string(&manifest_path).map_err(|e| io_error(&manifest_path, e))?;
+    let manifest: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| bad(format!("manifest.json: {e}")))?;
+    let settings: RunSettings = serde_json::from_value(manifest["settings"].clone())
+        .map_err(|e| bad(format!("manifest.json settings: {e}")))?;
+    let initial = serde_json::from_value(manifest["initial"].clone())
+        .map_err(|e| bad(format!("manifest.json initial: {e}")))?;
+    let files = manifest["files"]
+        .as_array()
+        .ok_or_else(|| bad("manifest.json has no `files` list".into()))?;
+    let mut series = Vec::new();
+    for f in files {
+        let name = f["file"].as_str().unwrap_or_default();
+        let decimation = f["decimation"].as_u64().unwrap_or(0) as usize;
+        let dt_years = f["dt_years"].as_f64().unwrap_or(f64::NAN);
+        if name.is_empty() || decimation == 0 || !dt_years.is_finite() {
+            return Err(bad(format!("manifest.json: bad file entry {f}")));
+        }
+        series.push(SampleSeries::read_csv(&dir.join(name), decimation, dt_years)?);
+    }
+    if series.len() != 2 {
+        return Err(bad(format!(
+            "{} sample files; the two-sample method needs exactly two",
+            series.len()
+        )));
+    }
+    Ok(RunOutput {
+        settings,
+        coefficients: *model.coefficients(),
+        variants: model.variants(),
+        ephemeris: manifest["ephemeris"].as_str().unwrap_or("unknown").to_string(),
+        initial,
+        steps: manifest["steps"].as_u64().unwrap_or(0),
+        series,
+        elapsed_seconds: manifest["elapsed_seconds"].as_f64().unwrap_or(0.0),
+    })
+}
+
+/// Decomposes the six variables in both samples: one engine plan per length, the
+/// twelve decompositions in parallel. Phases are at J1980 (the engine's default origin).
+pub fn decompose_all(run: &RunOutput) -> Result<Vec<[Decomposition; 2]>, PipelineError> {
+    use rayon::prelude::*;
+    let engine_error = |stage, variable: Variable| {
+        move |source| PipelineError::Engine {
+            stage,
+            variable: variable.key(),
+            source,
+        }
+    };
+    let jobs: Vec<(Variable, usize)> = Variable::ALL
+        .iter()
+        .flat_map(|&v| [(v, 0), (v, 1)])
+        .collect();
+    let results: Vec<Result<Decomposition, PipelineError>> = jobs
+        .par_iter()
+        .map(|&(v, sample)| {
+            let samples = &run.series[sample];
+            let series = v.series(samples).map_err(engine_error("series", v))?;
+            let n_terms = v
+                .n_terms()
+                .min(crate::engine::max_supported_terms(series.len(), 1));
+            // A plan per (length, term count): cheap next to the decomposition itself.
+            let plan = Naff::builder()
+                .max_terms(n_terms)
+                .build(series.len())
+                .map_err(engine_error("plan", v))?;
+            plan.decompose(&series).map_err(engine_error("decomposition", v))
+        })
+        .collect();
+    let mut out = Vec::new();
+    let mut it = results.into_iter();
+    while let (Some(a), Some(b)) = (it.next(), it.next()) {
+        out.push([a?, b?]);
+    }
+    Ok(out)
+}
+
+fn to_deg(rad: f64) -> f64 {
+    rad.to_degrees()
+}
+
+/// The phase of a term in the table's form: cosine or exponential phase, or the sine phase.
+fn table_phase(form: SeriesForm, cosine_phase_rad: f64) -> f64 {
+    match form {
+        SeriesForm::Sine => wrap_phase(cosine_phase_rad + std::f64::consts::FRAC_PI_2),
+        _ => wrap_phase(cosine_phase_rad),
+    }
+}
+
+fn label_of(
+    identification: &Identification,
+    modes: &ModeSet,
+) -> TermLabel {
+    use crate::identify::NameStyle;
+    match &identification.best {
+        Some(best) => TermLabel {
+            status: identification.status.to_string(),
+            label: best.label.clone(),
+            coefficients: best.combination.coefficients_by_name(modes, NameStyle::Unicode),
+            residual_rad_per_year: Some(best.residual),
+            tolerance_rad_per_year: Some(best.tolerance),
+            cause: best.cause.clone(),
+            alternatives: identification
+                .equally_good
+                .iter()
+                .map(|c| c.label.clone())
+                .collect(),
+        },
+        None => TermLabel {
+            status: identification.status.to_string(),
+            label: "unknown".into(),
+            coefficients: Default::default(),
+            residual_rad_per_year: None,
+            tolerance_rad_per_year: None,
+            cause: None,
+            alternatives: Vec::new(),
+        },
+    }
+}
+
+/// The term nearest `frequency` (|ν| for a real series) that is not a recovered short
+/// period, within 10% (the free modes are known to ~0.2% from the analytical theory).
+fn dominant_near(
+    decomposition: &Decomposition,
+    alias: &AliasReport,
+    frequency: f64,
+) -> Option<Term> {
+    decomposition
+        .terms
+        .iter()
+        .enumerate()
+        .filter(|(j, _)| {
+            !alias
+                .lines
+                .iter()
+                .any(|l| l.second_index == *j && l.aliased)
+        })
+        .filter(|(_, t)| (t.frequency.abs() - frequency).abs() < 0.1 * frequency)
+        .max_by(|a, b| a.1.amplitude.total_cmp(&b.1.amplitude))
+        .map(|(_, t)| *t)
+}
+
+/// Runs the whole pipeline. `events` hears the stages and the integration's progress.
+pub fn run(
+    settings: &PipelineSettings,
+    events: &mut dyn FnMut(PipelineEvent),
+) -> Result<PipelineOutput, PipelineError> {
+    settings.validate()?;
+    let started = Instant::now();
+    let mut timings = Timings::default();
+    let stage = |name: &'static str, events: &mut dyn FnMut(PipelineEvent)| {
+        events(PipelineEvent::StageStarted(name));
+        Instant::now()
+    };
+
+    // 1. Analytical theory.
+    let t = stage("analytic", events);
+    let parameters = SatelliteParameters::titan_2008().with_c_over_mr2(settings.c_over_mr2);
+    let analytic = AnalyticTheory::new(&parameters)?;
+    timings.analytic = t.elapsed().as_secs_f64();
+    events(PipelineEvent::StageFinished {
+        stage: "analytic",
+        seconds: timings.analytic,
+        summary: format!(
+            "K* = {:.7e} rad; T_u, T_v, T_w = {:.6}, {:.5}, {:.5} yr (Appendix B as printed), {:.6}, {:.5}, {:.5} yr (exact)",
+            analytic.equilibrium.k_star_rad,
+            analytic.paper_formulas.periods_years.u,
+            analytic.paper_formulas.periods_years.v,
+            analytic.paper_formulas.periods_years.w,
+            analytic.exact.periods_years.u,
+            analytic.exact.periods_years.v,
+            analytic.exact.periods_years.w,
+        ),
+    });
+
+    // 2. Integration (or read back).
+    let t = stage("integrate", events);
+    let coefficients = HamiltonianCoefficients::new(&parameters)?;
+    let model = RotationModel::new(coefficients, settings.variants);
+    let (titan, rhea, iapetus) = load_ephemerides(&settings.ephemeris)?;
+    let run = match &settings.from_dir {
+        Some(dir) => read_run_directory(dir, &model)?,
+        None => {
+            let source = GridOrbit::new(&titan, settings.run.start_years, settings.run.step_years)?;
+            let output = integrate(model, source, &settings.run, &mut |p| {
+                events(PipelineEvent::Integration(p))
+            })?;
+            if let Some(out) = &settings.out_dir {
+                output.write_to_dir(out.join("integration"))?;
+            }
+            output
+        }
+    };
+    timings.integrate = t.elapsed().as_secs_f64();
+    events(PipelineEvent::StageFinished {
+        stage: "integrate",
+        seconds: timings.integrate,
+        summary: format!(
+            "{} steps on `{}`, {} + {} samples (dt = {:.5} and {:.5} d)",
+            run.steps,
+            run.ephemeris,
+            run.series[0].samples.len(),
+            run.series[1].samples.len(),
+            run.series[0].dt_years * 365.25,
+            run.series[1].dt_years * 365.25
+        ),
+    });
+
+    // 3. Decompositions.
+    let t = stage("decompose", events);
+    let decompositions = decompose_all(&run)?;
+    timings.decompose = t.elapsed().as_secs_f64();
+    events(PipelineEvent::StageFinished {
+        stage: "decompose",
+        seconds: timings.decompose,
+        summary: format!(
+            "12 decompositions ({} terms in all)",
+            decompositions
+                .iter()
+                .map(|d| d[0].terms.len() + d[1].terms.len())
+                .sum::<usize>()
+        ),
+    });
+
+    // 4. Two-sample recovery.
+    let t = stage("recover", events);
+    let alias_options = AliasOptions::builder()
+        .phase_origin(0.0)
+        .build()
+        .map_err(|source| PipelineError::Engine {
+            stage: "alias options",
+            variable: "-",
+            source,
+        })?;
+    let mut aliases = Vec::new();
+    for (v, d) in Variable::ALL.iter().zip(&decompositions) {
+        aliases.push(
+            recover(&d[0], &d[1], &alias_options).map_err(|source| PipelineError::Engine {
+                stage: "two-sample recovery",
+                variable: v.key(),
+                source,
+            })?,
+        );
+    }
+    let n_short: usize = aliases
+        .iter()
+        .map(|a| a.lines.iter().filter(|l| l.aliased).count())
+        .sum();
+    timings.recover = t.elapsed().as_secs_f64();
+    events(PipelineEvent::StageFinished {
+        stage: "recover",
+        seconds: timings.recover,
+        summary: format!(
+            "{n_short} short-period terms recovered (shortest recoverable period {:.2} d)",
+            aliases[0].shortest_period * 365.25
+        ),
+    });
+
+    // 5. Identification.
+    let t = stage("identify", events);
+    let mut modes = modes::orbital_modes(&titan, rhea.as_ref(), iapetus.as_ref());
+    let index = |v: Variable| Variable::ALL.iter().position(|&x| x == v).unwrap_or(0);
+    let analytic_frequencies = analytic.exact.frequencies_rad_per_year;
+    let free = [
+        ("φu", Variable::BigP, analytic_frequencies.u),
+        ("φv", Variable::Rho, analytic_frequencies.v),
+        ("φw", Variable::EtaXi, analytic_frequencies.w),
+    ];
+    let mut measured = [f64::NAN; 3];
+    for (slot, &(name, v, f_analytic)) in free.iter().enumerate() {
+        let i = index(v);
+        let (frequency, sigma, source, fallback) =
+            match dominant_near(&decompositions[i][1], &aliases[i], f_analytic.abs()) {
+                Some(term) => (
+                    term.frequency.abs(),
+                    term.frequency_sigma,
+                    format!(
+                        "measured: the dominant term of {} within 10% of the analytical {:.4} yr",
+                        v.name(),
+                        std::f64::consts::TAU / f_analytic.abs()
+                    ),
+                    false,
+                ),
+                None => (
+                    f_analytic.abs(),
+                    0.0,
+                    format!(
+                        "no term of {} within 10% of the analytical value (run too short?): the analytical (exact) frequency",
+                        v.name()
+                    ),
+                    true,
+                ),
+            };
+        measured[slot] = if fallback { f64::NAN } else { frequency };
+        modes.push(ModeSource {
+            name: name.to_string(),
+            frequency_rad_per_year: frequency,
+            sigma_rad_per_year: sigma,
+            source,
+            fallback,
+        });
+    }
+    let mode_set = modes::mode_set(&modes).map_err(|source| PipelineError::Engine {
+        stage: "mode set",
+        variable: "-",
+        source,
+    })?;
+    let engine_err = |stage, v: Variable| {
+        move |source| PipelineError::Engine {
+            stage,
+            variable: v.key(),
+            source,
+        }
+    };
+    let long = Identifier::builder(mode_set.clone())
+        .tolerance(settings.identify_tolerance_rad_per_year)
+        .build()
+        .map_err(engine_err("identifier", Variable::BigP))?;
+    let short = Identifier::builder(mode_set.clone())
+        .tolerance(settings.short_period_tolerance_rad_per_year)
+        .build()
+        .map_err(engine_err("identifier", Variable::BigP))?;
+    let mut variables = Vec::new();
+    for ((&v, d), alias) in Variable::ALL.iter().zip(decompositions).zip(aliases) {
+        let form = v.paper_table().form;
+        let real = form != SeriesForm::Complex;
+        let mut terms = Vec::new();
+        for (j, term) in d[1].terms.iter().enumerate() {
+            let line = alias
+                .lines
+                .iter()
+                .find(|l| l.second_index == j && l.aliased);
+            let result = match line {
+                Some(l) => {
+                    let f = l.solution.frequency;
+                    let id = short
+                        .identify_frequency(f, l.frequency_sigma, real)
+                        .map_err(engine_err("identification", v))?;
+                    let h1_term = &d[0].terms[l.first_index];
+                    TermResult {
+                        frequency: f,
+                        frequency_sigma: l.frequency_sigma,
+                        period_years: std::f64::consts::TAU / f,
+                        amplitude: term.amplitude,
+                        phase_deg: to_deg(table_phase(form, l.phase)),
+                        short_period: Some(ShortPeriod {
+                            period_days: std::f64::consts::TAU / f * 365.25,
+                            k1: l.solution.k1,
+                            k2: l.solution.k2,
+                            k1_residual: l.solution.k1_residual,
+                            k2_residual: l.solution.k2_residual,
+                            detected_period_h1_years: h1_term.period(),
+                            detected_period_h2_years: term.period(),
+                        }),
+                        identification: label_of(&id, &mode_set),
+                    }
+                }
+                None => {
+                    let id = long
+                        .identify_frequency(term.frequency, term.frequency_sigma, real)
+                        .map_err(engine_err("identification", v))?;
+                    TermResult {
+                        frequency: term.frequency,
+                        frequency_sigma: term.frequency_sigma,
+                        period_years: term.period(),
+                        amplitude: term.amplitude,
+                        phase_deg: to_deg(table_phase(form, term.phase)),
+                        short_period: None,
+                        identification: label_of(&id, &mode_set),
+                    }
+                }
+            };
+            terms.push(result);
+        }
+        variables.push(VariableResult {
+            variable: v,
+            decompositions: d,
+            alias,
+            terms,
+        });
+    }
+    timings.identify = t.elapsed().as_secs_f64();
+    let identified: usize = variables
+        .iter()
+        .flat_map(|v| &v.terms)
+        .filter(|t| t.identification.status != "unidentified")
+        .count();
+    let total: usize = variables.iter().map(|v| v.terms.len()).sum();
+    events(PipelineEvent::StageFinished {
+        stage: "identify",
+        seconds: timings.identify,
+        summary: format!(
+            "{identified}/{total} terms named; φu, φv, φw measured at {:.5}, {:.5}, {:.5} yr",
+            std::f64::consts::TAU / measured[0],
+            std::f64::consts::TAU / measured[1],
+            std::f64::consts::TAU / measured[2]
+        ),
+    });
+
+    // 6. Comparison, tables, report, summary.
+    let t = stage("tables", events);
+    let k = &variables[index(Variable::K)];
+    let k_star_rad = k
+        .terms
+        .iter()
+        .find(|t| t.identification.label == "constant")
+        .map(|t| t.amplitude * t.phase_deg.to_radians().cos())
+        .unwrap_or(f64::NAN);
+    let inclination = run.series[1].column(Column::I6);
+    let mean_inclination_rad = inclination.iter().sum::<f64>() / inclination.len().max(1) as f64;
+    let comparison = Comparison {
+        k_star_rad,
+        epsilon_arcmin: (k_star_rad - mean_inclination_rad).to_degrees() * 60.0,
+        t_u_years: std::f64::consts::TAU / measured[0],
+        t_v_years: std::f64::consts::TAU / measured[1],
+        t_w_years: std::f64::consts::TAU / measured[2],
+        mean_inclination_rad,
+        k_star_analytical_rad: analytic.equilibrium.k_star_rad,
+        periods_paper_formulas_years: analytic.paper_formulas.periods_years.to_array(),
+        periods_exact_years: analytic.exact.periods_years.to_array(),
+    };
+    let mut output = PipelineOutput {
+        settings: settings.clone(),
+        analytic,
+        run,
+        modes,
+        variables,
+        comparison,
+        tables_text: String::new(),
+        report_markdown: String::new(),
+        summary_json: String::new(),
+        files: Vec::new(),
+        timings,
+    };
+    output.tables_text = report::tables_text(&output);
+    output.report_markdown = report::report_markdown(&output);
+    output.timings.tables = t.elapsed().as_secs_f64();
+    let tables_seconds = output.timings.tables;
+    events(PipelineEvent::StageFinished {
+        stage: "tables",
+        seconds: tables_seconds,
+        summary: format!(
+            "K* = {:.8e} rad, ε = {:.3}′, T_u = {:.5} y, T_v = {:.5} y, T_w = {:.5} y",
+            output.comparison.k_star_rad,
+            output.comparison.epsilon_arcmin,
+            output.comparison.t_u_years,
+            output.comparison.t_v_years,
+            output.comparison.t_w_years
+        ),
+    });
+
+    // 7. Figures.
+    if let (Some(dir), true) = (settings.out_dir.clone(), settings.figures) {
+        let t = stage("plot", events);
+        let files = figures::draw_all(&output, &dir)?;
+        output.timings.plot = t.elapsed().as_secs_f64();
+        events(PipelineEvent::StageFinished {
+            stage: "plot",
+            seconds: output.timings.plot,
+            summary: format!("{} figures", files.len()),
+        });
+        output.files.extend(files);
+    }
+    output.timings.total = started.elapsed().as_secs_f64();
+    output.summary_json = report::summary_json(&output);
+    if let Some(dir) = &settings.out_dir {
+        std::fs::create_dir_all(dir).map_err(|e| io_error(dir, e))?;
+        for (name, text) in [
+            ("tables.txt", &output.tables_text),
+            ("report.md", &output.report_markdown),
+            ("summary.json", &output.summary_json),
+        ] {
+            let path = dir.join(name);
+            std::fs::write(&path, text).map_err(|e| io_error(&path, e))?;
+            output.files.push(path);
+        }
+    }
+    Ok(output)
+}
