@@ -326,8 +326,22 @@ pub struct TermLabel {
     pub tolerance_rad_per_year: Option<f64>,
     /// The d'Alembert cause.
     pub cause: Option<String>,
-    /// The other combinations of the same class (when ambiguous).
-    pub alternatives: Vec<String>,
+    /// The other accepted combinations: the equally good ones (`same_class`, when
+    /// ambiguous), then the runners-up.
+    pub alternatives: Vec<Alternative>,
+}
+
+/// Another combination accepted within the tolerance.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Alternative {
+    /// e.g. `φ6 − Φ6`.
+    pub label: String,
+    /// Its coefficients by mode name.
+    pub coefficients: std::collections::BTreeMap<String, i64>,
+    /// ν_term − k·ν, rad/yr.
+    pub residual_rad_per_year: f64,
+    /// Same order and number of modes as the best (the term is ambiguous).
+    pub same_class: bool,
 }
 
 /// One term of a variable's final table.
@@ -577,7 +591,14 @@ fn label_of(
             alternatives: identification
                 .equally_good
                 .iter()
-                .map(|c| c.label.clone())
+                .map(|c| (c, true))
+                .chain(identification.runners_up.iter().map(|c| (c, false)))
+                .map(|(c, same_class)| Alternative {
+                    label: c.label.clone(),
+                    coefficients: c.combination.coefficients_by_name(modes, NameStyle::Unicode),
+                    residual_rad_per_year: c.residual,
+                    same_class,
+                })
                 .collect(),
         },
         None => TermLabel {

@@ -18,9 +18,38 @@ pub struct RowMatch<'a> {
     pub paper: &'a PaperTerm,
     /// The index of the matched run term, if any.
     pub run_index: Option<usize>,
-    /// The run's label agrees with the paper's (None when the paper says unknown or no
-    /// term was matched).
-    pub label_agrees: Option<bool>,
+    /// How the run's label compares with the paper's (None when the paper says unknown
+    /// or no term was matched).
+    pub agreement: Option<Agreement>,
+}
+
+/// How a run label compares with the paper's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Agreement {
+    /// The run's best combination is the paper's (up to sign for a real series).
+    Same,
+    /// The term is ambiguous and the paper's combination is one of the equally good.
+    AmbiguousIncludesPaper,
+    /// The paper's combination is also accepted, but ranks lower (higher order or more
+    /// modes) than the run's best.
+    PaperFitsLowerRank,
+    /// The paper's combination is not accepted within the tolerance.
+    Different,
+}
+
+impl Agreement {
+    /// Counts as agreement.
+    pub fn agrees(self) -> bool {
+        matches!(self, Agreement::Same | Agreement::AmbiguousIncludesPaper)
+    }
+    fn text(self) -> &'static str {
+        match self {
+            Agreement::Same => "yes",
+            Agreement::AmbiguousIncludesPaper => "yes (ambiguous)",
+            Agreement::PaperFitsLowerRank => "**no** (paper's fits, ranks lower)",
+            Agreement::Different => "**no**",
+        }
+    }
 }
 
 fn frequency_of(term: &PaperTerm, real: bool) -> f64 {
@@ -75,26 +104,42 @@ pub fn match_rows<'a>(
         if let Some(i) = found {
             used[i] = true;
         }
-        let label_agrees = found.and_then(|i| {
+        let agreement = found.and_then(|i| {
             if row.label == "unknown" {
                 return None;
             }
             let run = &variable.terms[i].identification;
+            if row.label == "constant" {
+                return Some(if run.label == "constant" {
+                    Agreement::Same
+                } else {
+                    Agreement::Different
+                });
+            }
             let paper = Combination::parse(row.label, modes).ok()?;
             let paper_map = paper.coefficients_by_name(modes, NameStyle::Unicode);
             let negated = paper
                 .negated()
                 .coefficients_by_name(modes, NameStyle::Unicode);
-            Some(
-                run.coefficients == paper_map
-                    || (real && run.coefficients == negated)
-                    || (row.label == "constant" && run.label == "constant"),
-            )
+            let same = |c: &BTreeMap<String, i64>| *c == paper_map || (real && *c == negated);
+            Some(if same(&run.coefficients) {
+                Agreement::Same
+            } else if run
+                .alternatives
+                .iter()
+                .any(|a| a.same_class && same(&a.coefficients))
+            {
+                Agreement::AmbiguousIncludesPaper
+            } else if run.alternatives.iter().any(|a| same(&a.coefficients)) {
+                Agreement::PaperFitsLowerRank
+            } else {
+                Agreement::Different
+            })
         });
         out.push(RowMatch {
             paper: row,
             run_index: found,
-            label_agrees,
+            agreement,
         });
     }
     out
@@ -522,11 +567,7 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
             } else {
                 relative(run_period_years, p.period)
             };
-            let agree = match m.label_agrees {
-                Some(true) => "yes",
-                Some(false) => "**no**",
-                None => "-",
-            };
+            let agree = m.agreement.map_or("-", Agreement::text);
             let _ = writeln!(
                 s,
                 "| {} | {:.8e} | {:.8e} | {:+.2}% | {:.2} | {:.2} | {:+.2} | {} | {} | {:+.3e} | {} | {} | {} |",
@@ -544,9 +585,9 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
                 t.identification.label,
                 agree
             );
-            if m.label_agrees == Some(false) {
+            if m.agreement.is_some_and(|a| !a.agrees()) {
                 disagreements.push(format!(
-                    "{} row {} (T = {}): paper `{}`, this run `{}` ({}; residual {:.2e} rad/yr{})",
+                    "{} row {} (T = {}): paper `{}`, this run `{}` ({}; residual {:.2e} rad/yr; {}{})",
                     table.key,
                     p.number,
                     paper_period_text(p),
@@ -554,10 +595,22 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
                     t.identification.label,
                     t.identification.status,
                     t.identification.residual_rad_per_year.unwrap_or(f64::NAN),
+                    match m.agreement {
+                        Some(Agreement::PaperFitsLowerRank) => "the paper's combination is also within tolerance but has a higher order or more modes",
+                        _ => "the paper's combination is not within tolerance",
+                    },
                     if t.identification.alternatives.is_empty() {
                         String::new()
                     } else {
-                        format!("; equally good: {}", t.identification.alternatives.join(", "))
+                        format!(
+                            "; also accepted: {}",
+                            t.identification
+                                .alternatives
+                                .iter()
+                                .map(|a| format!("{} ({:.1e})", a.label, a.residual_rad_per_year))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        )
                     }
                 ));
             }

@@ -41,6 +41,9 @@ pub struct Args {
     /// K0: `with-inclination` or `printed-kzero` (variant runs).
     #[arg(long, default_value = "with-inclination")]
     k0_formula: String,
+    /// Floor of the identification tolerance for long-period terms, rad/yr.
+    #[arg(long, default_value_t = PipelineSettings::default().identify_tolerance_rad_per_year)]
+    identify_tolerance: f64,
     /// Skip the figures.
     #[arg(long)]
     no_figures: bool,
@@ -106,6 +109,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         from_dir: args.from.clone(),
         out_dir: Some(args.out.clone()),
         figures: !args.no_figures,
+        identify_tolerance_rad_per_year: args.identify_tolerance,
         ..Default::default()
     };
     settings

@@ -1,0 +1,243 @@
+//! `naff titan run` through the library (issue 7): a shortened run that checks the shape
+//! of every output and a few physically meaningful numbers, and the full 9000-year run
+//! (ignored) against the paper's Table comptit.
+
+use naff::celestial::paper_results::{COMPTIT, TABLE_SIGMA};
+use naff::celestial::pipeline::{self, PipelineOutput, PipelineSettings, Variable};
+use naff::celestial::rotation::run::RunSettings;
+use std::f64::consts::TAU;
+use std::path::Path;
+use std::sync::OnceLock;
+
+/// 420 years, ≤ 3000 samples per decimation (≈ 410 years analysed): long enough for φu
+/// (2.1 y) and the λ6 short period, too short for φv (167 y) and φw (306 y), which the
+/// pipeline then reports as not measured.
+fn shortened() -> &'static (PipelineOutput, tempfile::TempDir) {
+    static RUN: OnceLock<(PipelineOutput, tempfile::TempDir)> = OnceLock::new();
+    RUN.get_or_init(|| {
+        let dir = tempfile::tempdir().unwrap();
+        let settings = PipelineSettings {
+            run: RunSettings {
+                span_years: 420.0,
+                max_samples: 3000,
+                ..Default::default()
+            },
+            out_dir: Some(dir.path().to_path_buf()),
+            ..Default::default()
+        };
+        let output = pipeline::run(&settings, &mut |_| {}).unwrap();
+        (output, dir)
+    })
+}
+
+fn variable(output: &PipelineOutput, v: Variable) -> &pipeline::VariableResult {
+    output.variables.iter().find(|x| x.variable == v).unwrap()
+}
+
+/// Fraction of pixels that are not white.
+fn ink_fraction(path: &Path) -> (u32, u32, f64) {
+    let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
+    let mut reader = decoder.read_info().unwrap();
+    let mut buffer = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buffer).unwrap();
+    let channels = info.color_type.samples();
+    let pixels = &buffer[..info.buffer_size()];
+    let n = pixels.len() / channels;
+    let ink = pixels
+        .chunks(channels)
+        .filter(|p| p[..3].iter().any(|&c| c < 250))
+        .count();
+    (info.width, info.height, ink as f64 / n as f64)
+}
+
+#[test]
+fn shortened_run_writes_every_output() {
+    let (output, dir) = shortened();
+    for name in ["tables.txt", "report.md", "summary.json"] {
+        assert!(dir.path().join(name).is_file(), "{name} missing");
+    }
+    assert!(dir.path().join("integration/manifest.json").is_file());
+    // Tables in the paper's layout.
+    for caption in [
+        "Decomposition of the solution for P with the two timesteps",
+        "Proper modes of the system",
+        "Quasiperiodic decomposition of P",
+        "Quasiperiodic decomposition of R",
+        "Quasiperiodic decomposition of ηq + iξq",
+        "Quasiperiodic decomposition of σ",
+        "Quasiperiodic decomposition of ρ",
+        "Quasiperiodic decomposition of K",
+        "Comparison between our analytical and numerical results",
+        "Mean inclination of Titan over the run",
+    ] {
+        assert!(output.tables_text.contains(caption), "tables lack {caption}");
+    }
+    // report.md sections.
+    for section in [
+        "## Comparison between the analytical and numerical results",
+        "## Proper modes",
+        "## Tables P, R, ηq + iξq, σ, ρ, K side by side",
+        "## Labels this run disagrees with",
+        "## Paper \"unknown\" terms this run identifies",
+        "## Amplitudes differing from the paper by more than 5%",
+        "## Recovered short periods",
+        "## Where and why this reproduction differs from the paper",
+        "## Timings",
+    ] {
+        assert!(output.report_markdown.contains(section), "report lacks {section}");
+    }
+    // Every paper row of Table ρ appears in the report (30 rows, matched or not).
+    let rho = output.report_markdown.split("### ρ").nth(1).unwrap();
+    let rho = rho.split("### K").next().unwrap();
+    assert_eq!(rho.lines().filter(|l| l.starts_with("| ")).count(), 1 + 30);
+    // summary.json fields.
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
+            .unwrap();
+    for key in [
+        "K_star_rad",
+        "epsilon_arcmin",
+        "T_u_years",
+        "T_v_years",
+        "T_w_years",
+        "mean_inclination_rad",
+    ] {
+        assert!(json["comparison"].get(key).is_some(), "comparison.{key} missing");
+    }
+    for key in ["integrate", "decompose", "recover", "identify", "plot"] {
+        assert!(json["timings"][key].is_number(), "timings.{key} missing");
+    }
+    for v in Variable::ALL {
+        let terms = json["variables"][v.key()]["terms"].as_array().unwrap();
+        assert!(terms.len() >= v.paper_table().terms.len().min(v.n_terms()));
+        for t in terms {
+            for field in [
+                "frequency",
+                "period_years",
+                "amplitude",
+                "phase_deg",
+                "combination",
+                "coefficients",
+            ] {
+                assert!(t.get(field).is_some(), "{}: {field} missing", v.key());
+            }
+        }
+    }
+    // ρ is decomposed with 30 terms (the paper's Table ρ).
+    assert_eq!(variable(output, Variable::Rho).terms.len(), 30);
+    let short: Vec<&serde_json::Value> = json["variables"]["P"]["terms"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|t| t.get("period_days").is_some())
+        .collect();
+    assert!(!short.is_empty(), "no recovered short period in P");
+    assert!(short.iter().all(|t| t["k1"].is_i64() && t["k2"].is_i64()));
+    // Figures: the obliquity figure and one spectrum per variable, not blank.
+    let pngs: Vec<_> = output
+        .files
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "png"))
+        .collect();
+    assert_eq!(pngs.len(), 7, "{pngs:?}");
+    for p in pngs {
+        let (w, h, ink) = ink_fraction(p);
+        assert_eq!((w, h), (1400, 900), "{}", p.display());
+        assert!(ink > 0.02 && ink < 0.9, "{}: ink fraction {ink}", p.display());
+    }
+}
+
+#[test]
+fn shortened_run_measures_phi_u_and_titan_orbital_period() {
+    let (output, _) = shortened();
+    let c = &output.comparison;
+    // T_u measured against the exact analytical period: the paper finds 0.15% between its
+    // numerical and analytical values over 9000 years (amplitude of the libration and the
+    // eccentric, inclined orbit); 410 years resolve φu (≈ 200 cycles) just as well.
+    let t_u_exact = c.periods_exact_years[0];
+    assert!(
+        ((c.t_u_years - t_u_exact) / t_u_exact).abs() < 2e-3,
+        "T_u = {} vs analytical {t_u_exact}",
+        c.t_u_years
+    );
+    // The φu amplitude of σ against Table sig row 1 (4.78176461e-3 rad): same initial
+    // conditions, so within 5%.
+    let sigma = variable(output, Variable::Sigma);
+    let phi_u = sigma
+        .terms
+        .iter()
+        .find(|t| t.identification.label == "φu")
+        .expect("φu in σ");
+    let paper = TABLE_SIGMA.terms[0].amplitude;
+    assert!(
+        ((phi_u.amplitude - paper) / paper).abs() < 0.05,
+        "σ φu amplitude {} vs paper {paper}",
+        phi_u.amplitude
+    );
+    // P's constant term is 1 + ΔP-ish: the paper prints 1.000000002.
+    let p = variable(output, Variable::BigP);
+    let constant = p
+        .terms
+        .iter()
+        .find(|t| t.identification.label == "constant")
+        .expect("constant in P");
+    assert!((constant.amplitude - 1.0).abs() < 1e-6, "{}", constant.amplitude);
+    // The strongest short period of P is Titan's orbital period λ6 (the paper's "15.6612
+    // days" comes from its eq. k1 typo): within 0.01 day of 2π/λ6, with exact integers.
+    let lambda6 = output.modes.iter().find(|m| m.name == "λ6").unwrap();
+    let orbital_days = TAU / lambda6.frequency_rad_per_year * 365.25;
+    let short = p
+        .terms
+        .iter()
+        .filter_map(|t| t.short_period.as_ref().map(|s| (t.amplitude, s)))
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .expect("a short period in P");
+    assert!(
+        (short.1.period_days - orbital_days).abs() < 0.01,
+        "{} d vs 2π/λ6 = {orbital_days} d",
+        short.1.period_days
+    );
+    assert!(short.1.k1_residual.abs() < 1e-3 && short.1.k1 != 0);
+}
+
+#[test]
+fn modes_come_from_the_ephemeris_not_the_printed_table() {
+    let (output, _) = shortened();
+    let find = |n: &str| output.modes.iter().find(|m| m.name == n).unwrap();
+    // λ6 is the compact ephemeris' own mean motion (143.9240478491 rad/yr), not the
+    // printed 143.92404729.
+    let lambda6 = find("λ6");
+    assert!(!lambda6.fallback);
+    assert_eq!(
+        lambda6.frequency_rad_per_year,
+        naff::celestial::ephemeris::compact::MEAN_MOTION_RAD_PER_YEAR
+    );
+    for n in ["λ5", "φ6", "Φ6", "φ8", "Φ8", "λ9"] {
+        let m = find(n);
+        assert!(!m.fallback, "{n}: {}", m.source);
+        assert!(m.source.starts_with("compact"), "{n}: {}", m.source);
+    }
+    assert_eq!(output.modes.len(), 13);
+    // φu is measured in this run.
+    assert!(find("φu").source.starts_with("measured"));
+}
+
+#[test]
+#[ignore = "full 9000-year run, ~1 min"]
+fn titan_full_run_compact() {
+    let output = pipeline::run(
+        &PipelineSettings {
+            figures: false,
+            ..Default::default()
+        },
+        &mut |_| {},
+    )
+    .unwrap();
+    let c = &output.comparison;
+    let measured = [c.t_u_years, c.t_v_years, c.t_w_years];
+    for (i, name) in ["T_u", "T_v", "T_w"].iter().enumerate() {
+        let paper = COMPTIT.periods_numerical_years[i];
+        let rel = (measured[i] - paper) / paper;
+        assert!(rel.abs() < 2e-3, "{name} = {} vs paper {paper} ({rel:+.2e})", measured[i]);
+    }
+}
