@@ -42,7 +42,11 @@
 //! * Table frekdr (C/MR² = 0.35): each printed period equals the paper-formula period
 //!   times the same factor 1 + 1.3483e-4 for u, v and w. No change of C/MR², J2 or C22
 //!   can scale all three alike (ω_u goes as their square root, ω_v and ω_w linearly); a
-//!   mean motion (or time unit) 1.35e-4 off would. The cause is not identified.
+//!   mean motion (or time unit) 1.35e-4 off would. The cause is not identified. The
+//!   factors (1.34833e-4, 1.34837e-4, 1.34834e-4 for u, v, w) are close to
+//!   `1/(1 + dn) − 1 = 1.34827e-4`, with TASS1.7's constant Titan `dn = −1.348089930929860e-4`
+//!   (a mean motion `n(1 + dn)`), but T_v's differs from it by 1e-8, four times its
+//!   printed precision, so that is not the whole story.
 
 pub mod exact;
 pub mod paper;
