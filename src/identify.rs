@@ -1521,6 +1521,36 @@ mod tests {
         assert_eq!(r.best.unwrap().plausibility, value);
     }
 
+    proptest::proptest! {
+        /// Any combination of an incommensurate basis (|k|₁ ≤ 6, ≤ 3 modes) comes back as
+        /// itself, from its exact frequency.
+        #[test]
+        fn random_combinations_round_trip(
+            freqs in proptest::collection::vec(0.01f64..10.0, 5),
+            signs in proptest::collection::vec(proptest::bool::ANY, 5),
+            picks in proptest::collection::vec((0usize..5, -3i32..=3), 1..=3),
+        ) {
+            let modes: Vec<ProperMode> = freqs
+                .iter()
+                .zip(&signs)
+                .enumerate()
+                .map(|(i, (&f, &s))| ProperMode::new(&format!("m{i}"), if s { f } else { -f }))
+                .collect();
+            let set = ModeSet::new(modes).unwrap();
+            let c = Combination::new(picks);
+            proptest::prop_assume!(!c.is_constant() && c.order() <= 6);
+            let id = Identifier::builder(set.clone()).max_order(6).build().unwrap();
+            let r = id.identify_frequency(c.frequency(&set), 0.0, false).unwrap();
+            let class: Vec<Combination> = r
+                .best
+                .iter()
+                .chain(&r.equally_good)
+                .map(|b| b.combination.clone())
+                .collect();
+            proptest::prop_assert!(class.contains(&c), "{:?} not in {:?}", c, class);
+        }
+    }
+
     #[test]
     fn units_convert() {
         let csv = "name,frequency,unit,sigma\n\

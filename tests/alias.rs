@@ -119,6 +119,50 @@ fn several_short_lines_including_equal_amplitudes_are_all_recovered() {
     }
 }
 
+#[test]
+fn noisy_samples_recover_the_period_within_its_uncertainty() {
+    // White noise (deterministic LCG, σ = 1e-6) on the 15.95-day signal: the engine's
+    // frequency errors set the integer threshold, and the true period stays within a few
+    // of its standard errors.
+    let n = 16384;
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut noise = move || {
+        // Sum of 12 uniforms − 6: unit variance, close to normal.
+        (0..12)
+            .map(|_| {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (state >> 11) as f64 / (1u64 << 53) as f64
+            })
+            .sum::<f64>()
+            - 6.0
+    };
+    let mut noisy = |q: usize| {
+        let clean = titan_like(q, n, 15.95);
+        let x: Vec<f64> = match clean.samples() {
+            naff::Samples::Real(v) => v.iter().map(|x| x + 1e-6 * noise()).collect(),
+            naff::Samples::Complex(_) => unreachable!(),
+        };
+        decompose(&Series::real(x, clean.dt(), 0.0).unwrap())
+    };
+    let (a, b) = (noisy(Q1), noisy(Q2));
+    let r = recover(&a, &b, &AliasOptions::default()).unwrap();
+    let l = r.lines.iter().find(|l| l.aliased).expect("the short line");
+    let nu_true = DAYS_PER_YEAR / 15.95;
+    let z = (l.solution.frequency_cycles - nu_true).abs() / (l.frequency_sigma / TAU);
+    eprintln!(
+        "noisy: k1 = {} residual {:.2e} (threshold {:.2e}), period error {:.2e} relative, {z:.2} σ",
+        l.solution.k1,
+        l.solution.k1_residual,
+        l.integer_threshold,
+        (l.solution.frequency_cycles - nu_true).abs() / nu_true
+    );
+    assert_eq!((l.solution.k1, l.solution.k2), (-3, -3));
+    assert!(l.solution.k1_residual.abs() <= l.integer_threshold);
+    assert!(z < 5.0, "{z} σ");
+}
+
 /// A hand-made decomposition holding one line per `(period in years, amplitude, phase°)`.
 fn table(dt: f64, lines: &[(f64, f64, f64)]) -> Decomposition {
     Decomposition {
