@@ -434,6 +434,8 @@ fn flip(b: AliasBranch) -> AliasBranch {
 /// `h1 = first.dt` and `h2 = second.dt`, and recovers the true frequency of every pair.
 ///
 /// See the module docs for the method, the branch ambiguity and the phase convention.
+/// A pair whose integer threshold reaches 1/2 (frequencies too uncertain for the integer
+/// test to mean anything) is never accepted; its terms are reported as unpaired.
 /// Errors ([`Error::Alias`]) when the kinds differ, the steps are equal, or a value is not
 /// finite.
 pub fn recover(
