@@ -163,7 +163,7 @@ fn plan_is_send_and_sync() {
 #[test]
 fn bad_input_gives_structured_errors() {
     use naff::Error;
-    let nan = Series::real(vec![0.0, 1.0, f64::NAN].repeat(10), 1.0, 0.0);
+    let nan = Series::real([0.0, 1.0, f64::NAN].repeat(10), 1.0, 0.0);
     assert!(
         matches!(nan, Err(Error::NonFinite { index: 2, .. })),
         "{nan:?}"
