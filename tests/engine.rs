@@ -249,3 +249,26 @@ fn phases_refer_to_the_requested_origin_and_time_axis() {
         naff::term::wrap_phase(t.sine_phase() - (phi + std::f64::consts::FRAC_PI_2)).abs() < 1e-8
     );
 }
+
+#[test]
+fn batch_matches_one_by_one() {
+    let lines = ten_terms();
+    let len = 2048;
+    let series: Vec<Series> = (0..4)
+        .map(|k| {
+            let shifted: Vec<Line> = lines
+                .iter()
+                .map(|l| Line {
+                    phase: l.phase + k as f64,
+                    ..*l
+                })
+                .collect();
+            Series::complex(complex_signal(&shifted, len), 1.0, 0.0).unwrap()
+        })
+        .collect();
+    let naff = Naff::builder().max_terms(10).build(len).unwrap();
+    let batch = naff.decompose_batch(&series);
+    for (s, b) in series.iter().zip(batch) {
+        assert_eq!(naff.decompose(s).unwrap(), b.unwrap());
+    }
+}
