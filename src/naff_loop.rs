@@ -29,6 +29,9 @@ const FIRST_PASS_ACCEPT_BINS: f64 = 1e-6;
 /// Newton tolerance of re-refinement and of a first pass without it (machine precision).
 const FINAL_ACCEPT_BINS: f64 = 1e-10;
 
+/// Joint re-refinement sweeps over a cluster of close terms during the first pass.
+const CLUSTER_SWEEPS: usize = 30;
+
 /// A refined frequency with the data's projection on it.
 #[derive(Debug, Clone, Copy)]
 struct Found {
@@ -260,11 +263,30 @@ pub(crate) fn run(naff: &Naff, series: &Series) -> Result<Decomposition> {
         }
         strongest = strongest.max(new_amplitude);
         components = trial;
-        spectrum.add_component(window, components.last().expect("just added"));
-        leak = spectrum.update(&components);
+        if resolve_cluster(
+            &projector,
+            window,
+            real,
+            bin,
+            opts.window_order,
+            &mut found,
+            &mut components,
+        ) {
+            // Terms moved: their cached local spectra are stale, start from the true residual.
+            spectrum.reset(
+                naff.spectrum_plan(),
+                window,
+                &residual(series, &components),
+                &components,
+            );
+            leak = 0.0;
+        } else {
+            spectrum.add_component(window, components.last().expect("just added"));
+            leak = spectrum.update(&components);
+        }
     }
 
-    let refinement = rerefine(
+    let mut refinement = rerefine(
         naff,
         &projector,
         window,
@@ -273,6 +295,14 @@ pub(crate) fn run(naff: &Naff, series: &Series) -> Result<Decomposition> {
         &mut found,
         &mut components,
     );
+    if refinement.stop == RefinementStop::IterationCap {
+        if let Some(joint) =
+            crate::polish::weighted_least_squares(series, &components, window, &projector)
+        {
+            components = joint;
+            refinement.stop = RefinementStop::ConvergedJointly;
+        }
+    }
 
     let mut residual_samples = residual(series, &components);
     let mut polished = false;
@@ -292,6 +322,75 @@ pub(crate) fn run(naff: &Naff, series: &Series) -> Result<Decomposition> {
         refinement,
         polished,
     ))
+}
+
+/// When the new term lies within the main lobes of terms already found (closer than
+/// `2(p + 1)` resolution bins), the first of them was refined against a blend of lines.
+/// Re-refine the whole cluster jointly, each against the data minus all other terms, before
+/// the search goes on; otherwise the blend leaves a spurious third term. Returns whether
+/// any term moved.
+fn resolve_cluster(
+    projector: &Projector,
+    window: &HannWindow,
+    real: bool,
+    bin: f64,
+    window_order: u32,
+    found: &mut [Found],
+    components: &mut Vec<Component>,
+) -> bool {
+    let newest = found.len() - 1;
+    let radius = 2.0 * (window_order as f64 + 1.0) * bin;
+    let cluster: Vec<usize> = (0..found.len())
+        .filter(|&j| (found[j].omega - found[newest].omega).abs() < radius)
+        .collect();
+    if cluster.len() < 2 {
+        return false;
+    }
+    let (lowest, highest) = if real { (0.0, PI) } else { (-PI, PI) };
+    let mut moved = false;
+    for _ in 0..CLUSTER_SWEEPS {
+        let mut trial = found.to_vec();
+        let mut largest: f64 = 0.0;
+        for &k in &cluster {
+            if is_constant(real, trial[k].omega) {
+                continue;
+            }
+            let others: Vec<Component> = components
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| *j != k)
+                .map(|(_, c)| *c)
+                .collect();
+            let w = trial[k].omega;
+            let r = maximize(
+                projector,
+                window,
+                &others,
+                real,
+                Bracket {
+                    start: w,
+                    lower: (w - bin).max(lowest),
+                    upper: (w + bin).min(highest),
+                    accept_bins: FIRST_PASS_ACCEPT_BINS,
+                },
+            );
+            largest = largest.max((r.omega - w).abs());
+            trial[k] = Found {
+                omega: r.omega,
+                projection: r.data_projection,
+            };
+        }
+        let Ok(basis) = Basis::rebuild(window, real, &trial) else {
+            break;
+        };
+        found.copy_from_slice(&trial);
+        *components = basis.solve(found);
+        moved = true;
+        if largest < FIRST_PASS_ACCEPT_BINS * bin {
+            break;
+        }
+    }
+    moved
 }
 
 /// For real input, a peak in the first bin is either a constant or a line below one

@@ -61,17 +61,44 @@ struct Unknowns {
 /// Jointly refits all complex terms by unweighted least squares; `None` when the fit does
 /// not converge or would move a frequency by more than half a resolution bin.
 pub(crate) fn least_squares(series: &Series, components: &[Component]) -> Option<Vec<Component>> {
-    let len = series.len();
-    let rectangular = HannWindow::new(0, len);
+    let rectangular = HannWindow::new(0, series.len());
     let projector = Projector::new(rectangular.weights(), series.samples());
+    weighted_least_squares(series, components, &rectangular, &projector)
+}
+
+/// The same Gauss–Newton fit in the windowed inner product of `window` (whose weights
+/// `projector` carries). With the engine's own window this is a joint Newton step on all
+/// frequencies: its fixed point is the NAFF fixed point, and it converges quadratically
+/// where term-by-term re-refinement of strongly overlapping lines converges slowly.
+pub(crate) fn weighted_least_squares(
+    series: &Series,
+    components: &[Component],
+    window: &HannWindow,
+    projector: &Projector,
+) -> Option<Vec<Component>> {
+    let len = series.len();
+    let rectangular = window;
     let bin = TAU / len as f64;
-    let mut terms: Vec<(f64, Complex64)> = components
+    // A real sinusoid is the pair a e^{iωt} + conj(a) e^{−iωt}. Fitted as two free
+    // exponentials to real data, the least-squares optimum is itself such a pair (the
+    // objective is invariant under conjugation), so the complex fit serves both inputs.
+    let real = components
         .iter()
-        .map(|c| match *c {
-            Component::Exponential { omega, a } => Some((omega, a)),
-            Component::Sinusoid { .. } => None,
-        })
-        .collect::<Option<_>>()?;
+        .any(|c| matches!(c, Component::Sinusoid { .. }));
+    let mut terms: Vec<(f64, Complex64)> = Vec::with_capacity(2 * components.len());
+    for c in components {
+        match *c {
+            Component::Exponential { omega, a } => terms.push((omega, a)),
+            Component::Sinusoid {
+                omega: 0.0, alpha, ..
+            } => terms.push((0.0, Complex64::new(alpha, 0.0))),
+            Component::Sinusoid { omega, alpha, beta } => {
+                let a = 0.5 * Complex64::new(alpha, -beta);
+                terms.push((omega, a));
+                terms.push((-omega, a.conj()));
+            }
+        }
+    }
     if terms.is_empty() {
         return None;
     }
@@ -88,7 +115,9 @@ pub(crate) fn least_squares(series: &Series, components: &[Component]) -> Option
                     .sum::<f64>()
                     / len as f64
             }
-            crate::series::Samples::Real(_) => return None,
+            crate::series::Samples::Real(x) => {
+                x.iter().zip(&re).map(|(x, r)| (x - r).powi(2)).sum::<f64>() / len as f64
+            }
         }
     };
     let amplitude_sigma = (0.5 * residual_var / len as f64).sqrt();
@@ -172,15 +201,45 @@ pub(crate) fn least_squares(series: &Series, components: &[Component]) -> Option
             return None;
         }
         if converged {
-            return Some(
-                terms
-                    .into_iter()
-                    .map(|(omega, a)| Component::Exponential { omega, a })
-                    .collect(),
-            );
+            if !real {
+                return Some(
+                    terms
+                        .into_iter()
+                        .map(|(omega, a)| Component::Exponential { omega, a })
+                        .collect(),
+                );
+            }
+            return Some(back_to_sinusoids(components, &terms));
         }
     }
     None
+}
+
+/// Folds the fitted exponential pairs back into sinusoids (in the order of `components`),
+/// averaging the two members of each pair: `α − iβ = a + conj(b)` at `(ω_a − ω_b)/2`.
+fn back_to_sinusoids(components: &[Component], terms: &[(f64, Complex64)]) -> Vec<Component> {
+    let mut out = Vec::with_capacity(components.len());
+    let mut next = 0;
+    for c in components {
+        if matches!(c, Component::Sinusoid { omega: 0.0, .. }) {
+            out.push(Component::Sinusoid {
+                omega: 0.0,
+                alpha: terms[next].1.re,
+                beta: 0.0,
+            });
+            next += 1;
+        } else {
+            let ((wa, a), (wb, b)) = (terms[next], terms[next + 1]);
+            let c = a + b.conj();
+            out.push(Component::Sinusoid {
+                omega: 0.5 * (wa - wb),
+                alpha: c.re,
+                beta: -c.im,
+            });
+            next += 2;
+        }
+    }
+    out
 }
 
 /// Cramér–Rao standard deviation (rad per sample) of the frequency of a line of amplitude

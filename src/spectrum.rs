@@ -169,6 +169,24 @@ impl CoarseSpectrum {
         self.rebuild_from(plan, &weighted);
     }
 
+    /// Starts over from an FFT of the true residual, with the cached local spectra of
+    /// `components` recomputed (after their frequencies changed).
+    pub fn reset(
+        &mut self,
+        plan: &SpectrumPlan,
+        window: &HannWindow,
+        residual: &[Complex64],
+        components: &[Component],
+    ) {
+        self.kernels.clear();
+        self.rebuild(plan, window, residual);
+        for c in components {
+            self.add_component(window, c);
+        }
+        self.mark_rebuilt(components);
+        self.update(components);
+    }
+
     /// Registers the cached local spectrum of a new component (appended last).
     pub fn add_component(&mut self, window: &HannWindow, component: &Component) {
         let omega = component.omega();

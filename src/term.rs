@@ -131,6 +131,9 @@ pub enum RefinementStop {
     Converged,
     /// The iteration cap was reached first.
     IterationCap,
+    /// The cap was reached (strongly overlapping lines converge slowly term by term), and a
+    /// joint Newton step on all frequencies in the windowed inner product converged.
+    ConvergedJointly,
     /// Re-refinement was switched off (`max_refinement_iterations(0)`).
     Disabled,
 }
@@ -140,6 +143,7 @@ impl std::fmt::Display for RefinementStop {
         f.write_str(match self {
             RefinementStop::Converged => "converged",
             RefinementStop::IterationCap => "iteration cap reached",
+            RefinementStop::ConvergedJointly => "converged jointly after the iteration cap",
             RefinementStop::Disabled => "disabled",
         })
     }
