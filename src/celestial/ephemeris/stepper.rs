@@ -90,7 +90,7 @@ pub struct SeriesStepper<'a> {
     slot_of: Vec<usize>,
     /// Per power, the number of sorted quantities that reach it, rounded up to 4.
     active: [usize; TERMS],
-    coeffs_by_power: Vec<[f64; QCAP]>,
+    coeffs_by_power: Box<[[f64; QCAP]; TERMS]>,
     sorted_values: [f64; QCAP],
     /// Sorted slots of the (re, im) factor of each fast term.
     fast_slots: Vec<(usize, usize)>,
@@ -100,6 +100,11 @@ pub struct SeriesStepper<'a> {
     fast_terms: Vec<SeriesTerm>,
     fast_value_index: Vec<usize>,
     fast_ranges: [(usize, usize); 4],
+    /// Element code of each fast term: 0 dn, 1 λ, 2 z, 3 ζ.
+    fast_element: Vec<usize>,
+    /// Whether `evaluate` advances the phasors by one step first (false right after an
+    /// exact anchoring).
+    rotate_next: bool,
     fast_re: Vec<f64>,
     fast_im: Vec<f64>,
     rot_re: Vec<f64>,
@@ -251,20 +256,21 @@ fn small_sin_cos(x: f64) -> (f64, f64) {
 #[inline(never)]
 fn evaluate_polynomials(
     vals: &mut [f64; QCAP],
-    rows: &[[f64; QCAP]],
+    rows: &[[f64; QCAP]; TERMS],
     active: &[usize; TERMS],
     tau: f64,
 ) {
     let n0 = active[0].min(QCAP);
     vals[..n0].copy_from_slice(&rows[0][..n0]);
     let mut power = tau;
-    for (row, &n) in rows.iter().zip(active.iter()).skip(1) {
-        let n = n.min(QCAP);
+    for p in 1..TERMS {
+        let n = active[p].min(QCAP);
         if n == 0 {
             break;
         }
-        for (v, c) in vals[..n].iter_mut().zip(&row[..n]) {
-            *v += c * power;
+        let row = &rows[p];
+        for i in 0..n {
+            vals[i] += row[i] * power;
         }
         power *= tau;
     }
@@ -331,6 +337,7 @@ impl<'a> SeriesStepper<'a> {
         }
         let nq = 6 + 2 * sets.len();
         let mut fast_ranges = [(0, 0); 4];
+        let mut fast_element = Vec::new();
         let mut fast_terms = Vec::new();
         let mut fast_value_index = Vec::new();
         for (slot, element) in [Element::Dn, Element::Lambda, Element::Z, Element::Zeta]
@@ -345,6 +352,7 @@ impl<'a> SeriesStepper<'a> {
                 }
             }
             fast_ranges[slot] = (start, fast_terms.len());
+            fast_element.resize(fast_terms.len(), slot);
         }
 
         // Majorants of every polynomial quantity.
@@ -454,13 +462,15 @@ impl<'a> SeriesStepper<'a> {
             order,
             slot_of,
             active,
-            coeffs_by_power: vec![[0.0; QCAP]; TERMS],
+            coeffs_by_power: Box::new([[0.0; QCAP]; TERMS]),
             sorted_values: [0.0; QCAP],
             fast_slots,
             element_slots,
             fast_terms,
             fast_value_index,
             fast_ranges,
+            fast_element,
+            rotate_next: false,
             fast_re: vec![0.0; nf],
             fast_im: vec![0.0; nf],
             rot_re,
@@ -606,6 +616,7 @@ impl<'a> SeriesStepper<'a> {
     }
 
     fn anchor_phasors(&mut self, index: i64) {
+        self.rotate_next = false;
         let (hi, lo) = grid_time(self.t0, self.h, index);
         for (i, t) in self.fast_terms.iter().enumerate() {
             let theta = reduced_angle(t.phase_rad, t.frequency_rad_per_year, hi, lo);
@@ -636,29 +647,28 @@ impl<'a> SeriesStepper<'a> {
         let mut dn = sv[es[1]];
         let mut z = Complex64::new(sv[es[2]], sv[es[3]]);
         let mut zeta = Complex64::new(sv[es[4]], sv[es[5]]);
-        // Each fast term times its multiplier factor F (slots masked into the fixed-size
-        // array, so there is no bounds check).
-        let r = self.fast_ranges;
-        let product = |j: usize| -> (f64, f64) {
-            let (qr, qi) = self.fast_slots[j];
+        // Each fast term: advance its phasor (unless just anchored), times its multiplier
+        // factor F, summed per element. One fused loop over zipped slices; slots and
+        // element codes are masked so there is no bounds check.
+        let rotate = std::mem::replace(&mut self.rotate_next, true);
+        let mut acc = [ZERO; 4];
+        let phasors = self.fast_re.iter_mut().zip(self.fast_im.iter_mut());
+        let rotations = self.rot_re.iter().zip(&self.rot_im);
+        let meta = self.fast_slots.iter().zip(&self.fast_element);
+        for (((re, im), (c, s)), (&(qr, qi), &e)) in phasors.zip(rotations).zip(meta) {
+            if rotate {
+                let (x, y) = (*re, *im);
+                *re = x * c - y * s;
+                *im = x * s + y * c;
+            }
             let (fr, fi) = (sv[qr & (QCAP - 1)], sv[qi & (QCAP - 1)]);
-            let (pr, pi) = (self.fast_re[j], self.fast_im[j]);
-            (fr * pr - fi * pi, fr * pi + fi * pr)
-        };
-        for j in r[0].0..r[0].1 {
-            dn += product(j).0;
+            let (pr, pi) = (*re, *im);
+            acc[e & 3] += Complex64::new(fr * pr - fi * pi, fr * pi + fi * pr);
         }
-        for j in r[1].0..r[1].1 {
-            lambda_p += product(j).1;
-        }
-        for j in r[2].0..r[2].1 {
-            let (x, y) = product(j);
-            z += Complex64::new(x, y);
-        }
-        for j in r[3].0..r[3].1 {
-            let (x, y) = product(j);
-            zeta += Complex64::new(x, y);
-        }
+        dn += acc[0].re;
+        lambda_p += acc[1].im;
+        z += acc[2];
+        zeta += acc[3];
         let lambda =
             wrap(self.lambda_linear_center + self.eph.lambda_rate_rad_per_year * tau + lambda_p);
         // Kepler: quartic extrapolation of w = F − λ from the last five steps.
@@ -820,18 +830,6 @@ impl EphemerisStepper for SeriesStepper<'_> {
         self.index += 1;
         if self.index >= self.node_start + self.node_steps || self.index < self.node_start {
             self.build_node(self.index);
-        } else {
-            let rotations = self.rot_re.iter().zip(&self.rot_im);
-            for ((re, im), (c, s)) in self
-                .fast_re
-                .iter_mut()
-                .zip(self.fast_im.iter_mut())
-                .zip(rotations)
-            {
-                let (x, y) = (*re, *im);
-                *re = x * c - y * s;
-                *im = x * s + y * c;
-            }
         }
         self.evaluate();
     }
