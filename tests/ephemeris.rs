@@ -386,3 +386,67 @@ fn invalid_grids_are_rejected() {
         Err(EphemerisError::InvalidGrid { .. })
     ));
 }
+
+/// The intended use inside an ODE right-hand side: an `OdeSystem` holding a
+/// `GridCursor`; the ABM's two evaluations per step hit the same grid time.
+struct DrivenByOrbit<'a> {
+    cursor: GridCursor<'a>,
+    a_km: f64,
+}
+
+impl naff::ode::OdeSystem for DrivenByOrbit<'_> {
+    fn dimension(&self) -> usize {
+        2
+    }
+    fn derivatives(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        let (v, d) = self.cursor.at(t);
+        // A forced oscillator driven by Saturn's direction and distance.
+        dydt[0] = y[1];
+        dydt[1] = -y[0] + v[0] / d + (d / self.a_km - 1.0);
+    }
+}
+
+/// The same system evaluated directly at every call.
+struct DrivenDirect<'a> {
+    eph: &'a dyn Ephemeris,
+    a_km: f64,
+}
+
+impl naff::ode::OdeSystem for DrivenDirect<'_> {
+    fn dimension(&self) -> usize {
+        2
+    }
+    fn derivatives(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        let s = self.eph.state(t);
+        let (v, d) = (s.saturn_from_satellite_km, s.distance_km);
+        dydt[0] = y[1];
+        dydt[1] = -y[0] + v[0] / d + (d / self.a_km - 1.0);
+    }
+}
+
+#[test]
+fn abm_with_grid_cursor_matches_abm_with_direct_evaluation() {
+    use naff::ode::{Abm, AbmOptions};
+    let eph = tass_titan().unwrap_or_else(compact::compact);
+    let (t0, h) = (-4500.0, 1.6e-4);
+    let a_km = eph.reference_semi_major_axis_km();
+    let fast = DrivenByOrbit {
+        cursor: GridCursor::new(&eph, t0, h).unwrap(),
+        a_km,
+    };
+    let slow = DrivenDirect { eph: &eph, a_km };
+    let mut abm_fast = Abm::new(fast, t0, &[0.1, 0.0], h, AbmOptions::default()).unwrap();
+    let mut abm_slow = Abm::new(slow, t0, &[0.1, 0.0], h, AbmOptions::default()).unwrap();
+    abm_fast.step_n(3000);
+    abm_slow.step_n(3000);
+    let (a, b) = (abm_fast.state(), abm_slow.state());
+    let e = (a[0] - b[0]).abs().max((a[1] - b[1]).abs());
+    println!(
+        "ABM with cursor vs direct after 3009 steps: {e:.2e} (direct calls by the starter: {})",
+        abm_fast.system().cursor.direct_evaluations()
+    );
+    // Direct evaluation rounds t to f64 (±1e-12 yr at 4500 yr, i.e. 1e-10 rad in λ), so
+    // agreement is at that level, not at the stepper's 1e-15.
+    assert!(e < 1e-11, "{e:e}");
+    assert_eq!(abm_fast.system().cursor.stepper().index(), 3009);
+}

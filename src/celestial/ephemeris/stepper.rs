@@ -12,10 +12,15 @@
 //!
 //! The polynomial degrees are chosen once from rigorous majorants of the Taylor
 //! coefficients (Σ|A||ν|^p/p!, composed through the exponential), weighted by how much
-//! each quantity moves the position, so that every truncation is below 1e-17 of `a`;
-//! `K` is halved from 1024 until no degree exceeds [`MAX_DEGREE`].
+//! each quantity moves the position, so that every truncation is below 1e-16 of `a`;
+//! `K` (by default 512 steps) is halved until no degree exceeds [`MAX_DEGREE`].
 //! Kepler's equation is solved by one Newton step from a quartic extrapolation of the
-//! previous solutions (a second step only when the first correction exceeds 1e-7).
+//! previous solutions (a second step only when the first correction exceeds 1e-7), with
+//! cos F and sin F carried by small rotations (Taylor series) from the previous step and
+//! recomputed exactly at every node. Nothing allocates per step.
+//!
+//! Measured against exact-time direct evaluation of every term (tests/ephemeris.rs):
+//! relative position error ≤ 6e-15 over 40 000 steps (78 re-anchorings) at ±4500 yr.
 
 // Series arithmetic indexes several arrays in lockstep; indices read clearer there.
 #![allow(clippy::needless_range_loop)]
