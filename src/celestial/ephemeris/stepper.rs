@@ -97,8 +97,12 @@ pub struct SeriesStepper<'a> {
     active: [usize; TERMS],
     coeffs_by_power: Box<[[f64; QCAP]; TERMS]>,
     sorted_values: [f64; QCAP],
-    /// Sorted slots of the (re, im) factor of each fast term.
-    fast_slots: Vec<(usize, usize)>,
+    /// Sorted slot of the phase increment ε of each fast term's multiplier set.
+    fast_slots: Vec<usize>,
+    /// Degree of u_s = Σ_k m_k Δλ_k per fast set, and its Taylor coefficients at the
+    /// node centre.
+    u_degrees: Vec<usize>,
+    u_coeffs: Vec<[f64; TERMS]>,
     /// Sorted slots of λ, dn, z re/im, ζ re/im.
     element_slots: [usize; 6],
     /// Fast terms, sorted by element: dn, λ, z, ζ.
@@ -111,6 +115,8 @@ pub struct SeriesStepper<'a> {
     /// exact anchoring).
     rotate_next: bool,
     fast_re: Vec<f64>,
+    /// Per-step scratch: each fast term's phase increment ε.
+    fast_eps: Vec<f64>,
     fast_im: Vec<f64>,
     rot_re: Vec<f64>,
     rot_im: Vec<f64>,
@@ -169,6 +175,42 @@ fn factor_majorant(eph: &SeriesEphemeris, m: &[i8; 8]) -> Vec<f64> {
         g[n] = s / n as f64;
     }
     g
+}
+
+/// Majorant of the Taylor coefficients of u = Σ_k m_k Δλ_k (p ≥ 1; p = 0 set to 0).
+fn phase_majorant(eph: &SeriesEphemeris, m: &[i8; 8]) -> Vec<f64> {
+    let mut u = vec![0.0; BOUND_DEGREE + 1];
+    for (k, terms) in eph.delta_lambda.iter().enumerate() {
+        let mk = (m[k] as f64).abs();
+        if mk == 0.0 {
+            continue;
+        }
+        for t in terms {
+            let mut c = t.amplitude.abs();
+            for (p, up) in u.iter_mut().enumerate().skip(1) {
+                c *= t.frequency_rad_per_year.abs() / p as f64;
+                *up += mk * c;
+            }
+        }
+    }
+    u
+}
+
+/// Majorant of the coefficients of ε(τ) = u(τ) − u(τ − h):
+/// d_q ≤ Σ_{p>q} U_p C(p, q) h^(p−q).
+fn increment_majorant(u: &[f64], h: f64) -> Vec<f64> {
+    let n = u.len();
+    let mut d = vec![0.0; n];
+    for q in 0..n {
+        let mut binom = 1.0; // C(p, q) for p = q
+        let mut hp = 1.0;
+        for p in q + 1..n {
+            binom *= p as f64 / (p - q) as f64;
+            hp *= h;
+            d[q] += u[p] * binom * hp;
+        }
+    }
+    d
 }
 
 fn carrier_majorant(t: &SeriesTerm) -> Vec<f64> {
@@ -281,6 +323,25 @@ fn evaluate_polynomials(
     }
 }
 
+/// P ← P·exp(iνh)·exp(iε) for every fast term; exp(iε) = 1 − ε²/2 + i(ε − ε³/6) for
+/// |ε| ≲ 1e-6 (the next terms are below 1e-24). Separate slices, so it vectorises.
+#[inline(never)]
+fn rotate_phasors(re: &mut [f64], im: &mut [f64], rot_re: &[f64], rot_im: &[f64], eps: &[f64]) {
+    let n = re.len().min(im.len()).min(rot_re.len()).min(rot_im.len()).min(eps.len());
+    let (re, im) = (&mut re[..n], &mut im[..n]);
+    let (rot_re, rot_im, eps) = (&rot_re[..n], &rot_im[..n], &eps[..n]);
+    for i in 0..n {
+        let e = eps[i];
+        let e2 = e * e;
+        let (er, ei) = (1.0 - 0.5 * e2, e * (1.0 - e2 * (1.0 / 6.0)));
+        let (c, s) = (rot_re[i], rot_im[i]);
+        let (cr, ci) = (c * er - s * ei, c * ei + s * er);
+        let (x, y) = (re[i], im[i]);
+        re[i] = x * cr - y * ci;
+        im[i] = x * ci + y * cr;
+    }
+}
+
 #[inline]
 fn horner_derivative(c: &[f64], degree: usize, x: f64) -> f64 {
     let mut v = 0.0f64;
@@ -340,7 +401,9 @@ impl<'a> SeriesStepper<'a> {
                 }
             }
         }
-        let nq = 6 + 2 * sets.len();
+        // Quantities: 0 λ, 1 dn, 2/3 z, 4/5 ζ, then 6+s: the per-step phase increment
+        // ε_s = u_s(τ) − u_s(τ − h) of fast multiplier set s (u_s = Σ_k m_k Δλ_k).
+        let nq = 6 + sets.len();
         let mut fast_ranges = [(0, 0); 4];
         let mut fast_element = Vec::new();
         let mut fast_terms = Vec::new();
@@ -353,7 +416,7 @@ impl<'a> SeriesStepper<'a> {
             for (e, t, set) in &fast {
                 if *e == element {
                     fast_terms.push(*t);
-                    fast_value_index.push(6 + 2 * set);
+                    fast_value_index.push(*set);
                 }
             }
             fast_ranges[slot] = (start, fast_terms.len());
@@ -380,41 +443,53 @@ impl<'a> SeriesStepper<'a> {
                 weights[q] = element_weight(*element);
             }
         }
-        for (s, m) in sets.iter().enumerate() {
-            let g = factor_majorant(eph, m);
-            majorants[6 + 2 * s] = g.clone();
-            majorants[7 + 2 * s] = g;
-        }
+        let u_majorants: Vec<Vec<f64>> = sets.iter().map(|m| phase_majorant(eph, m)).collect();
+        let mut set_weights = vec![0.0; sets.len()];
         for (e, t, set) in &fast {
-            let w = element_weight(*e) * t.amplitude.abs();
-            weights[6 + 2 * set] += w;
-            weights[7 + 2 * set] += w;
+            set_weights[*set] += element_weight(*e) * t.amplitude.abs();
         }
         let mut node_steps = options.max_node_steps;
-        let degrees = loop {
+        let (degrees, u_degrees) = loop {
             let tau = (node_steps / 2) as f64 * step_years.abs();
-            let d: Option<Vec<usize>> = (0..nq)
-                .map(|q| {
-                    if q == 6 || q == 7 {
-                        Some(0) // the constant factor 1 of unmultiplied fast terms
-                    } else {
-                        degree_for(weights[q], &majorants[q], tau, options.tolerance)
-                    }
-                })
+            let mut d: Option<Vec<usize>> = (0..6)
+                .map(|q| degree_for(weights[q], &majorants[q], tau, options.tolerance))
                 .collect();
-            match d {
-                Some(d) => break d,
-                None if node_steps > 2 => node_steps /= 2,
-                None => {
-                    break vec![MAX_DEGREE; nq];
+            let mut ud: Option<Vec<usize>> = Some(Vec::new());
+            for (s, u) in u_majorants.iter().enumerate() {
+                if s == 0 {
+                    // No multipliers: ε = 0, u = 0.
+                    d.as_mut().map(|v| v.push(0));
+                    ud.as_mut().map(|v| v.push(0));
+                    continue;
                 }
+                // u itself (evaluated at each anchor) and ε, whose truncation error
+                // accumulates over up to a whole node of steps.
+                let inc = increment_majorant(u, step_years.abs());
+                let w = set_weights[s];
+                let de = degree_for(w * node_steps as f64, &inc, tau, options.tolerance);
+                let du = degree_for(w, u, tau, options.tolerance);
+                match (d.as_mut(), ud.as_mut(), de, du) {
+                    (Some(dv), Some(uv), Some(de), Some(du)) => {
+                        dv.push(de);
+                        uv.push(du.max(de + 1));
+                    }
+                    _ => {
+                        d = None;
+                        ud = None;
+                    }
+                }
+            }
+            match (d, ud) {
+                (Some(d), Some(ud)) if ud.iter().all(|&x| x <= MAX_DEGREE) => break (d, ud),
+                _ if node_steps > 2 => node_steps /= 2,
+                _ => break (vec![MAX_DEGREE; nq], vec![MAX_DEGREE; sets.len()]),
             }
         };
 
         if nq > QCAP {
             return Err(EphemerisError::TooManyMultiplierSets {
                 sets: sets.len(),
-                max: (QCAP - 6) / 2,
+                max: QCAP - 6,
             });
         }
         let mut order: Vec<usize> = (0..nq).collect();
@@ -428,10 +503,7 @@ impl<'a> SeriesStepper<'a> {
             let n = order.iter().filter(|&&q| degrees[q] >= p).count();
             *count = n.div_ceil(4) * 4;
         }
-        let fast_slots = fast_value_index
-            .iter()
-            .map(|&q| (slot_of[q], slot_of[q + 1]))
-            .collect();
+        let fast_slots = fast_value_index.iter().map(|&set| slot_of[6 + set]).collect();
         let element_slots = [
             slot_of[0], slot_of[1], slot_of[2], slot_of[3], slot_of[4], slot_of[5],
         ];
@@ -470,6 +542,8 @@ impl<'a> SeriesStepper<'a> {
             coeffs_by_power: Box::new([[0.0; QCAP]; TERMS]),
             sorted_values: [0.0; QCAP],
             fast_slots,
+            u_coeffs: vec![[0.0; TERMS]; u_degrees.len()],
+            u_degrees,
             element_slots,
             fast_terms,
             fast_value_index,
@@ -477,6 +551,7 @@ impl<'a> SeriesStepper<'a> {
             fast_element,
             rotate_next: false,
             fast_re: vec![0.0; nf],
+            fast_eps: vec![0.0; nf],
             fast_im: vec![0.0; nf],
             rot_re,
             rot_im,
@@ -506,8 +581,8 @@ impl<'a> SeriesStepper<'a> {
         self.node_steps
     }
 
-    /// Degrees of the node polynomials: λ, dn, z (re, im), ζ (re, im), then the factors
-    /// of the fast multiplier sets (re, im; set 0 is the constant 1).
+    /// Degrees of the node polynomials: λ, dn, z (re, im), ζ (re, im), then the per-step
+    /// phase increments ε_s of the fast multiplier sets (set 0, no multipliers, is 0).
     pub fn polynomial_degrees(&self) -> &[usize] {
         &self.degrees
     }
@@ -526,7 +601,8 @@ impl<'a> SeriesStepper<'a> {
         let (hi, lo) = grid_time(self.t0, self.h, self.node_center);
         let eph = self.eph;
         // Only the terms up to the highest polynomial degree are needed.
-        let nt = self.degrees.iter().copied().max().unwrap_or(0) + 1;
+        let nt = (self.degrees.iter().chain(&self.u_degrees).copied().max().unwrap_or(0) + 2)
+            .min(TERMS);
 
         // Δλ_k Taylor coefficients at the centre.
         let mut dl = [[0.0; TERMS]; 8];
@@ -597,11 +673,32 @@ impl<'a> SeriesStepper<'a> {
         put(3, &|p| sums[2][p].im);
         put(4, &|p| sums[3][p].re);
         put(5, &|p| sums[3][p].im);
+        // Fast sets: u_s's Taylor coefficients (to its degree) and those of the per-step
+        // increment ε_s(τ) = u_s(τ) − u_s(τ − h) = Σ_q τ^q Σ_{p>q} u_p C(p,q) (−1)^(p−q+1) h^(p−q).
+        let h = self.h;
         for s in 0..self.sets.len() {
-            let g = if s == 0 { one } else { factor(&self.sets[s]) };
-            for p in 0..TERMS {
-                self.coeffs[(6 + 2 * s) * TERMS + p] = g[p].re;
-                self.coeffs[(7 + 2 * s) * TERMS + p] = g[p].im;
+            let mut u = [0.0; TERMS];
+            if s > 0 {
+                for (kk, &mk) in self.sets[s].iter().enumerate() {
+                    if mk != 0 {
+                        for p in 0..=self.u_degrees[s] {
+                            u[p] += mk as f64 * dl[kk][p];
+                        }
+                    }
+                }
+            }
+            self.u_coeffs[s] = u;
+            let q_index = 6 + s;
+            for q in 0..TERMS {
+                let mut d = 0.0;
+                let mut binom = 1.0;
+                let mut hp = 1.0;
+                for p in q + 1..=self.u_degrees[s] {
+                    binom *= p as f64 / (p - q) as f64;
+                    hp *= -h;
+                    d -= u[p] * binom * hp;
+                }
+                self.coeffs[q_index * TERMS + q] = d;
             }
         }
         for (i, &q) in self.order.iter().enumerate() {
@@ -623,8 +720,16 @@ impl<'a> SeriesStepper<'a> {
     fn anchor_phasors(&mut self, index: i64) {
         self.rotate_next = false;
         let (hi, lo) = grid_time(self.t0, self.h, index);
+        let tau = (index - self.node_center) as f64 * self.h;
+        let u_at: Vec<f64> = (0..self.sets.len())
+            .map(|s| {
+                let c = &self.u_coeffs[s];
+                (0..=self.u_degrees[s]).rev().fold(0.0, |v, p| v * tau + c[p])
+            })
+            .collect();
         for (i, t) in self.fast_terms.iter().enumerate() {
-            let theta = reduced_angle(t.phase_rad, t.frequency_rad_per_year, hi, lo);
+            let theta = reduced_angle(t.phase_rad, t.frequency_rad_per_year, hi, lo)
+                + u_at[self.fast_value_index[i]];
             let (s, c) = theta.sin_cos();
             self.fast_re[i] = t.amplitude * c;
             self.fast_im[i] = t.amplitude * s;
@@ -656,20 +761,38 @@ impl<'a> SeriesStepper<'a> {
         // factor F, summed per element. One fused loop over zipped slices; slots and
         // element codes are masked so there is no bounds check.
         let rotate = std::mem::replace(&mut self.rotate_next, true);
-        let mut acc = [ZERO; 4];
-        let phasors = self.fast_re.iter_mut().zip(self.fast_im.iter_mut());
-        let rotations = self.rot_re.iter().zip(&self.rot_im);
-        let meta = self.fast_slots.iter().zip(&self.fast_element);
-        for (((re, im), (c, s)), (&(qr, qi), &e)) in phasors.zip(rotations).zip(meta) {
-            if rotate {
-                let (x, y) = (*re, *im);
-                *re = x * c - y * s;
-                *im = x * s + y * c;
+        if rotate {
+            // Gather each term's ε, then rotate by exp(iνh)·exp(iε) over contiguous arrays.
+            for (e, &q) in self.fast_eps.iter_mut().zip(&self.fast_slots) {
+                *e = sv[q & (QCAP - 1)];
             }
-            let (fr, fi) = (sv[qr & (QCAP - 1)], sv[qi & (QCAP - 1)]);
-            let (pr, pi) = (*re, *im);
-            acc[e & 3] += Complex64::new(fr * pr - fi * pi, fr * pi + fi * pr);
+            rotate_phasors(
+                &mut self.fast_re,
+                &mut self.fast_im,
+                &self.rot_re,
+                &self.rot_im,
+                &self.fast_eps,
+            );
         }
+        // Sums per element (terms are sorted by element), in two interleaved partial sums
+        // to halve the addition latency chain.
+        let sum = |range: (usize, usize)| -> Complex64 {
+            let re = &self.fast_re[range.0..range.1];
+            let im = &self.fast_im[range.0..range.1];
+            let (mut a, mut b) = (ZERO, ZERO);
+            let mut i = 0;
+            while i + 1 < re.len() {
+                a += Complex64::new(re[i], im[i]);
+                b += Complex64::new(re[i + 1], im[i + 1]);
+                i += 2;
+            }
+            if i < re.len() {
+                a += Complex64::new(re[i], im[i]);
+            }
+            a + b
+        };
+        let r = self.fast_ranges;
+        let acc = [sum(r[0]), sum(r[1]), sum(r[2]), sum(r[3])];
         dn += acc[0].re;
         lambda_p += acc[1].im;
         z += acc[2];
@@ -792,13 +915,14 @@ impl EphemerisStepper for SeriesStepper<'_> {
         let values: Vec<f64> = (0..nq)
             .map(|q| self.sorted_values[self.slot_of[q]])
             .collect();
+        let _ = &values;
+        // d/dt of A·exp(i(θ + u_s)) = i(ν + u_s') times itself.
         let product_rate = |j: usize| -> Complex64 {
-            let q = self.fast_value_index[j];
-            let f = Complex64::new(values[q], values[q + 1]);
-            let df = Complex64::new(d[q], d[q + 1]);
+            let set = self.fast_value_index[j];
+            let du = horner_derivative(&self.u_coeffs[set], self.u_degrees[set], tau);
             let p = Complex64::new(self.fast_re[j], self.fast_im[j]);
             let nu = self.fast_terms[j].frequency_rad_per_year;
-            df * p + f * p * Complex64::new(0.0, nu)
+            p * Complex64::new(0.0, nu + du)
         };
         let r = self.fast_ranges;
         for j in r[1].0..r[1].1 {
