@@ -277,23 +277,16 @@ fn multiply(a: &Series, b: &Series, nt: usize) -> Series {
     c
 }
 
-/// sin and cos of |x| ≤ 0.05 by their Taylor series (truncation < 1e-22).
+/// sin and cos of |x| ≤ 0.05 by their Taylor series to x⁷ and x⁸ (truncation below
+/// 0.05⁹/9! = 5e-18; at Titan's 0.024 rad per step, below 1e-20).
 #[inline]
 fn small_sin_cos(x: f64) -> (f64, f64) {
     let x2 = x * x;
     // Reciprocals fold to constants, so the hot path has no division.
-    let s = x
-        * (1.0
-            - x2 * (1.0 / 6.0)
-                * (1.0
-                    - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0) * (1.0 - x2 * (1.0 / 72.0)))));
+    let s = x * (1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0))));
     let c = 1.0
         - x2 * 0.5
-            * (1.0
-                - x2 * (1.0 / 12.0)
-                    * (1.0
-                        - x2 * (1.0 / 30.0)
-                            * (1.0 - x2 * (1.0 / 56.0) * (1.0 - x2 * (1.0 / 90.0)))));
+            * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0) * (1.0 - x2 * (1.0 / 56.0))));
     (s, c)
 }
 
@@ -846,12 +839,7 @@ impl<'a> SeriesStepper<'a> {
                 return solve_kepler(lambda, k, h, w);
             }
             let (sd, cd) = small_sin_cos(delta);
-            let c1 = c * cd - s * sd;
-            let s1 = s * cd + c * sd;
-            // Renormalise: (3 − r²)/2 ≈ 1/r for r ≈ 1.
-            let scale = 0.5 * (3.0 - (c1 * c1 + s1 * s1));
-            c = c1 * scale;
-            s = s1 * scale;
+            (c, s) = (c * cd - s * sd, s * cd + c * sd);
             let g = w - (k * s - h * c);
             let slope = 1.0 - k * c - h * s;
             let dw = -g / slope;
@@ -861,7 +849,9 @@ impl<'a> SeriesStepper<'a> {
                 let half_sq = 0.5 * dw * dw;
                 let c2 = c * (1.0 - half_sq) - s * dw;
                 let s2 = s * (1.0 - half_sq) + c * dw;
-                return (w, c2, s2);
+                // Renormalise to the unit circle: (3 − r²)/2 ≈ 1/r for r ≈ 1.
+                let scale = 0.5 * (3.0 - (c2 * c2 + s2 * s2));
+                return (w, c2 * scale, s2 * scale);
             }
             delta = dw;
         }
