@@ -4,16 +4,20 @@
 //! interval everything is recomputed exactly (double-double grid time, exact angle
 //! reduction):
 //! - every short-period term (|ν| ≥ [`FAST_CUTOFF_RAD_PER_YEAR`]) gets its phasor
-//!   `A·exp(i(φ + ν t))`, which then advances by one complex multiplication per step;
-//! - the long-period parts (of λ, dn, z, ζ) and the factors `exp(i Σ m_k Δλ_k)` that the
-//!   multipliers attach to the short-period terms get Taylor polynomials about the
-//!   interval's centre. Their coefficients are exact derivatives (Δλ_k term by term, the
-//!   factor by the power-series exponential `g_n = (1/n) Σ_j j·u_j·g_{n−j}`).
+//!   `A·exp(i(φ + ν t + Σ_k m_k Δλ_k(t)))`, which then advances by one complex
+//!   multiplication per step by `exp(iνh)·exp(iε_s)`, where ε_s = u_s(t+h) − u_s(t) is
+//!   the (tiny, ≲ 1e-6 rad) step of its multiplier phase u_s = Σ_k m_k Δλ_k;
+//! - the long-period parts of λ, dn, z and ζ, and the increments ε_s, get Taylor
+//!   polynomials about the interval's centre. Their coefficients are exact derivatives
+//!   (term by term; a long-period term that carries multipliers through the power-series
+//!   exponential `g_n = (1/n) Σ_j j·u_j·g_{n−j}`; ε_s by the binomial expansion of
+//!   u_s(τ) − u_s(τ − h)).
 //!
 //! The polynomial degrees are chosen once from rigorous majorants of the Taylor
 //! coefficients (Σ|A||ν|^p/p!, composed through the exponential), weighted by how much
-//! each quantity moves the position, so that every truncation is below 1e-16 of `a`;
-//! `K` (by default 512 steps) is halved until no degree exceeds [`MAX_DEGREE`].
+//! each quantity moves the position (for ε_s, times the K steps over which its error
+//! accumulates), so that every truncation is below 1e-16 of `a`; `K` (by default 512
+//! steps) is halved until no degree exceeds [`MAX_DEGREE`].
 //! Kepler's equation is solved by one Newton step from a quartic extrapolation of the
 //! previous solutions (a second step only when the first correction exceeds 1e-7), with
 //! cos F and sin F carried by small rotations (Taylor series) from the previous step and
@@ -109,8 +113,6 @@ pub struct SeriesStepper<'a> {
     fast_terms: Vec<SeriesTerm>,
     fast_value_index: Vec<usize>,
     fast_ranges: [(usize, usize); 4],
-    /// Element code of each fast term: 0 dn, 1 λ, 2 z, 3 ζ.
-    fast_element: Vec<usize>,
     /// Whether `evaluate` advances the phasors by one step first (false right after an
     /// exact anchoring).
     rotate_next: bool,
@@ -320,7 +322,12 @@ fn evaluate_polynomials(
 /// |ε| ≲ 1e-6 (the next terms are below 1e-24). Separate slices, so it vectorises.
 #[inline(never)]
 fn rotate_phasors(re: &mut [f64], im: &mut [f64], rot_re: &[f64], rot_im: &[f64], eps: &[f64]) {
-    let n = re.len().min(im.len()).min(rot_re.len()).min(rot_im.len()).min(eps.len());
+    let n = re
+        .len()
+        .min(im.len())
+        .min(rot_re.len())
+        .min(rot_im.len())
+        .min(eps.len());
     let (re, im) = (&mut re[..n], &mut im[..n]);
     let (rot_re, rot_im, eps) = (&rot_re[..n], &rot_im[..n], &eps[..n]);
     for i in 0..n {
@@ -398,7 +405,6 @@ impl<'a> SeriesStepper<'a> {
         // ε_s = u_s(τ) − u_s(τ − h) of fast multiplier set s (u_s = Σ_k m_k Δλ_k).
         let nq = 6 + sets.len();
         let mut fast_ranges = [(0, 0); 4];
-        let mut fast_element = Vec::new();
         let mut fast_terms = Vec::new();
         let mut fast_value_index = Vec::new();
         for (slot, element) in [Element::Dn, Element::Lambda, Element::Z, Element::Zeta]
@@ -413,7 +419,6 @@ impl<'a> SeriesStepper<'a> {
                 }
             }
             fast_ranges[slot] = (start, fast_terms.len());
-            fast_element.resize(fast_terms.len(), slot);
         }
 
         // Majorants of every polynomial quantity.
@@ -451,8 +456,10 @@ impl<'a> SeriesStepper<'a> {
             for (s, u) in u_majorants.iter().enumerate() {
                 if s == 0 {
                     // No multipliers: ε = 0, u = 0.
-                    d.as_mut().map(|v| v.push(0));
-                    ud.as_mut().map(|v| v.push(0));
+                    if let (Some(dv), Some(uv)) = (d.as_mut(), ud.as_mut()) {
+                        dv.push(0);
+                        uv.push(0);
+                    }
                     continue;
                 }
                 // u itself (evaluated at each anchor) and ε, whose truncation error
@@ -496,7 +503,10 @@ impl<'a> SeriesStepper<'a> {
             let n = order.iter().filter(|&&q| degrees[q] >= p).count();
             *count = n.div_ceil(4) * 4;
         }
-        let fast_slots = fast_value_index.iter().map(|&set| slot_of[6 + set]).collect();
+        let fast_slots = fast_value_index
+            .iter()
+            .map(|&set| slot_of[6 + set])
+            .collect();
         let element_slots = [
             slot_of[0], slot_of[1], slot_of[2], slot_of[3], slot_of[4], slot_of[5],
         ];
@@ -541,7 +551,6 @@ impl<'a> SeriesStepper<'a> {
             fast_terms,
             fast_value_index,
             fast_ranges,
-            fast_element,
             rotate_next: false,
             fast_re: vec![0.0; nf],
             fast_eps: vec![0.0; nf],
@@ -594,8 +603,15 @@ impl<'a> SeriesStepper<'a> {
         let (hi, lo) = grid_time(self.t0, self.h, self.node_center);
         let eph = self.eph;
         // Only the terms up to the highest polynomial degree are needed.
-        let nt = (self.degrees.iter().chain(&self.u_degrees).copied().max().unwrap_or(0) + 2)
-            .min(TERMS);
+        let nt = (self
+            .degrees
+            .iter()
+            .chain(&self.u_degrees)
+            .copied()
+            .max()
+            .unwrap_or(0)
+            + 2)
+        .min(TERMS);
 
         // Δλ_k Taylor coefficients at the centre.
         let mut dl = [[0.0; TERMS]; 8];
@@ -717,7 +733,9 @@ impl<'a> SeriesStepper<'a> {
         let u_at: Vec<f64> = (0..self.sets.len())
             .map(|s| {
                 let c = &self.u_coeffs[s];
-                (0..=self.u_degrees[s]).rev().fold(0.0, |v, p| v * tau + c[p])
+                (0..=self.u_degrees[s])
+                    .rev()
+                    .fold(0.0, |v, p| v * tau + c[p])
             })
             .collect();
         for (i, t) in self.fast_terms.iter().enumerate() {
