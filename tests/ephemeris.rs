@@ -450,3 +450,13 @@ fn abm_with_grid_cursor_matches_abm_with_direct_evaluation() {
     assert!(e < 1e-11, "{e:e}");
     assert_eq!(abm_fast.system().cursor.stepper().index(), 3009);
 }
+
+#[test]
+fn tass_stepper_stays_exact_over_a_million_steps() {
+    let Some(eph) = tass_titan() else { return };
+    let (p, d) = stepper_vs_direct(&eph, -4500.0, 1.6e-4, 1_000_000, 99_991);
+    println!(
+        "tass stepper, 10^6 steps (1953 re-anchorings): max rel position {p:.2e}, distance {d:.2e}"
+    );
+    assert!(p < 1e-13 && d < 1e-13, "{p:e} {d:e}");
+}
