@@ -108,6 +108,13 @@ fn stepper_vs_direct(
 #[test]
 fn compact_stepper_matches_direct_evaluation_to_1e13() {
     let eph = compact::compact();
+    let s = eph.series_stepper(-4500.0, 1.6e-4).unwrap();
+    println!(
+        "compact stepper: node {} steps, {} fast terms, degrees {:?}",
+        s.node_steps(),
+        s.fast_term_count(),
+        s.polynomial_degrees()
+    );
     for (t0, h) in [(-4500.0, 1.6e-4), (4559.0, -1.6e-4), (0.0, 1.6e-4)] {
         let (p, d) = stepper_vs_direct(&eph, t0, h, 40_000, 7);
         println!("compact stepper t0={t0} h={h}: max rel position {p:.2e}, distance {d:.2e}");
@@ -136,7 +143,12 @@ fn tass_stepper_matches_direct_evaluation_to_1e13() {
 #[test]
 #[ignore = "timing harness for profiling, run by hand"]
 fn timing_harness_tass_stepper() {
-    let Some(eph) = tass_titan() else { return };
+    let eph = if std::env::var("NAFF_COMPACT").is_ok() {
+        compact::compact()
+    } else {
+        let Some(eph) = tass_titan() else { return };
+        eph
+    };
     let steps: i64 = std::env::var("NAFF_STEPS")
         .ok()
         .and_then(|s| s.parse().ok())

@@ -112,7 +112,7 @@ fn long_run_oscillator_keeps_phase_and_energy_errors_bounded() {
     let mut max_energy_error: f64 = 0.0;
     let mut max_phase_error: f64 = 0.0;
     let total = 1_000_000u64;
-    let mut half_run_phase = 0.0;
+    let mut half_run_phase = None;
     while abm.step_count() < total {
         abm.step_n(1000);
         let t = abm.time();
@@ -127,16 +127,24 @@ fn long_run_oscillator_keeps_phase_and_energy_errors_bounded() {
             d -= std::f64::consts::TAU;
         }
         max_phase_error = max_phase_error.max(d.abs());
-        if abm.step_count() == total / 2 {
-            half_run_phase = max_phase_error;
+        if half_run_phase.is_none() && abm.step_count() >= total / 2 {
+            half_run_phase = Some(max_phase_error);
         }
     }
     println!(
         "oscillator 5000 periods: max relative energy error {max_energy_error:.3e}, \
-         max phase error {max_phase_error:.3e} rad (at half run {half_run_phase:.3e})"
+         max phase error {max_phase_error:.3e} rad (first half {:.3e})",
+        half_run_phase.unwrap_or(f64::NAN)
     );
     assert!(max_energy_error < 1e-11, "{max_energy_error}");
     assert!(max_phase_error < 1e-9, "{max_phase_error}");
+    // The phase error of a (non-symplectic) Adams method drifts at most linearly: the
+    // full run is no worse than ~2× the first half.
+    let first_half = half_run_phase.unwrap();
+    assert!(
+        max_phase_error < 3.0 * first_half + 1e-13,
+        "{max_phase_error} vs {first_half}"
+    );
 }
 
 #[test]
