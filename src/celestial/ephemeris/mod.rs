@@ -13,13 +13,20 @@
 //! # The hot path
 //! [`Ephemeris::stepper`] returns an [`EphemerisStepper`] on the grid `t0 + n·h` (exact
 //! in `n`; the grid time is carried in double-double, so there is no `f64` round-off of
-//! `t` at ±4500 yr). For the series ephemerides it advances each short-period term's
-//! phasor by one complex multiplication per step, re-anchors every phasor exactly at the
-//! start of each node interval (a few hundred steps), and evaluates the long-period parts
-//! (and the Δλ multiplier factors) from Taylor polynomials recomputed exactly at each
-//! node, with degrees chosen from rigorous bounds. [`GridCursor`] wraps a stepper for use
-//! inside an [`crate::ode::OdeSystem`]: on-grid times advance the stepper, anything else
-//! (the ABM starter's sub-steps) falls back to direct evaluation.
+//! `t` at ±4500 yr). For the series ephemerides ([`SeriesStepper`]) each short-period
+//! term's phasor advances by one complex multiplication per step (its frequency times
+//! the tiny step of its Δλ multiplier phase), every phasor is re-anchored exactly at the
+//! start of each node interval (512 steps), and the long-period parts come from Taylor
+//! polynomials recomputed exactly at each node, with degrees chosen from rigorous bounds.
+//! Kepler's equation takes one Newton step per step, with cos F and sin F carried by
+//! small rotations. Against exact-time direct evaluation of every term the position
+//! agrees to ≤ 6e-15 (relative) over 10^6 steps; a step costs ~35–45× less than direct
+//! evaluation (see `benches/ephemeris.rs`).
+//!
+//! [`GridCursor`] wraps a stepper for use inside an [`crate::ode::OdeSystem`]: on-grid
+//! times advance the stepper (the PECE corrector's second call at the same time is a
+//! cache hit), anything else (the ABM starter's sub-steps) falls back to direct
+//! evaluation.
 
 pub mod circular;
 pub mod compact;
