@@ -472,3 +472,26 @@ fn tass_stepper_stays_exact_over_a_million_steps() {
     );
     assert!(p < 1e-13 && d < 1e-13, "{p:e} {d:e}");
 }
+
+#[test]
+fn ephemerides_are_built_from_their_command_line_names() {
+    use naff::celestial::ephemeris::from_spec;
+    assert_eq!(from_spec("compact").unwrap().name(), "compact");
+    assert_eq!(from_spec("circular").unwrap().name(), "circular");
+    assert!(matches!(
+        from_spec("tass:"),
+        Err(EphemerisError::UnknownSpec { .. })
+    ));
+    assert!(matches!(
+        from_spec("jpl"),
+        Err(EphemerisError::UnknownSpec { .. })
+    ));
+    assert!(matches!(
+        from_spec("tass:/nonexistent/dir"),
+        Err(EphemerisError::Io { .. })
+    ));
+    if let Some(dir) = tass_dir() {
+        let e = from_spec(&format!("tass:{}", dir.display())).unwrap();
+        assert_eq!(e.name(), "tass");
+    }
+}

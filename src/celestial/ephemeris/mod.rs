@@ -151,12 +151,28 @@ pub enum EphemerisError {
     /// The stepper supports a bounded number of distinct multiplier sets.
     #[error("series stepper: {sets} multiplier sets among the short-period terms, at most {max} supported")]
     TooManyMultiplierSets { sets: usize, max: usize },
+    /// An ephemeris name that is not `compact`, `circular` or `tass:DIR`.
+    #[error("unknown ephemeris `{spec}` (expected compact, circular or tass:DIR)")]
+    UnknownSpec { spec: String },
     /// Stepper options out of range.
     #[error("series stepper: max_node_steps = {max_node_steps} must be ≥ 2 and tolerance = {tolerance} > 0")]
     InvalidStepperOption { max_node_steps: i64, tolerance: f64 },
     /// The grid step is zero or not finite, or the origin is not finite.
     #[error("ephemeris grid: t0 = {t0_years} yr and step = {step_years} yr must be finite, step non-zero")]
     InvalidGrid { t0_years: f64, step_years: f64 },
+}
+
+/// Builds an ephemeris from its command-line spelling: `compact`, `circular`, or
+/// `tass:DIR` (the TASS1.7 CSV directory).
+pub fn from_spec(spec: &str) -> Result<Box<dyn Ephemeris>, EphemerisError> {
+    match spec {
+        "compact" => Ok(Box::new(compact::compact())),
+        "circular" => Ok(Box::new(CircularEphemeris::default())),
+        _ => match spec.strip_prefix("tass:") {
+            Some(dir) if !dir.is_empty() => Ok(Box::new(tass::TassTheory::load(dir)?.titan()?)),
+            _ => Err(EphemerisError::UnknownSpec { spec: spec.into() }),
+        },
+    }
 }
 
 /// The fallback cursor: direct evaluation at every grid point (double-double grid time).
