@@ -205,7 +205,10 @@ impl Naff {
                 min: MIN_SAMPLES,
             });
         }
-        Ok(Naff { options, n_samples })
+        Ok(Naff {
+            options,
+            n_samples,
+        })
     }
 
     /// The length this plan was made for.

@@ -5,7 +5,5 @@ use crate::error::CliError;
 pub struct Args {}
 
 pub fn run(_args: Args) -> Result<(), CliError> {
-    Err(CliError::usage(
-        "naff titan analytic is not implemented yet",
-    ))
+    Err(CliError::usage("naff titan analytic is not implemented yet"))
 }
