@@ -283,12 +283,13 @@ fn multiply(a: &Series, b: &Series, nt: usize) -> Series {
 /// 0.05⁹/9! = 5e-18; at Titan's 0.024 rad per step, below 1e-20).
 #[inline]
 fn small_sin_cos(x: f64) -> (f64, f64) {
+    // Estrin's scheme (x², x⁴ and x⁶ in parallel) to shorten the dependency chain;
+    // reciprocals fold to constants, so there is no division.
     let x2 = x * x;
-    // Reciprocals fold to constants, so the hot path has no division.
-    let s = x * (1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0))));
-    let c = 1.0
-        - x2 * 0.5
-            * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0) * (1.0 - x2 * (1.0 / 56.0))));
+    let x4 = x2 * x2;
+    let x6 = x4 * x2;
+    let s = x * ((1.0 - x2 * (1.0 / 6.0)) + (x4 * (1.0 / 120.0) - x6 * (1.0 / 5040.0)));
+    let c = (1.0 - x2 * 0.5) + (x4 * (1.0 / 24.0) - x6 * (1.0 / 720.0) + x4 * x4 * (1.0 / 40320.0));
     (s, c)
 }
 
@@ -825,8 +826,12 @@ impl<'a> SeriesStepper<'a> {
         } else {
             self.kepler_by_rotation(lambda, z.re, z.im, guess)
         };
-        self.cos_f = cos_f;
-        self.sin_f = sin_f;
+        // Carry (cos F, sin F) renormalised to the unit circle, (3 − r²)/2 ≈ 1/r for r ≈ 1
+        // (off the critical path: this step's position uses the unscaled pair, whose
+        // norm is 1 to ~1e-16).
+        let scale = 0.5 * (3.0 - (cos_f * cos_f + sin_f * sin_f));
+        self.cos_f = cos_f * scale;
+        self.sin_f = sin_f * scale;
         let mut a = self.axis_series[8];
         for k in (0..8).rev() {
             a = a * dn + self.axis_series[k];
@@ -867,9 +872,7 @@ impl<'a> SeriesStepper<'a> {
                 let half_sq = 0.5 * dw * dw;
                 let c2 = c * (1.0 - half_sq) - s * dw;
                 let s2 = s * (1.0 - half_sq) + c * dw;
-                // Renormalise to the unit circle: (3 − r²)/2 ≈ 1/r for r ≈ 1.
-                let scale = 0.5 * (3.0 - (c2 * c2 + s2 * s2));
-                return (w, c2 * scale, s2 * scale);
+                return (w, c2, s2);
             }
             delta = dw;
         }
