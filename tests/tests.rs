@@ -5,3 +5,6 @@ mod engine;
 mod identify;
 mod signals;
 mod util;
+
+mod ephemeris;
+mod ode;

@@ -1,0 +1,984 @@
+//! The fast cursor of the series ephemerides ("plan once, step many").
+//!
+//! The grid is `t0 + n·h`, cut into node intervals of `K` steps. At the start of each
+//! interval everything is recomputed exactly (double-double grid time, exact angle
+//! reduction):
+//! - every short-period term (|ν| ≥ [`FAST_CUTOFF_RAD_PER_YEAR`]) gets its phasor
+//!   `A·exp(i(φ + ν t + Σ_k m_k Δλ_k(t)))`, which then advances by one complex
+//!   multiplication per step by `exp(iνh)·exp(iε_s)`, where ε_s = u_s(t+h) − u_s(t) is
+//!   the (tiny, ≲ 1e-6 rad) step of its multiplier phase u_s = Σ_k m_k Δλ_k;
+//! - the long-period parts of λ, dn, z and ζ, and the increments ε_s, get Taylor
+//!   polynomials about the interval's centre. Their coefficients are exact derivatives
+//!   (term by term; a long-period term that carries multipliers through the power-series
+//!   exponential `g_n = (1/n) Σ_j j·u_j·g_{n−j}`; ε_s by the binomial expansion of
+//!   u_s(τ) − u_s(τ − h)).
+//!
+//! The polynomial degrees are chosen once from rigorous majorants of the Taylor
+//! coefficients (Σ|A||ν|^p/p!, composed through the exponential), weighted by how much
+//! each quantity moves the position (for ε_s, times the K steps over which its error
+//! accumulates), so that every truncation is below 1e-16 of `a`; `K` (by default 512
+//! steps) is halved until no degree exceeds [`MAX_DEGREE`].
+//! Kepler's equation is solved by one Newton step from a quartic extrapolation of the
+//! previous solutions (a second step only when the first correction exceeds 1e-7), with
+//! cos F and sin F carried by small rotations (Taylor series) from the previous step and
+//! recomputed exactly at every node. Nothing allocates per step.
+//!
+//! Measured against exact-time direct evaluation of every term (tests/ephemeris.rs):
+//! relative position error ≤ 6e-15 over 40 000 steps (78 re-anchorings) at ±4500 yr.
+
+// Series arithmetic indexes several arrays in lockstep; indices read clearer there.
+#![allow(clippy::needless_range_loop)]
+
+use num_complex::Complex64;
+
+use super::precise::{grid_time, reduced_angle, wrap};
+use super::series::{Element, SeriesEphemeris, SeriesTerm};
+use super::{
+    orbit_state_from_elements, saturn_vector_over_a, solve_kepler, Elements, EphemerisError,
+    EphemerisStepper, OrbitState,
+};
+
+/// Terms at least this fast (rad/yr) are stepped as phasors; slower ones go into the
+/// node polynomials.
+pub const FAST_CUTOFF_RAD_PER_YEAR: f64 = 20.0;
+/// Highest Taylor degree of a node polynomial.
+pub const MAX_DEGREE: usize = 12;
+/// Options of [`SeriesStepper`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepperOptions {
+    /// Longest node interval (re-anchoring period), steps; halved until every degree fits
+    /// the highest Taylor degree (12). By default, 512.
+    pub max_node_steps: i64,
+    /// Truncation target of each node polynomial, in units of `a` (rad for λ).
+    /// By default, 1e-16.
+    pub tolerance: f64,
+}
+
+impl Default for StepperOptions {
+    fn default() -> Self {
+        StepperOptions {
+            max_node_steps: 512,
+            tolerance: 1e-16,
+        }
+    }
+}
+const TERMS: usize = MAX_DEGREE + 1;
+/// Majorants are summed to this degree to bound the tail.
+const BOUND_DEGREE: usize = 40;
+
+type Series = [Complex64; TERMS];
+/// Capacity for polynomial quantities (6 + 2 per fast multiplier set).
+const QCAP: usize = 128; // a power of two (slots are masked with QCAP − 1)
+
+const ZERO: Complex64 = Complex64::new(0.0, 0.0);
+
+/// The fast cursor of a [`SeriesEphemeris`] (see the module docs).
+pub struct SeriesStepper<'a> {
+    eph: &'a SeriesEphemeris,
+    t0: f64,
+    h: f64,
+    index: i64,
+    node_steps: i64,
+    node_start: i64,
+    node_center: i64,
+    /// Multiplier sets of the fast terms; set 0 is "none" (factor 1).
+    sets: Vec<[i8; 8]>,
+    /// Slow terms with their element and multiplier set (set 0: none).
+    slow_terms: Vec<(Element, SeriesTerm, usize)>,
+    /// Multiplier sets used by slow terms (index into `slow_sets`); slot 0 is "none".
+    slow_sets: Vec<[i8; 8]>,
+    /// Polynomials: 0 λ, 1 dn, 2/3 z re/im, 4/5 ζ re/im, then 6+2s/7+2s for fast set s.
+    degrees: Vec<usize>,
+    coeffs: Vec<f64>,
+    values: Vec<f64>,
+    /// Hot-path layout: quantities sorted by decreasing degree, coefficients power-major
+    /// (`coeffs_by_power[p·nq + i]`), and how many sorted quantities reach each power, so
+    /// the per-step evaluation is independent multiply-adds across quantities.
+    order: Vec<usize>,
+    /// Sorted position of each quantity.
+    slot_of: Vec<usize>,
+    /// Per power, the number of sorted quantities that reach it, rounded up to 4.
+    active: [usize; TERMS],
+    coeffs_by_power: Box<[[f64; QCAP]; TERMS]>,
+    sorted_values: [f64; QCAP],
+    /// Sorted slot of the phase increment ε of each fast term's multiplier set.
+    fast_slots: Vec<usize>,
+    /// Degree of u_s = Σ_k m_k Δλ_k per fast set, and its Taylor coefficients at the
+    /// node centre.
+    u_degrees: Vec<usize>,
+    u_coeffs: Vec<[f64; TERMS]>,
+    /// Sorted slots of λ, dn, z re/im, ζ re/im.
+    element_slots: [usize; 6],
+    /// Fast terms, sorted by element: dn, λ, z, ζ.
+    fast_terms: Vec<SeriesTerm>,
+    fast_value_index: Vec<usize>,
+    fast_ranges: [(usize, usize); 4],
+    /// Whether `evaluate` advances the phasors by one step first (false right after an
+    /// exact anchoring).
+    rotate_next: bool,
+    fast_re: Vec<f64>,
+    /// Per-step scratch: each fast term's phase increment ε.
+    fast_eps: Vec<f64>,
+    fast_im: Vec<f64>,
+    rot_re: Vec<f64>,
+    rot_im: Vec<f64>,
+    lambda_linear_center: f64,
+    axis_series: [f64; 9],
+    w_history: [f64; 5],
+    history_len: usize,
+    /// cos F, sin F of the previous step, carried by rotation between exact anchors.
+    cos_f: f64,
+    sin_f: f64,
+    /// The next Kepler solution uses exact sin/cos (after a node rebuild or a seek).
+    exact_kepler: bool,
+    // Current outputs.
+    lambda: f64,
+    lambda_periodic: f64,
+    dn: f64,
+    z: Complex64,
+    zeta: Complex64,
+    w: f64,
+    a_km: f64,
+    saturn_km: [f64; 3],
+    distance_km: f64,
+}
+
+fn element_weight(e: Element) -> f64 {
+    match e {
+        Element::Dn => 1.0,
+        Element::Lambda => 1.0,
+        Element::Z | Element::Zeta => 2.0,
+    }
+}
+
+/// Majorant of the Taylor coefficients of `Σ_k |m_k| Δλ_k` (p ≥ 1), composed through exp.
+fn factor_majorant(eph: &SeriesEphemeris, m: &[i8; 8]) -> Vec<f64> {
+    let mut u = vec![0.0; BOUND_DEGREE + 1];
+    for (k, terms) in eph.delta_lambda.iter().enumerate() {
+        let mk = (m[k] as f64).abs();
+        if mk == 0.0 {
+            continue;
+        }
+        for t in terms {
+            let mut c = t.amplitude.abs();
+            for (p, up) in u.iter_mut().enumerate().skip(1) {
+                c *= t.frequency_rad_per_year.abs() / p as f64;
+                *up += mk * c;
+            }
+        }
+    }
+    let mut g = vec![0.0; BOUND_DEGREE + 1];
+    g[0] = 1.0;
+    for n in 1..=BOUND_DEGREE {
+        let mut s = 0.0;
+        for j in 1..=n {
+            s += j as f64 * u[j] * g[n - j];
+        }
+        g[n] = s / n as f64;
+    }
+    g
+}
+
+/// Majorant of the Taylor coefficients of u = Σ_k m_k Δλ_k (p ≥ 1; p = 0 set to 0).
+fn phase_majorant(eph: &SeriesEphemeris, m: &[i8; 8]) -> Vec<f64> {
+    let mut u = vec![0.0; BOUND_DEGREE + 1];
+    for (k, terms) in eph.delta_lambda.iter().enumerate() {
+        let mk = (m[k] as f64).abs();
+        if mk == 0.0 {
+            continue;
+        }
+        for t in terms {
+            let mut c = t.amplitude.abs();
+            for (p, up) in u.iter_mut().enumerate().skip(1) {
+                c *= t.frequency_rad_per_year.abs() / p as f64;
+                *up += mk * c;
+            }
+        }
+    }
+    u
+}
+
+/// Majorant of the coefficients of ε(τ) = u(τ) − u(τ − h):
+/// d_q ≤ Σ_{p>q} U_p C(p, q) h^(p−q).
+fn increment_majorant(u: &[f64], h: f64) -> Vec<f64> {
+    let n = u.len();
+    let mut d = vec![0.0; n];
+    for q in 0..n {
+        let mut binom = 1.0; // C(p, q) for p = q
+        let mut hp = 1.0;
+        for p in q + 1..n {
+            binom *= p as f64 / (p - q) as f64;
+            hp *= h;
+            d[q] += u[p] * binom * hp;
+        }
+    }
+    d
+}
+
+fn carrier_majorant(t: &SeriesTerm) -> Vec<f64> {
+    let mut c = vec![0.0; BOUND_DEGREE + 1];
+    c[0] = t.amplitude.abs();
+    for p in 1..=BOUND_DEGREE {
+        c[p] = c[p - 1] * t.frequency_rad_per_year.abs() / p as f64;
+    }
+    c
+}
+
+fn convolve(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let mut c = vec![0.0; a.len()];
+    for i in 0..a.len() {
+        for j in 0..a.len() - i {
+            c[i + j] += a[i] * b[j];
+        }
+    }
+    c
+}
+
+/// Smallest degree whose tail is below the tolerance, or `None`.
+fn degree_for(weight: f64, majorant: &[f64], tau: f64, tolerance: f64) -> Option<usize> {
+    let mut tail = 0.0;
+    let mut powers = vec![1.0; majorant.len()];
+    for p in 1..majorant.len() {
+        powers[p] = powers[p - 1] * tau;
+    }
+    // tail(P) = Σ_{p>P} w·B_p·τ^p; scan down from the top.
+    let mut best = None;
+    for degree in (0..majorant.len()).rev() {
+        if weight * tail <= tolerance {
+            best = Some(degree);
+        } else {
+            break;
+        }
+        tail += majorant[degree] * powers[degree];
+    }
+    best.filter(|&d| d <= MAX_DEGREE)
+}
+
+/// exp(i u(τ)) to `nt` terms: g_0 = exp(i u_0), g_n = (1/n) Σ_{j=1}^{n} j (i u_j) g_{n−j}.
+fn exp_series(u: &[f64; TERMS], nt: usize) -> Series {
+    let mut g = [ZERO; TERMS];
+    g[0] = Complex64::from_polar(1.0, u[0]);
+    for n in 1..nt {
+        let mut s = ZERO;
+        for j in 1..=n {
+            s += Complex64::new(0.0, j as f64 * u[j]) * g[n - j];
+        }
+        g[n] = s / n as f64;
+    }
+    g
+}
+
+/// Product of two series, to `nt` terms.
+fn multiply(a: &Series, b: &Series, nt: usize) -> Series {
+    let mut c = [ZERO; TERMS];
+    for i in 0..nt {
+        for j in 0..nt - i {
+            c[i + j] += a[i] * b[j];
+        }
+    }
+    c
+}
+
+/// sin and cos of |x| ≤ 0.05 by their Taylor series to x⁷ and x⁸ (truncation below
+/// 0.05⁹/9! = 5e-18; at Titan's 0.024 rad per step, below 1e-20).
+#[inline]
+fn small_sin_cos(x: f64) -> (f64, f64) {
+    // Estrin's scheme (x², x⁴ and x⁶ in parallel) to shorten the dependency chain;
+    // reciprocals fold to constants, so there is no division.
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    let x6 = x4 * x2;
+    let s = x * ((1.0 - x2 * (1.0 / 6.0)) + (x4 * (1.0 / 120.0) - x6 * (1.0 / 5040.0)));
+    let c = (1.0 - x2 * 0.5) + (x4 * (1.0 / 24.0) - x6 * (1.0 / 720.0) + x4 * x4 * (1.0 / 40320.0));
+    (s, c)
+}
+
+/// Power-major evaluation of all node polynomials at `tau`: independent multiply-adds
+/// across quantities. A separate function so that the slices are known not to alias
+/// (which lets the compiler vectorise); fixed-size rows drop the bounds checks.
+#[inline(never)]
+fn evaluate_polynomials(
+    vals: &mut [f64; QCAP],
+    rows: &[[f64; QCAP]; TERMS],
+    active: &[usize; TERMS],
+    tau: f64,
+) {
+    let n0 = active[0].min(QCAP);
+    vals[..n0].copy_from_slice(&rows[0][..n0]);
+    let mut power = tau;
+    for p in 1..TERMS {
+        let n = active[p].min(QCAP);
+        if n == 0 {
+            break;
+        }
+        let row = &rows[p];
+        for i in 0..n {
+            vals[i] += row[i] * power;
+        }
+        power *= tau;
+    }
+}
+
+/// P ← P·exp(iνh)·exp(iε) for every fast term; exp(iε) = 1 − ε²/2 + i(ε − ε³/6) for
+/// |ε| ≲ 1e-6 (the next terms are below 1e-24). Separate slices, so it vectorises.
+#[inline(never)]
+fn rotate_phasors(re: &mut [f64], im: &mut [f64], rot_re: &[f64], rot_im: &[f64], eps: &[f64]) {
+    let n = re
+        .len()
+        .min(im.len())
+        .min(rot_re.len())
+        .min(rot_im.len())
+        .min(eps.len());
+    let (re, im) = (&mut re[..n], &mut im[..n]);
+    let (rot_re, rot_im, eps) = (&rot_re[..n], &rot_im[..n], &eps[..n]);
+    for i in 0..n {
+        let e = eps[i];
+        let e2 = e * e;
+        let (er, ei) = (1.0 - 0.5 * e2, e * (1.0 - e2 * (1.0 / 6.0)));
+        let (c, s) = (rot_re[i], rot_im[i]);
+        let (cr, ci) = (c * er - s * ei, c * ei + s * er);
+        let (x, y) = (re[i], im[i]);
+        re[i] = x * cr - y * ci;
+        im[i] = x * ci + y * cr;
+    }
+}
+
+#[inline]
+fn horner_derivative(c: &[f64], degree: usize, x: f64) -> f64 {
+    let mut v = 0.0f64;
+    for k in (1..=degree).rev() {
+        v = v * x + k as f64 * c[k];
+    }
+    v
+}
+
+impl<'a> SeriesStepper<'a> {
+    /// A cursor at index 0 of the grid `t0 + n·h`.
+    pub fn new(
+        eph: &'a SeriesEphemeris,
+        t0_years: f64,
+        step_years: f64,
+    ) -> Result<Self, EphemerisError> {
+        Self::with_options(eph, t0_years, step_years, StepperOptions::default())
+    }
+
+    /// A cursor at index 0 of the grid `t0 + n·h`, with explicit options.
+    pub fn with_options(
+        eph: &'a SeriesEphemeris,
+        t0_years: f64,
+        step_years: f64,
+        options: StepperOptions,
+    ) -> Result<Self, EphemerisError> {
+        super::validate_grid(t0_years, step_years)?;
+        if options.max_node_steps < 2 || options.tolerance.is_nan() || options.tolerance <= 0.0 {
+            return Err(EphemerisError::InvalidStepperOption {
+                max_node_steps: options.max_node_steps,
+                tolerance: options.tolerance,
+            });
+        }
+        let mut sets: Vec<[i8; 8]> = vec![[0; 8]];
+        let mut slow_sets: Vec<[i8; 8]> = vec![[0; 8]];
+        let mut fast: Vec<(Element, SeriesTerm, usize)> = Vec::new();
+        let mut slow_terms = Vec::new();
+        for element in [Element::Dn, Element::Lambda, Element::Z, Element::Zeta] {
+            for t in eph.terms(element) {
+                let fast_term = t.frequency_rad_per_year.abs() >= FAST_CUTOFF_RAD_PER_YEAR;
+                let list = if fast_term { &mut sets } else { &mut slow_sets };
+                let set = if t.has_multipliers() {
+                    match list.iter().position(|s| *s == t.multipliers) {
+                        Some(i) => i,
+                        None => {
+                            list.push(t.multipliers);
+                            list.len() - 1
+                        }
+                    }
+                } else {
+                    0
+                };
+                if fast_term {
+                    fast.push((element, *t, set));
+                } else {
+                    slow_terms.push((element, *t, set));
+                }
+            }
+        }
+        // Quantities: 0 λ, 1 dn, 2/3 z, 4/5 ζ, then 6+s: the per-step phase increment
+        // ε_s = u_s(τ) − u_s(τ − h) of fast multiplier set s (u_s = Σ_k m_k Δλ_k).
+        let nq = 6 + sets.len();
+        let mut fast_ranges = [(0, 0); 4];
+        let mut fast_terms = Vec::new();
+        let mut fast_value_index = Vec::new();
+        for (slot, element) in [Element::Dn, Element::Lambda, Element::Z, Element::Zeta]
+            .into_iter()
+            .enumerate()
+        {
+            let start = fast_terms.len();
+            for (e, t, set) in &fast {
+                if *e == element {
+                    fast_terms.push(*t);
+                    fast_value_index.push(*set);
+                }
+            }
+            fast_ranges[slot] = (start, fast_terms.len());
+        }
+
+        // Majorants of every polynomial quantity.
+        let mut majorants = vec![vec![0.0; BOUND_DEGREE + 1]; nq];
+        let mut weights = vec![0.0; nq];
+        let slow_factor: Vec<Vec<f64>> =
+            slow_sets.iter().map(|m| factor_majorant(eph, m)).collect();
+        for (element, t, set) in &slow_terms {
+            let b = convolve(&carrier_majorant(t), &slow_factor[*set]);
+            let qs: &[usize] = match element {
+                Element::Lambda => &[0],
+                Element::Dn => &[1],
+                Element::Z => &[2, 3],
+                Element::Zeta => &[4, 5],
+            };
+            for &q in qs {
+                for (m, v) in majorants[q].iter_mut().zip(&b) {
+                    *m += v;
+                }
+                weights[q] = element_weight(*element);
+            }
+        }
+        let u_majorants: Vec<Vec<f64>> = sets.iter().map(|m| phase_majorant(eph, m)).collect();
+        let mut set_weights = vec![0.0; sets.len()];
+        for (e, t, set) in &fast {
+            set_weights[*set] += element_weight(*e) * t.amplitude.abs();
+        }
+        let mut node_steps = options.max_node_steps;
+        let (degrees, u_degrees) = loop {
+            let tau = (node_steps / 2) as f64 * step_years.abs();
+            let mut d: Option<Vec<usize>> = (0..6)
+                .map(|q| degree_for(weights[q], &majorants[q], tau, options.tolerance))
+                .collect();
+            let mut ud: Option<Vec<usize>> = Some(Vec::new());
+            for (s, u) in u_majorants.iter().enumerate() {
+                if s == 0 {
+                    // No multipliers: ε = 0, u = 0.
+                    if let (Some(dv), Some(uv)) = (d.as_mut(), ud.as_mut()) {
+                        dv.push(0);
+                        uv.push(0);
+                    }
+                    continue;
+                }
+                // u itself (evaluated at each anchor) and ε, whose truncation error
+                // accumulates over up to a whole node of steps.
+                let inc = increment_majorant(u, step_years.abs());
+                let w = set_weights[s];
+                let de = degree_for(w * node_steps as f64, &inc, tau, options.tolerance);
+                let du = degree_for(w, u, tau, options.tolerance);
+                match (d.as_mut(), ud.as_mut(), de, du) {
+                    (Some(dv), Some(uv), Some(de), Some(du)) => {
+                        dv.push(de);
+                        uv.push(du.max(de + 1));
+                    }
+                    _ => {
+                        d = None;
+                        ud = None;
+                    }
+                }
+            }
+            match (d, ud) {
+                (Some(d), Some(ud)) if ud.iter().all(|&x| x <= MAX_DEGREE) => break (d, ud),
+                _ if node_steps > 2 => node_steps /= 2,
+                _ => break (vec![MAX_DEGREE; nq], vec![MAX_DEGREE; sets.len()]),
+            }
+        };
+
+        if nq > QCAP {
+            return Err(EphemerisError::TooManyMultiplierSets {
+                sets: sets.len(),
+                max: QCAP - 6,
+            });
+        }
+        let mut order: Vec<usize> = (0..nq).collect();
+        order.sort_by(|a, b| degrees[*b].cmp(&degrees[*a]));
+        let mut slot_of = vec![0; nq];
+        for (i, &q) in order.iter().enumerate() {
+            slot_of[q] = i;
+        }
+        let mut active = [0usize; TERMS];
+        for (p, count) in active.iter_mut().enumerate() {
+            let n = order.iter().filter(|&&q| degrees[q] >= p).count();
+            *count = n.div_ceil(4) * 4;
+        }
+        let fast_slots = fast_value_index
+            .iter()
+            .map(|&set| slot_of[6 + set])
+            .collect();
+        let element_slots = [
+            slot_of[0], slot_of[1], slot_of[2], slot_of[3], slot_of[4], slot_of[5],
+        ];
+        let nf = fast_terms.len();
+        let mut rot_re = vec![0.0; nf];
+        let mut rot_im = vec![0.0; nf];
+        for (i, t) in fast_terms.iter().enumerate() {
+            let (s, c) = reduced_angle(0.0, t.frequency_rad_per_year, step_years, 0.0).sin_cos();
+            rot_re[i] = c;
+            rot_im[i] = s;
+        }
+        // (1 + dn)^(−2/3) = Σ binom(−2/3, k) dn^k, binom by the recurrence
+        // c_k = c_{k−1}·(−2/3 − k + 1)/k.
+        let mut axis_series = [0.0; 9];
+        axis_series[0] = 1.0;
+        for k in 1..9 {
+            axis_series[k] = axis_series[k - 1] * (-2.0 / 3.0 - (k as f64 - 1.0)) / k as f64;
+        }
+        let mut s = SeriesStepper {
+            eph,
+            t0: t0_years,
+            h: step_years,
+            index: 0,
+            node_steps,
+            node_start: 0,
+            node_center: 0,
+            sets,
+            slow_terms,
+            slow_sets,
+            degrees,
+            coeffs: vec![0.0; nq * TERMS],
+            values: vec![0.0; nq],
+            order,
+            slot_of,
+            active,
+            coeffs_by_power: Box::new([[0.0; QCAP]; TERMS]),
+            sorted_values: [0.0; QCAP],
+            fast_slots,
+            u_coeffs: vec![[0.0; TERMS]; u_degrees.len()],
+            u_degrees,
+            element_slots,
+            fast_terms,
+            fast_value_index,
+            fast_ranges,
+            rotate_next: false,
+            fast_re: vec![0.0; nf],
+            fast_eps: vec![0.0; nf],
+            fast_im: vec![0.0; nf],
+            rot_re,
+            rot_im,
+            lambda_linear_center: 0.0,
+            axis_series,
+            w_history: [0.0; 5],
+            history_len: 0,
+            cos_f: 1.0,
+            sin_f: 0.0,
+            exact_kepler: true,
+            lambda: 0.0,
+            lambda_periodic: 0.0,
+            dn: 0.0,
+            z: ZERO,
+            zeta: ZERO,
+            w: 0.0,
+            a_km: 0.0,
+            saturn_km: [0.0; 3],
+            distance_km: 0.0,
+        };
+        s.seek(0);
+        Ok(s)
+    }
+
+    /// Steps per node interval (re-anchoring period).
+    pub fn node_steps(&self) -> i64 {
+        self.node_steps
+    }
+
+    /// Degrees of the node polynomials: λ, dn, z (re, im), ζ (re, im), then the per-step
+    /// phase increments ε_s of the fast multiplier sets (set 0, no multipliers, is 0).
+    pub fn polynomial_degrees(&self) -> &[usize] {
+        &self.degrees
+    }
+
+    /// Number of phasor-stepped terms.
+    pub fn fast_term_count(&self) -> usize {
+        self.fast_terms.len()
+    }
+
+    /// Exact recomputation for the node interval containing `index`, and exact phasors
+    /// at `index`.
+    fn build_node(&mut self, index: i64) {
+        let k = self.node_steps;
+        self.node_start = index.div_euclid(k) * k;
+        self.node_center = self.node_start + k / 2;
+        let (hi, lo) = grid_time(self.t0, self.h, self.node_center);
+        let eph = self.eph;
+        // Only the terms up to the highest polynomial degree are needed.
+        let nt = (self
+            .degrees
+            .iter()
+            .chain(&self.u_degrees)
+            .copied()
+            .max()
+            .unwrap_or(0)
+            + 2)
+        .min(TERMS);
+
+        // Δλ_k Taylor coefficients at the centre.
+        let mut dl = [[0.0; TERMS]; 8];
+        for (kk, terms) in eph.delta_lambda.iter().enumerate() {
+            for t in terms {
+                let theta = reduced_angle(t.phase_rad, t.frequency_rad_per_year, hi, lo);
+                let mut c = Complex64::from_polar(t.amplitude, theta);
+                for (p, d) in dl[kk].iter_mut().enumerate().take(nt) {
+                    if p > 0 {
+                        c *= Complex64::new(0.0, t.frequency_rad_per_year / p as f64);
+                    }
+                    *d += c.im;
+                }
+            }
+        }
+        let factor = |m: &[i8; 8]| -> Series {
+            let mut u = [0.0; TERMS];
+            for (kk, &mk) in m.iter().enumerate() {
+                if mk != 0 {
+                    for p in 0..TERMS {
+                        u[p] += mk as f64 * dl[kk][p];
+                    }
+                }
+            }
+            exp_series(&u, nt)
+        };
+        let mut one = [ZERO; TERMS];
+        one[0] = Complex64::new(1.0, 0.0);
+        let slow_factors: Vec<Series> = self
+            .slow_sets
+            .iter()
+            .enumerate()
+            .map(|(i, m)| if i == 0 { one } else { factor(m) })
+            .collect();
+
+        let mut sums = [[ZERO; TERMS]; 4];
+        for (element, t, set) in &self.slow_terms {
+            let theta = reduced_angle(t.phase_rad, t.frequency_rad_per_year, hi, lo);
+            let mut carrier = [ZERO; TERMS];
+            carrier[0] = Complex64::from_polar(t.amplitude, theta);
+            for p in 1..TERMS {
+                carrier[p] =
+                    carrier[p - 1] * Complex64::new(0.0, t.frequency_rad_per_year / p as f64);
+            }
+            let series = if *set == 0 {
+                carrier
+            } else {
+                multiply(&carrier, &slow_factors[*set], nt)
+            };
+            let slot = match element {
+                Element::Dn => 0,
+                Element::Lambda => 1,
+                Element::Z => 2,
+                Element::Zeta => 3,
+            };
+            for p in 0..TERMS {
+                sums[slot][p] += series[p];
+            }
+        }
+        let mut put = |q: usize, f: &dyn Fn(usize) -> f64| {
+            for p in 0..TERMS {
+                self.coeffs[q * TERMS + p] = f(p);
+            }
+        };
+        put(0, &|p| sums[1][p].im);
+        put(1, &|p| sums[0][p].re);
+        put(2, &|p| sums[2][p].re);
+        put(3, &|p| sums[2][p].im);
+        put(4, &|p| sums[3][p].re);
+        put(5, &|p| sums[3][p].im);
+        // Fast sets: u_s's Taylor coefficients (to its degree) and those of the per-step
+        // increment ε_s(τ) = u_s(τ) − u_s(τ − h) = Σ_q τ^q Σ_{p>q} u_p C(p,q) (−1)^(p−q+1) h^(p−q).
+        let h = self.h;
+        for s in 0..self.sets.len() {
+            let mut u = [0.0; TERMS];
+            if s > 0 {
+                for (kk, &mk) in self.sets[s].iter().enumerate() {
+                    if mk != 0 {
+                        for p in 0..=self.u_degrees[s] {
+                            u[p] += mk as f64 * dl[kk][p];
+                        }
+                    }
+                }
+            }
+            self.u_coeffs[s] = u;
+            let q_index = 6 + s;
+            for q in 0..TERMS {
+                let mut d = 0.0;
+                let mut binom = 1.0;
+                let mut hp = 1.0;
+                for p in q + 1..=self.u_degrees[s] {
+                    binom *= p as f64 / (p - q) as f64;
+                    hp *= -h;
+                    d -= u[p] * binom * hp;
+                }
+                self.coeffs[q_index * TERMS + q] = d;
+            }
+        }
+        for (i, &q) in self.order.iter().enumerate() {
+            for p in 0..TERMS {
+                // Zero above the quantity's degree, so padded lanes add nothing.
+                self.coeffs_by_power[p][i] = if p <= self.degrees[q] {
+                    self.coeffs[q * TERMS + p]
+                } else {
+                    0.0
+                };
+            }
+        }
+        self.lambda_linear_center =
+            reduced_angle(eph.lambda0_rad, eph.lambda_rate_rad_per_year, hi, lo);
+        self.anchor_phasors(index);
+        self.exact_kepler = true;
+    }
+
+    fn anchor_phasors(&mut self, index: i64) {
+        self.rotate_next = false;
+        let (hi, lo) = grid_time(self.t0, self.h, index);
+        let tau = (index - self.node_center) as f64 * self.h;
+        let u_at: Vec<f64> = (0..self.sets.len())
+            .map(|s| {
+                let c = &self.u_coeffs[s];
+                (0..=self.u_degrees[s])
+                    .rev()
+                    .fold(0.0, |v, p| v * tau + c[p])
+            })
+            .collect();
+        for (i, t) in self.fast_terms.iter().enumerate() {
+            let theta = reduced_angle(t.phase_rad, t.frequency_rad_per_year, hi, lo)
+                + u_at[self.fast_value_index[i]];
+            let (s, c) = theta.sin_cos();
+            self.fast_re[i] = t.amplitude * c;
+            self.fast_im[i] = t.amplitude * s;
+        }
+    }
+
+    #[inline]
+    fn tau(&self) -> f64 {
+        (self.index - self.node_center) as f64 * self.h
+    }
+
+    /// Evaluates elements, Kepler and position at the current index.
+    #[inline]
+    fn evaluate(&mut self) {
+        let tau = self.tau();
+        evaluate_polynomials(
+            &mut self.sorted_values,
+            &self.coeffs_by_power,
+            &self.active,
+            tau,
+        );
+        let sv = &self.sorted_values;
+        let es = self.element_slots;
+        let mut lambda_p = sv[es[0]];
+        let mut dn = sv[es[1]];
+        let mut z = Complex64::new(sv[es[2]], sv[es[3]]);
+        let mut zeta = Complex64::new(sv[es[4]], sv[es[5]]);
+        // Each fast term: advance its phasor (unless just anchored), times its multiplier
+        // factor F, summed per element. One fused loop over zipped slices; slots and
+        // element codes are masked so there is no bounds check.
+        let rotate = std::mem::replace(&mut self.rotate_next, true);
+        if rotate {
+            // Gather each term's ε, then rotate by exp(iνh)·exp(iε) over contiguous arrays.
+            for (e, &q) in self.fast_eps.iter_mut().zip(&self.fast_slots) {
+                *e = sv[q & (QCAP - 1)];
+            }
+            rotate_phasors(
+                &mut self.fast_re,
+                &mut self.fast_im,
+                &self.rot_re,
+                &self.rot_im,
+                &self.fast_eps,
+            );
+        }
+        // Sums per element (terms are sorted by element), in two interleaved partial sums
+        // to halve the addition latency chain.
+        let sum = |range: (usize, usize)| -> Complex64 {
+            let re = &self.fast_re[range.0..range.1];
+            let im = &self.fast_im[range.0..range.1];
+            let (mut a, mut b) = (ZERO, ZERO);
+            let mut i = 0;
+            while i + 1 < re.len() {
+                a += Complex64::new(re[i], im[i]);
+                b += Complex64::new(re[i + 1], im[i + 1]);
+                i += 2;
+            }
+            if i < re.len() {
+                a += Complex64::new(re[i], im[i]);
+            }
+            a + b
+        };
+        let r = self.fast_ranges;
+        let acc = [sum(r[0]), sum(r[1]), sum(r[2]), sum(r[3])];
+        dn += acc[0].re;
+        lambda_p += acc[1].im;
+        z += acc[2];
+        zeta += acc[3];
+        let lambda =
+            wrap(self.lambda_linear_center + self.eph.lambda_rate_rad_per_year * tau + lambda_p);
+        // Kepler: quartic extrapolation of w = F − λ from the last five steps.
+        let guess = if self.history_len >= 5 {
+            let w = &self.w_history;
+            5.0 * w[0] - 10.0 * w[1] + 10.0 * w[2] - 5.0 * w[3] + w[4]
+        } else if self.history_len > 0 {
+            self.w_history[0]
+        } else {
+            0.0
+        };
+        let (w, cos_f, sin_f) = if self.exact_kepler || self.history_len < 5 {
+            self.exact_kepler = false;
+            solve_kepler(lambda, z.re, z.im, guess)
+        } else {
+            self.kepler_by_rotation(lambda, z.re, z.im, guess)
+        };
+        // Carry (cos F, sin F) renormalised to the unit circle, (3 − r²)/2 ≈ 1/r for r ≈ 1
+        // (off the critical path: this step's position uses the unscaled pair, whose
+        // norm is 1 to ~1e-16).
+        let scale = 0.5 * (3.0 - (cos_f * cos_f + sin_f * sin_f));
+        self.cos_f = cos_f * scale;
+        self.sin_f = sin_f * scale;
+        let mut a = self.axis_series[8];
+        for k in (0..8).rev() {
+            a = a * dn + self.axis_series[k];
+        }
+        let a_km = self.eph.reference_semi_major_axis_km * a;
+        let (v, r_over_a) = saturn_vector_over_a(z, zeta, cos_f, sin_f);
+        self.lambda = lambda;
+        self.lambda_periodic = lambda_p;
+        self.dn = dn;
+        self.z = z;
+        self.zeta = zeta;
+        self.w = w;
+        self.a_km = a_km;
+        self.saturn_km = [a_km * v[0], a_km * v[1], a_km * v[2]];
+        self.distance_km = a_km * r_over_a;
+    }
+
+    /// Newton on w = F − λ with cos F, sin F obtained by rotating the previous step's
+    /// values (Taylor series of the small rotation), renormalised to the unit circle.
+    /// Falls back to exact evaluation if a rotation would exceed 0.05 rad.
+    #[inline]
+    fn kepler_by_rotation(&self, lambda: f64, k: f64, h: f64, guess: f64) -> (f64, f64, f64) {
+        let mut delta = wrap(lambda - self.lambda) + (guess - self.w);
+        let (mut c, mut s) = (self.cos_f, self.sin_f);
+        let mut w = guess;
+        for _ in 0..4 {
+            if delta.abs() > 0.05 {
+                return solve_kepler(lambda, k, h, w);
+            }
+            let (sd, cd) = small_sin_cos(delta);
+            (c, s) = (c * cd - s * sd, s * cd + c * sd);
+            let g = w - (k * s - h * c);
+            let slope = 1.0 - k * c - h * s;
+            let dw = -g / slope;
+            w += dw;
+            if dw.abs() < 1e-7 {
+                // Newton's remaining error ~ (e/2)·dw² < 1e-16; rotate by dw to 2nd order.
+                let half_sq = 0.5 * dw * dw;
+                let c2 = c * (1.0 - half_sq) - s * dw;
+                let s2 = s * (1.0 - half_sq) + c * dw;
+                return (w, c2, s2);
+            }
+            delta = dw;
+        }
+        solve_kepler(lambda, k, h, w)
+    }
+
+    fn push_w(&mut self) {
+        self.w_history.copy_within(0..4, 1);
+        self.w_history[0] = self.w;
+        self.history_len = (self.history_len + 1).min(5);
+    }
+}
+
+impl EphemerisStepper for SeriesStepper<'_> {
+    fn index(&self) -> i64 {
+        self.index
+    }
+
+    fn start_years(&self) -> f64 {
+        self.t0
+    }
+
+    fn step_years(&self) -> f64 {
+        self.h
+    }
+
+    #[inline]
+    fn saturn_from_satellite_km(&self) -> [f64; 3] {
+        self.saturn_km
+    }
+
+    #[inline]
+    fn distance_km(&self) -> f64 {
+        self.distance_km
+    }
+
+    fn orbit_state(&self) -> OrbitState {
+        let tau = self.tau();
+        let nq = self.values.len();
+        let mut d = vec![0.0; nq];
+        for (q, v) in d.iter_mut().enumerate() {
+            *v = horner_derivative(
+                &self.coeffs[q * TERMS..(q + 1) * TERMS],
+                self.degrees[q],
+                tau,
+            );
+        }
+        let mut lambda_rate = self.eph.lambda_rate_rad_per_year + d[0];
+        let mut z_rate = Complex64::new(d[2], d[3]);
+        let mut zeta_rate = Complex64::new(d[4], d[5]);
+        let values: Vec<f64> = (0..nq)
+            .map(|q| self.sorted_values[self.slot_of[q]])
+            .collect();
+        let _ = &values;
+        // d/dt of A·exp(i(θ + u_s)) = i(ν + u_s') times itself.
+        let product_rate = |j: usize| -> Complex64 {
+            let set = self.fast_value_index[j];
+            let du = horner_derivative(&self.u_coeffs[set], self.u_degrees[set], tau);
+            let p = Complex64::new(self.fast_re[j], self.fast_im[j]);
+            let nu = self.fast_terms[j].frequency_rad_per_year;
+            p * Complex64::new(0.0, nu + du)
+        };
+        let r = self.fast_ranges;
+        for j in r[1].0..r[1].1 {
+            lambda_rate += product_rate(j).im;
+        }
+        for j in r[2].0..r[2].1 {
+            z_rate += product_rate(j);
+        }
+        for j in r[3].0..r[3].1 {
+            zeta_rate += product_rate(j);
+        }
+        let (hi, lo) = grid_time(self.t0, self.h, self.index);
+        let rate = self.eph.lambda_rate_rad_per_year;
+        let el = Elements {
+            lambda_reduced: self.lambda,
+            lambda_unreduced: self.eph.lambda0_rad + rate * hi + (rate * lo + self.lambda_periodic),
+            lambda_rate,
+            dn: self.dn,
+            z: self.z,
+            z_rate,
+            zeta: self.zeta,
+            zeta_rate,
+        };
+        let mut state = orbit_state_from_elements(&el, self.a_km, self.w);
+        // Keep the hot-path vector (identical up to Kepler round-off).
+        state.saturn_from_satellite_km = self.saturn_km;
+        state.distance_km = self.distance_km;
+        state
+    }
+
+    #[inline]
+    fn advance(&mut self) {
+        self.push_w();
+        self.index += 1;
+        if self.index >= self.node_start + self.node_steps || self.index < self.node_start {
+            self.build_node(self.index);
+        }
+        self.evaluate();
+    }
+
+    fn seek(&mut self, index: i64) {
+        self.index = index;
+        self.history_len = 0;
+        self.exact_kepler = true;
+        self.build_node(index);
+        self.evaluate();
+    }
+}
