@@ -2,9 +2,8 @@
 mod alias;
 mod analytic;
 mod engine;
+mod ephemeris;
 mod identify;
+mod ode;
 mod signals;
 mod util;
-
-mod ephemeris;
-mod ode;
