@@ -108,6 +108,13 @@ fn stepper_vs_direct(
 #[test]
 fn compact_stepper_matches_direct_evaluation_to_1e13() {
     let eph = compact::compact();
+    let s = eph.series_stepper(-4500.0, 1.6e-4).unwrap();
+    println!(
+        "compact stepper: node {} steps, {} fast terms, degrees {:?}",
+        s.node_steps(),
+        s.fast_term_count(),
+        s.polynomial_degrees()
+    );
     for (t0, h) in [(-4500.0, 1.6e-4), (4559.0, -1.6e-4), (0.0, 1.6e-4)] {
         let (p, d) = stepper_vs_direct(&eph, t0, h, 40_000, 7);
         println!("compact stepper t0={t0} h={h}: max rel position {p:.2e}, distance {d:.2e}");
@@ -136,7 +143,12 @@ fn tass_stepper_matches_direct_evaluation_to_1e13() {
 #[test]
 #[ignore = "timing harness for profiling, run by hand"]
 fn timing_harness_tass_stepper() {
-    let Some(eph) = tass_titan() else { return };
+    let eph = if std::env::var("NAFF_COMPACT").is_ok() {
+        compact::compact()
+    } else {
+        let Some(eph) = tass_titan() else { return };
+        eph
+    };
     let steps: i64 = std::env::var("NAFF_STEPS")
         .ok()
         .and_then(|s| s.parse().ok())
@@ -385,4 +397,101 @@ fn invalid_grids_are_rejected() {
         eph.stepper(f64::NAN, 1e-4),
         Err(EphemerisError::InvalidGrid { .. })
     ));
+}
+
+/// The intended use inside an ODE right-hand side: an `OdeSystem` holding a
+/// `GridCursor`; the ABM's two evaluations per step hit the same grid time.
+struct DrivenByOrbit<'a> {
+    cursor: GridCursor<'a>,
+    a_km: f64,
+}
+
+impl naff::ode::OdeSystem for DrivenByOrbit<'_> {
+    fn dimension(&self) -> usize {
+        2
+    }
+    fn derivatives(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        let (v, d) = self.cursor.at(t);
+        // A forced oscillator driven by Saturn's direction and distance.
+        dydt[0] = y[1];
+        dydt[1] = -y[0] + v[0] / d + (d / self.a_km - 1.0);
+    }
+}
+
+/// The same system evaluated directly at every call.
+struct DrivenDirect<'a> {
+    eph: &'a dyn Ephemeris,
+    a_km: f64,
+}
+
+impl naff::ode::OdeSystem for DrivenDirect<'_> {
+    fn dimension(&self) -> usize {
+        2
+    }
+    fn derivatives(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        let s = self.eph.state(t);
+        let (v, d) = (s.saturn_from_satellite_km, s.distance_km);
+        dydt[0] = y[1];
+        dydt[1] = -y[0] + v[0] / d + (d / self.a_km - 1.0);
+    }
+}
+
+#[test]
+fn abm_with_grid_cursor_matches_abm_with_direct_evaluation() {
+    use naff::ode::{Abm, AbmOptions};
+    let eph = tass_titan().unwrap_or_else(compact::compact);
+    let (t0, h) = (-4500.0, 1.6e-4);
+    let a_km = eph.reference_semi_major_axis_km();
+    let fast = DrivenByOrbit {
+        cursor: GridCursor::new(&eph, t0, h).unwrap(),
+        a_km,
+    };
+    let slow = DrivenDirect { eph: &eph, a_km };
+    let mut abm_fast = Abm::new(fast, t0, &[0.1, 0.0], h, AbmOptions::default()).unwrap();
+    let mut abm_slow = Abm::new(slow, t0, &[0.1, 0.0], h, AbmOptions::default()).unwrap();
+    abm_fast.step_n(3000);
+    abm_slow.step_n(3000);
+    let (a, b) = (abm_fast.state(), abm_slow.state());
+    let e = (a[0] - b[0]).abs().max((a[1] - b[1]).abs());
+    println!(
+        "ABM with cursor vs direct after 3009 steps: {e:.2e} (direct calls by the starter: {})",
+        abm_fast.system().cursor.direct_evaluations()
+    );
+    // Direct evaluation rounds t to f64 (±1e-12 yr at 4500 yr, i.e. 1e-10 rad in λ), so
+    // agreement is at that level, not at the stepper's 1e-15.
+    assert!(e < 1e-11, "{e:e}");
+    assert_eq!(abm_fast.system().cursor.stepper().index(), 3009);
+}
+
+#[test]
+fn tass_stepper_stays_exact_over_a_million_steps() {
+    let Some(eph) = tass_titan() else { return };
+    let (p, d) = stepper_vs_direct(&eph, -4500.0, 1.6e-4, 1_000_000, 99_991);
+    println!(
+        "tass stepper, 10^6 steps (1953 re-anchorings): max rel position {p:.2e}, distance {d:.2e}"
+    );
+    assert!(p < 1e-13 && d < 1e-13, "{p:e} {d:e}");
+}
+
+#[test]
+fn ephemerides_are_built_from_their_command_line_names() {
+    use naff::celestial::ephemeris::from_spec;
+    assert_eq!(from_spec("compact").unwrap().name(), "compact");
+    assert_eq!(from_spec("circular").unwrap().name(), "circular");
+    assert!(matches!(
+        from_spec("tass:"),
+        Err(EphemerisError::UnknownSpec { .. })
+    ));
+    assert!(matches!(
+        from_spec("jpl"),
+        Err(EphemerisError::UnknownSpec { .. })
+    ));
+    assert!(matches!(
+        from_spec("tass:/nonexistent/dir"),
+        Err(EphemerisError::Io { .. })
+    ));
+    if let Some(dir) = tass_dir() {
+        let e = from_spec(&format!("tass:{}", dir.display())).unwrap();
+        assert_eq!(e.name(), "tass");
+    }
 }

@@ -8,4 +8,5 @@ mod identify;
 mod ode;
 mod rotation;
 mod signals;
+mod titan_run;
 mod util;

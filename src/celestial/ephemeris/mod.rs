@@ -13,13 +13,20 @@
 //! # The hot path
 //! [`Ephemeris::stepper`] returns an [`EphemerisStepper`] on the grid `t0 + n·h` (exact
 //! in `n`; the grid time is carried in double-double, so there is no `f64` round-off of
-//! `t` at ±4500 yr). For the series ephemerides it advances each short-period term's
-//! phasor by one complex multiplication per step, re-anchors every phasor exactly at the
-//! start of each node interval (a few hundred steps), and evaluates the long-period parts
-//! (and the Δλ multiplier factors) from Taylor polynomials recomputed exactly at each
-//! node, with degrees chosen from rigorous bounds. [`GridCursor`] wraps a stepper for use
-//! inside an [`crate::ode::OdeSystem`]: on-grid times advance the stepper, anything else
-//! (the ABM starter's sub-steps) falls back to direct evaluation.
+//! `t` at ±4500 yr). For the series ephemerides ([`SeriesStepper`]) each short-period
+//! term's phasor advances by one complex multiplication per step (its frequency times
+//! the tiny step of its Δλ multiplier phase), every phasor is re-anchored exactly at the
+//! start of each node interval (512 steps), and the long-period parts come from Taylor
+//! polynomials recomputed exactly at each node, with degrees chosen from rigorous bounds.
+//! Kepler's equation takes one Newton step per step, with cos F and sin F carried by
+//! small rotations. Against exact-time direct evaluation of every term the position
+//! agrees to ≤ 6e-15 (relative) over 10^6 steps; a step costs ~35–45× less than direct
+//! evaluation (see `benches/ephemeris.rs`).
+//!
+//! [`GridCursor`] wraps a stepper for use inside an [`crate::ode::OdeSystem`]: on-grid
+//! times advance the stepper (the PECE corrector's second call at the same time is a
+//! cache hit), anything else (the ABM starter's sub-steps) falls back to direct
+//! evaluation.
 
 pub mod circular;
 pub mod compact;
@@ -144,12 +151,28 @@ pub enum EphemerisError {
     /// The stepper supports a bounded number of distinct multiplier sets.
     #[error("series stepper: {sets} multiplier sets among the short-period terms, at most {max} supported")]
     TooManyMultiplierSets { sets: usize, max: usize },
+    /// An ephemeris name that is not `compact`, `circular` or `tass:DIR`.
+    #[error("unknown ephemeris `{spec}` (expected compact, circular or tass:DIR)")]
+    UnknownSpec { spec: String },
     /// Stepper options out of range.
     #[error("series stepper: max_node_steps = {max_node_steps} must be ≥ 2 and tolerance = {tolerance} > 0")]
     InvalidStepperOption { max_node_steps: i64, tolerance: f64 },
     /// The grid step is zero or not finite, or the origin is not finite.
     #[error("ephemeris grid: t0 = {t0_years} yr and step = {step_years} yr must be finite, step non-zero")]
     InvalidGrid { t0_years: f64, step_years: f64 },
+}
+
+/// Builds an ephemeris from its command-line spelling: `compact`, `circular`, or
+/// `tass:DIR` (the TASS1.7 CSV directory).
+pub fn from_spec(spec: &str) -> Result<Box<dyn Ephemeris>, EphemerisError> {
+    match spec {
+        "compact" => Ok(Box::new(compact::compact())),
+        "circular" => Ok(Box::new(CircularEphemeris::default())),
+        _ => match spec.strip_prefix("tass:") {
+            Some(dir) if !dir.is_empty() => Ok(Box::new(tass::TassTheory::load(dir)?.titan()?)),
+            _ => Err(EphemerisError::UnknownSpec { spec: spec.into() }),
+        },
+    }
 }
 
 /// The fallback cursor: direct evaluation at every grid point (double-double grid time).

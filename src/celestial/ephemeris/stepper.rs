@@ -4,18 +4,27 @@
 //! interval everything is recomputed exactly (double-double grid time, exact angle
 //! reduction):
 //! - every short-period term (|ν| ≥ [`FAST_CUTOFF_RAD_PER_YEAR`]) gets its phasor
-//!   `A·exp(i(φ + ν t))`, which then advances by one complex multiplication per step;
-//! - the long-period parts (of λ, dn, z, ζ) and the factors `exp(i Σ m_k Δλ_k)` that the
-//!   multipliers attach to the short-period terms get Taylor polynomials about the
-//!   interval's centre. Their coefficients are exact derivatives (Δλ_k term by term, the
-//!   factor by the power-series exponential `g_n = (1/n) Σ_j j·u_j·g_{n−j}`).
+//!   `A·exp(i(φ + ν t + Σ_k m_k Δλ_k(t)))`, which then advances by one complex
+//!   multiplication per step by `exp(iνh)·exp(iε_s)`, where ε_s = u_s(t+h) − u_s(t) is
+//!   the (tiny, ≲ 1e-6 rad) step of its multiplier phase u_s = Σ_k m_k Δλ_k;
+//! - the long-period parts of λ, dn, z and ζ, and the increments ε_s, get Taylor
+//!   polynomials about the interval's centre. Their coefficients are exact derivatives
+//!   (term by term; a long-period term that carries multipliers through the power-series
+//!   exponential `g_n = (1/n) Σ_j j·u_j·g_{n−j}`; ε_s by the binomial expansion of
+//!   u_s(τ) − u_s(τ − h)).
 //!
 //! The polynomial degrees are chosen once from rigorous majorants of the Taylor
 //! coefficients (Σ|A||ν|^p/p!, composed through the exponential), weighted by how much
-//! each quantity moves the position, so that every truncation is below 1e-17 of `a`;
-//! `K` is halved from 1024 until no degree exceeds [`MAX_DEGREE`].
+//! each quantity moves the position (for ε_s, times the K steps over which its error
+//! accumulates), so that every truncation is below 1e-16 of `a`; `K` (by default 512
+//! steps) is halved until no degree exceeds [`MAX_DEGREE`].
 //! Kepler's equation is solved by one Newton step from a quartic extrapolation of the
-//! previous solutions (a second step only when the first correction exceeds 1e-7).
+//! previous solutions (a second step only when the first correction exceeds 1e-7), with
+//! cos F and sin F carried by small rotations (Taylor series) from the previous step and
+//! recomputed exactly at every node. Nothing allocates per step.
+//!
+//! Measured against exact-time direct evaluation of every term (tests/ephemeris.rs):
+//! relative position error ≤ 6e-15 over 40 000 steps (78 re-anchorings) at ±4500 yr.
 
 // Series arithmetic indexes several arrays in lockstep; indices read clearer there.
 #![allow(clippy::needless_range_loop)]
@@ -38,7 +47,7 @@ pub const MAX_DEGREE: usize = 12;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepperOptions {
     /// Longest node interval (re-anchoring period), steps; halved until every degree fits
-    /// [`MAX_DEGREE`]. By default, 512.
+    /// the highest Taylor degree (12). By default, 512.
     pub max_node_steps: i64,
     /// Truncation target of each node polynomial, in units of `a` (rad for λ).
     /// By default, 1e-16.
@@ -90,17 +99,26 @@ pub struct SeriesStepper<'a> {
     slot_of: Vec<usize>,
     /// Per power, the number of sorted quantities that reach it, rounded up to 4.
     active: [usize; TERMS],
-    coeffs_by_power: Vec<[f64; QCAP]>,
+    coeffs_by_power: Box<[[f64; QCAP]; TERMS]>,
     sorted_values: [f64; QCAP],
-    /// Sorted slots of the (re, im) factor of each fast term.
-    fast_slots: Vec<(usize, usize)>,
+    /// Sorted slot of the phase increment ε of each fast term's multiplier set.
+    fast_slots: Vec<usize>,
+    /// Degree of u_s = Σ_k m_k Δλ_k per fast set, and its Taylor coefficients at the
+    /// node centre.
+    u_degrees: Vec<usize>,
+    u_coeffs: Vec<[f64; TERMS]>,
     /// Sorted slots of λ, dn, z re/im, ζ re/im.
     element_slots: [usize; 6],
     /// Fast terms, sorted by element: dn, λ, z, ζ.
     fast_terms: Vec<SeriesTerm>,
     fast_value_index: Vec<usize>,
     fast_ranges: [(usize, usize); 4],
+    /// Whether `evaluate` advances the phasors by one step first (false right after an
+    /// exact anchoring).
+    rotate_next: bool,
     fast_re: Vec<f64>,
+    /// Per-step scratch: each fast term's phase increment ε.
+    fast_eps: Vec<f64>,
     fast_im: Vec<f64>,
     rot_re: Vec<f64>,
     rot_im: Vec<f64>,
@@ -159,6 +177,42 @@ fn factor_majorant(eph: &SeriesEphemeris, m: &[i8; 8]) -> Vec<f64> {
         g[n] = s / n as f64;
     }
     g
+}
+
+/// Majorant of the Taylor coefficients of u = Σ_k m_k Δλ_k (p ≥ 1; p = 0 set to 0).
+fn phase_majorant(eph: &SeriesEphemeris, m: &[i8; 8]) -> Vec<f64> {
+    let mut u = vec![0.0; BOUND_DEGREE + 1];
+    for (k, terms) in eph.delta_lambda.iter().enumerate() {
+        let mk = (m[k] as f64).abs();
+        if mk == 0.0 {
+            continue;
+        }
+        for t in terms {
+            let mut c = t.amplitude.abs();
+            for (p, up) in u.iter_mut().enumerate().skip(1) {
+                c *= t.frequency_rad_per_year.abs() / p as f64;
+                *up += mk * c;
+            }
+        }
+    }
+    u
+}
+
+/// Majorant of the coefficients of ε(τ) = u(τ) − u(τ − h):
+/// d_q ≤ Σ_{p>q} U_p C(p, q) h^(p−q).
+fn increment_majorant(u: &[f64], h: f64) -> Vec<f64> {
+    let n = u.len();
+    let mut d = vec![0.0; n];
+    for q in 0..n {
+        let mut binom = 1.0; // C(p, q) for p = q
+        let mut hp = 1.0;
+        for p in q + 1..n {
+            binom *= p as f64 / (p - q) as f64;
+            hp *= h;
+            d[q] += u[p] * binom * hp;
+        }
+    }
+    d
 }
 
 fn carrier_majorant(t: &SeriesTerm) -> Vec<f64> {
@@ -225,23 +279,17 @@ fn multiply(a: &Series, b: &Series, nt: usize) -> Series {
     c
 }
 
-/// sin and cos of |x| ≤ 0.05 by their Taylor series (truncation < 1e-22).
+/// sin and cos of |x| ≤ 0.05 by their Taylor series to x⁷ and x⁸ (truncation below
+/// 0.05⁹/9! = 5e-18; at Titan's 0.024 rad per step, below 1e-20).
 #[inline]
 fn small_sin_cos(x: f64) -> (f64, f64) {
+    // Estrin's scheme (x², x⁴ and x⁶ in parallel) to shorten the dependency chain;
+    // reciprocals fold to constants, so there is no division.
     let x2 = x * x;
-    // Reciprocals fold to constants, so the hot path has no division.
-    let s = x
-        * (1.0
-            - x2 * (1.0 / 6.0)
-                * (1.0
-                    - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0) * (1.0 - x2 * (1.0 / 72.0)))));
-    let c = 1.0
-        - x2 * 0.5
-            * (1.0
-                - x2 * (1.0 / 12.0)
-                    * (1.0
-                        - x2 * (1.0 / 30.0)
-                            * (1.0 - x2 * (1.0 / 56.0) * (1.0 - x2 * (1.0 / 90.0)))));
+    let x4 = x2 * x2;
+    let x6 = x4 * x2;
+    let s = x * ((1.0 - x2 * (1.0 / 6.0)) + (x4 * (1.0 / 120.0) - x6 * (1.0 / 5040.0)));
+    let c = (1.0 - x2 * 0.5) + (x4 * (1.0 / 24.0) - x6 * (1.0 / 720.0) + x4 * x4 * (1.0 / 40320.0));
     (s, c)
 }
 
@@ -251,22 +299,47 @@ fn small_sin_cos(x: f64) -> (f64, f64) {
 #[inline(never)]
 fn evaluate_polynomials(
     vals: &mut [f64; QCAP],
-    rows: &[[f64; QCAP]],
+    rows: &[[f64; QCAP]; TERMS],
     active: &[usize; TERMS],
     tau: f64,
 ) {
     let n0 = active[0].min(QCAP);
     vals[..n0].copy_from_slice(&rows[0][..n0]);
     let mut power = tau;
-    for (row, &n) in rows.iter().zip(active.iter()).skip(1) {
-        let n = n.min(QCAP);
+    for p in 1..TERMS {
+        let n = active[p].min(QCAP);
         if n == 0 {
             break;
         }
-        for (v, c) in vals[..n].iter_mut().zip(&row[..n]) {
-            *v += c * power;
+        let row = &rows[p];
+        for i in 0..n {
+            vals[i] += row[i] * power;
         }
         power *= tau;
+    }
+}
+
+/// P ← P·exp(iνh)·exp(iε) for every fast term; exp(iε) = 1 − ε²/2 + i(ε − ε³/6) for
+/// |ε| ≲ 1e-6 (the next terms are below 1e-24). Separate slices, so it vectorises.
+#[inline(never)]
+fn rotate_phasors(re: &mut [f64], im: &mut [f64], rot_re: &[f64], rot_im: &[f64], eps: &[f64]) {
+    let n = re
+        .len()
+        .min(im.len())
+        .min(rot_re.len())
+        .min(rot_im.len())
+        .min(eps.len());
+    let (re, im) = (&mut re[..n], &mut im[..n]);
+    let (rot_re, rot_im, eps) = (&rot_re[..n], &rot_im[..n], &eps[..n]);
+    for i in 0..n {
+        let e = eps[i];
+        let e2 = e * e;
+        let (er, ei) = (1.0 - 0.5 * e2, e * (1.0 - e2 * (1.0 / 6.0)));
+        let (c, s) = (rot_re[i], rot_im[i]);
+        let (cr, ci) = (c * er - s * ei, c * ei + s * er);
+        let (x, y) = (re[i], im[i]);
+        re[i] = x * cr - y * ci;
+        im[i] = x * ci + y * cr;
     }
 }
 
@@ -329,7 +402,9 @@ impl<'a> SeriesStepper<'a> {
                 }
             }
         }
-        let nq = 6 + 2 * sets.len();
+        // Quantities: 0 λ, 1 dn, 2/3 z, 4/5 ζ, then 6+s: the per-step phase increment
+        // ε_s = u_s(τ) − u_s(τ − h) of fast multiplier set s (u_s = Σ_k m_k Δλ_k).
+        let nq = 6 + sets.len();
         let mut fast_ranges = [(0, 0); 4];
         let mut fast_terms = Vec::new();
         let mut fast_value_index = Vec::new();
@@ -341,7 +416,7 @@ impl<'a> SeriesStepper<'a> {
             for (e, t, set) in &fast {
                 if *e == element {
                     fast_terms.push(*t);
-                    fast_value_index.push(6 + 2 * set);
+                    fast_value_index.push(*set);
                 }
             }
             fast_ranges[slot] = (start, fast_terms.len());
@@ -367,41 +442,55 @@ impl<'a> SeriesStepper<'a> {
                 weights[q] = element_weight(*element);
             }
         }
-        for (s, m) in sets.iter().enumerate() {
-            let g = factor_majorant(eph, m);
-            majorants[6 + 2 * s] = g.clone();
-            majorants[7 + 2 * s] = g;
-        }
+        let u_majorants: Vec<Vec<f64>> = sets.iter().map(|m| phase_majorant(eph, m)).collect();
+        let mut set_weights = vec![0.0; sets.len()];
         for (e, t, set) in &fast {
-            let w = element_weight(*e) * t.amplitude.abs();
-            weights[6 + 2 * set] += w;
-            weights[7 + 2 * set] += w;
+            set_weights[*set] += element_weight(*e) * t.amplitude.abs();
         }
         let mut node_steps = options.max_node_steps;
-        let degrees = loop {
+        let (degrees, u_degrees) = loop {
             let tau = (node_steps / 2) as f64 * step_years.abs();
-            let d: Option<Vec<usize>> = (0..nq)
-                .map(|q| {
-                    if q == 6 || q == 7 {
-                        Some(0) // the constant factor 1 of unmultiplied fast terms
-                    } else {
-                        degree_for(weights[q], &majorants[q], tau, options.tolerance)
-                    }
-                })
+            let mut d: Option<Vec<usize>> = (0..6)
+                .map(|q| degree_for(weights[q], &majorants[q], tau, options.tolerance))
                 .collect();
-            match d {
-                Some(d) => break d,
-                None if node_steps > 2 => node_steps /= 2,
-                None => {
-                    break vec![MAX_DEGREE; nq];
+            let mut ud: Option<Vec<usize>> = Some(Vec::new());
+            for (s, u) in u_majorants.iter().enumerate() {
+                if s == 0 {
+                    // No multipliers: ε = 0, u = 0.
+                    if let (Some(dv), Some(uv)) = (d.as_mut(), ud.as_mut()) {
+                        dv.push(0);
+                        uv.push(0);
+                    }
+                    continue;
                 }
+                // u itself (evaluated at each anchor) and ε, whose truncation error
+                // accumulates over up to a whole node of steps.
+                let inc = increment_majorant(u, step_years.abs());
+                let w = set_weights[s];
+                let de = degree_for(w * node_steps as f64, &inc, tau, options.tolerance);
+                let du = degree_for(w, u, tau, options.tolerance);
+                match (d.as_mut(), ud.as_mut(), de, du) {
+                    (Some(dv), Some(uv), Some(de), Some(du)) => {
+                        dv.push(de);
+                        uv.push(du.max(de + 1));
+                    }
+                    _ => {
+                        d = None;
+                        ud = None;
+                    }
+                }
+            }
+            match (d, ud) {
+                (Some(d), Some(ud)) if ud.iter().all(|&x| x <= MAX_DEGREE) => break (d, ud),
+                _ if node_steps > 2 => node_steps /= 2,
+                _ => break (vec![MAX_DEGREE; nq], vec![MAX_DEGREE; sets.len()]),
             }
         };
 
         if nq > QCAP {
             return Err(EphemerisError::TooManyMultiplierSets {
                 sets: sets.len(),
-                max: (QCAP - 6) / 2,
+                max: QCAP - 6,
             });
         }
         let mut order: Vec<usize> = (0..nq).collect();
@@ -417,7 +506,7 @@ impl<'a> SeriesStepper<'a> {
         }
         let fast_slots = fast_value_index
             .iter()
-            .map(|&q| (slot_of[q], slot_of[q + 1]))
+            .map(|&set| slot_of[6 + set])
             .collect();
         let element_slots = [
             slot_of[0], slot_of[1], slot_of[2], slot_of[3], slot_of[4], slot_of[5],
@@ -454,14 +543,18 @@ impl<'a> SeriesStepper<'a> {
             order,
             slot_of,
             active,
-            coeffs_by_power: vec![[0.0; QCAP]; TERMS],
+            coeffs_by_power: Box::new([[0.0; QCAP]; TERMS]),
             sorted_values: [0.0; QCAP],
             fast_slots,
+            u_coeffs: vec![[0.0; TERMS]; u_degrees.len()],
+            u_degrees,
             element_slots,
             fast_terms,
             fast_value_index,
             fast_ranges,
+            rotate_next: false,
             fast_re: vec![0.0; nf],
+            fast_eps: vec![0.0; nf],
             fast_im: vec![0.0; nf],
             rot_re,
             rot_im,
@@ -491,8 +584,8 @@ impl<'a> SeriesStepper<'a> {
         self.node_steps
     }
 
-    /// Degrees of the node polynomials: λ, dn, z (re, im), ζ (re, im), then the factors
-    /// of the fast multiplier sets (re, im; set 0 is the constant 1).
+    /// Degrees of the node polynomials: λ, dn, z (re, im), ζ (re, im), then the per-step
+    /// phase increments ε_s of the fast multiplier sets (set 0, no multipliers, is 0).
     pub fn polynomial_degrees(&self) -> &[usize] {
         &self.degrees
     }
@@ -511,7 +604,15 @@ impl<'a> SeriesStepper<'a> {
         let (hi, lo) = grid_time(self.t0, self.h, self.node_center);
         let eph = self.eph;
         // Only the terms up to the highest polynomial degree are needed.
-        let nt = self.degrees.iter().copied().max().unwrap_or(0) + 1;
+        let nt = (self
+            .degrees
+            .iter()
+            .chain(&self.u_degrees)
+            .copied()
+            .max()
+            .unwrap_or(0)
+            + 2)
+        .min(TERMS);
 
         // Δλ_k Taylor coefficients at the centre.
         let mut dl = [[0.0; TERMS]; 8];
@@ -582,11 +683,32 @@ impl<'a> SeriesStepper<'a> {
         put(3, &|p| sums[2][p].im);
         put(4, &|p| sums[3][p].re);
         put(5, &|p| sums[3][p].im);
+        // Fast sets: u_s's Taylor coefficients (to its degree) and those of the per-step
+        // increment ε_s(τ) = u_s(τ) − u_s(τ − h) = Σ_q τ^q Σ_{p>q} u_p C(p,q) (−1)^(p−q+1) h^(p−q).
+        let h = self.h;
         for s in 0..self.sets.len() {
-            let g = if s == 0 { one } else { factor(&self.sets[s]) };
-            for p in 0..TERMS {
-                self.coeffs[(6 + 2 * s) * TERMS + p] = g[p].re;
-                self.coeffs[(7 + 2 * s) * TERMS + p] = g[p].im;
+            let mut u = [0.0; TERMS];
+            if s > 0 {
+                for (kk, &mk) in self.sets[s].iter().enumerate() {
+                    if mk != 0 {
+                        for p in 0..=self.u_degrees[s] {
+                            u[p] += mk as f64 * dl[kk][p];
+                        }
+                    }
+                }
+            }
+            self.u_coeffs[s] = u;
+            let q_index = 6 + s;
+            for q in 0..TERMS {
+                let mut d = 0.0;
+                let mut binom = 1.0;
+                let mut hp = 1.0;
+                for p in q + 1..=self.u_degrees[s] {
+                    binom *= p as f64 / (p - q) as f64;
+                    hp *= -h;
+                    d -= u[p] * binom * hp;
+                }
+                self.coeffs[q_index * TERMS + q] = d;
             }
         }
         for (i, &q) in self.order.iter().enumerate() {
@@ -606,9 +728,20 @@ impl<'a> SeriesStepper<'a> {
     }
 
     fn anchor_phasors(&mut self, index: i64) {
+        self.rotate_next = false;
         let (hi, lo) = grid_time(self.t0, self.h, index);
+        let tau = (index - self.node_center) as f64 * self.h;
+        let u_at: Vec<f64> = (0..self.sets.len())
+            .map(|s| {
+                let c = &self.u_coeffs[s];
+                (0..=self.u_degrees[s])
+                    .rev()
+                    .fold(0.0, |v, p| v * tau + c[p])
+            })
+            .collect();
         for (i, t) in self.fast_terms.iter().enumerate() {
-            let theta = reduced_angle(t.phase_rad, t.frequency_rad_per_year, hi, lo);
+            let theta = reduced_angle(t.phase_rad, t.frequency_rad_per_year, hi, lo)
+                + u_at[self.fast_value_index[i]];
             let (s, c) = theta.sin_cos();
             self.fast_re[i] = t.amplitude * c;
             self.fast_im[i] = t.amplitude * s;
@@ -636,29 +769,46 @@ impl<'a> SeriesStepper<'a> {
         let mut dn = sv[es[1]];
         let mut z = Complex64::new(sv[es[2]], sv[es[3]]);
         let mut zeta = Complex64::new(sv[es[4]], sv[es[5]]);
-        // Each fast term times its multiplier factor F (slots masked into the fixed-size
-        // array, so there is no bounds check).
-        let r = self.fast_ranges;
-        let product = |j: usize| -> (f64, f64) {
-            let (qr, qi) = self.fast_slots[j];
-            let (fr, fi) = (sv[qr & (QCAP - 1)], sv[qi & (QCAP - 1)]);
-            let (pr, pi) = (self.fast_re[j], self.fast_im[j]);
-            (fr * pr - fi * pi, fr * pi + fi * pr)
+        // Each fast term: advance its phasor (unless just anchored), times its multiplier
+        // factor F, summed per element. One fused loop over zipped slices; slots and
+        // element codes are masked so there is no bounds check.
+        let rotate = std::mem::replace(&mut self.rotate_next, true);
+        if rotate {
+            // Gather each term's ε, then rotate by exp(iνh)·exp(iε) over contiguous arrays.
+            for (e, &q) in self.fast_eps.iter_mut().zip(&self.fast_slots) {
+                *e = sv[q & (QCAP - 1)];
+            }
+            rotate_phasors(
+                &mut self.fast_re,
+                &mut self.fast_im,
+                &self.rot_re,
+                &self.rot_im,
+                &self.fast_eps,
+            );
+        }
+        // Sums per element (terms are sorted by element), in two interleaved partial sums
+        // to halve the addition latency chain.
+        let sum = |range: (usize, usize)| -> Complex64 {
+            let re = &self.fast_re[range.0..range.1];
+            let im = &self.fast_im[range.0..range.1];
+            let (mut a, mut b) = (ZERO, ZERO);
+            let mut i = 0;
+            while i + 1 < re.len() {
+                a += Complex64::new(re[i], im[i]);
+                b += Complex64::new(re[i + 1], im[i + 1]);
+                i += 2;
+            }
+            if i < re.len() {
+                a += Complex64::new(re[i], im[i]);
+            }
+            a + b
         };
-        for j in r[0].0..r[0].1 {
-            dn += product(j).0;
-        }
-        for j in r[1].0..r[1].1 {
-            lambda_p += product(j).1;
-        }
-        for j in r[2].0..r[2].1 {
-            let (x, y) = product(j);
-            z += Complex64::new(x, y);
-        }
-        for j in r[3].0..r[3].1 {
-            let (x, y) = product(j);
-            zeta += Complex64::new(x, y);
-        }
+        let r = self.fast_ranges;
+        let acc = [sum(r[0]), sum(r[1]), sum(r[2]), sum(r[3])];
+        dn += acc[0].re;
+        lambda_p += acc[1].im;
+        z += acc[2];
+        zeta += acc[3];
         let lambda =
             wrap(self.lambda_linear_center + self.eph.lambda_rate_rad_per_year * tau + lambda_p);
         // Kepler: quartic extrapolation of w = F − λ from the last five steps.
@@ -676,8 +826,12 @@ impl<'a> SeriesStepper<'a> {
         } else {
             self.kepler_by_rotation(lambda, z.re, z.im, guess)
         };
-        self.cos_f = cos_f;
-        self.sin_f = sin_f;
+        // Carry (cos F, sin F) renormalised to the unit circle, (3 − r²)/2 ≈ 1/r for r ≈ 1
+        // (off the critical path: this step's position uses the unscaled pair, whose
+        // norm is 1 to ~1e-16).
+        let scale = 0.5 * (3.0 - (cos_f * cos_f + sin_f * sin_f));
+        self.cos_f = cos_f * scale;
+        self.sin_f = sin_f * scale;
         let mut a = self.axis_series[8];
         for k in (0..8).rev() {
             a = a * dn + self.axis_series[k];
@@ -708,12 +862,7 @@ impl<'a> SeriesStepper<'a> {
                 return solve_kepler(lambda, k, h, w);
             }
             let (sd, cd) = small_sin_cos(delta);
-            let c1 = c * cd - s * sd;
-            let s1 = s * cd + c * sd;
-            // Renormalise: (3 − r²)/2 ≈ 1/r for r ≈ 1.
-            let scale = 0.5 * (3.0 - (c1 * c1 + s1 * s1));
-            c = c1 * scale;
-            s = s1 * scale;
+            (c, s) = (c * cd - s * sd, s * cd + c * sd);
             let g = w - (k * s - h * c);
             let slope = 1.0 - k * c - h * s;
             let dw = -g / slope;
@@ -777,13 +926,14 @@ impl EphemerisStepper for SeriesStepper<'_> {
         let values: Vec<f64> = (0..nq)
             .map(|q| self.sorted_values[self.slot_of[q]])
             .collect();
+        let _ = &values;
+        // d/dt of A·exp(i(θ + u_s)) = i(ν + u_s') times itself.
         let product_rate = |j: usize| -> Complex64 {
-            let q = self.fast_value_index[j];
-            let f = Complex64::new(values[q], values[q + 1]);
-            let df = Complex64::new(d[q], d[q + 1]);
+            let set = self.fast_value_index[j];
+            let du = horner_derivative(&self.u_coeffs[set], self.u_degrees[set], tau);
             let p = Complex64::new(self.fast_re[j], self.fast_im[j]);
             let nu = self.fast_terms[j].frequency_rad_per_year;
-            df * p + f * p * Complex64::new(0.0, nu)
+            p * Complex64::new(0.0, nu + du)
         };
         let r = self.fast_ranges;
         for j in r[1].0..r[1].1 {
@@ -820,18 +970,6 @@ impl EphemerisStepper for SeriesStepper<'_> {
         self.index += 1;
         if self.index >= self.node_start + self.node_steps || self.index < self.node_start {
             self.build_node(self.index);
-        } else {
-            let rotations = self.rot_re.iter().zip(&self.rot_im);
-            for ((re, im), (c, s)) in self
-                .fast_re
-                .iter_mut()
-                .zip(self.fast_im.iter_mut())
-                .zip(rotations)
-            {
-                let (x, y) = (*re, *im);
-                *re = x * c - y * s;
-                *im = x * s + y * c;
-            }
         }
         self.evaluate();
     }
