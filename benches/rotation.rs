@@ -1,103 +1,68 @@
-//! The cost of the rotation model: one evaluation of Hamilton's equations, and one ABM
-//! PECE step (two evaluations, one orbit call) with a circular orbit. Run with
-//! `cargo bench --bench rotation`; criterion reports the time per iteration, i.e.
-//! ns per evaluation and ns per step.
+//! The cost of the rotation model: one evaluation of Hamilton's equations (direct, and
+//! through the system's fast path), and one ABM-10 PECE step (two evaluations, one
+//! ephemeris stepper advance) on the `circular`, `compact` and (when
+//! `../shared/data/tass17` exists) `tass` orbits. Run with `cargo bench --bench rotation`;
+//! criterion reports the time per iteration, i.e. ns per evaluation and ns per step.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use naff::celestial::constants::{HamiltonianCoefficients, SatelliteParameters};
-use naff::celestial::ephemeris::OrbitState;
+use naff::celestial::ephemeris::tass::TassTheory;
+use naff::celestial::ephemeris::{compact, CircularEphemeris, Ephemeris};
 use naff::celestial::rotation::run::{initial_conditions, InitialConditionSettings};
 use naff::celestial::rotation::{
-    Forcing, ModelVariants, OrbitSource, RotationModel, RotationSystem,
+    DirectOrbit, GridOrbit, ModelVariants, OrbitSource, RotationModel, RotationSystem,
 };
 use naff::ode::{Abm, AbmOptions, OdeSystem};
 
-/// A circular orbit of Titan (I = 2 asin 5.6024e-3, fixed node, d = d0), evaluated
-/// directly: two sin_cos per call.
-struct Circular {
-    n: f64,
-    node: f64,
-    inclination: f64,
-    d_km: f64,
-}
-
-impl OrbitSource for Circular {
-    fn name(&self) -> &str {
-        "bench-circular"
-    }
-    #[inline]
-    fn orbit(&mut self, t: f64) -> OrbitState {
-        let lambda = 4.936_792_168_079_816 + self.n * t;
-        let (su, cu) = (lambda - self.node).sin_cos();
-        let (so, co) = self.node.sin_cos();
-        let (si, ci) = self.inclination.sin_cos();
-        let d = self.d_km;
-        OrbitState {
-            saturn_from_satellite_km: [
-                -d * (co * cu - ci * so * su),
-                -d * (so * cu + ci * co * su),
-                -d * si * su,
-            ],
-            distance_km: d,
-            mean_longitude_rad: lambda,
-            pericentre_longitude_rad: 0.0,
-            node_longitude_rad: self.node,
-            inclination_rad: self.inclination,
-            eccentricity: 0.0,
-            mean_longitude_rate_rad_per_year: self.n,
-            node_rate_rad_per_year: 0.0,
-        }
-    }
-}
-
-fn setup() -> (RotationModel, Circular) {
-    let c = HamiltonianCoefficients::new(&SatelliteParameters::titan_2008()).unwrap();
-    let orbit = Circular {
-        n: c.n_rad_per_year,
-        node: 3.221_498_291_239_513,
-        inclination: 2.0 * (5.6024e-3f64).asin(),
-        d_km: c.d0_km,
-    };
-    (RotationModel::new(c, ModelVariants::default()), orbit)
-}
+const T0_YEARS: f64 = -4500.0;
+const STEP_YEARS: f64 = 1.6e-4;
 
 fn bench_rotation(c: &mut Criterion) {
-    let (model, mut orbit) = setup();
-    let t0 = -4500.0;
-    let o = orbit.orbit(t0);
-    let ic = initial_conditions(
-        model.coefficients(),
-        &o,
-        &InitialConditionSettings::default(),
-    );
-    let y0 = model.to_vector(t0, &ic.state);
-    let forcing: Forcing = model.forcing(&o);
+    let coefficients = HamiltonianCoefficients::new(&SatelliteParameters::titan_2008()).unwrap();
+    let model = RotationModel::new(coefficients, ModelVariants::default());
+    let circular = CircularEphemeris {
+        radius_km: coefficients.d0_km,
+        ..Default::default()
+    };
+    let orbit = circular.state(T0_YEARS);
+    let ic = initial_conditions(&coefficients, &orbit, &InitialConditionSettings::default());
+    let y0 = model.to_vector(T0_YEARS, &ic.state);
+    let forcing = model.forcing(&orbit);
 
     let mut group = c.benchmark_group("rotation");
-    group.bench_function(BenchmarkId::new("vector_field", "f64"), |b| {
-        b.iter(|| model.vector_field(black_box(t0), black_box(&y0), black_box(&forcing)))
+    group.bench_function(BenchmarkId::new("vector_field", "direct"), |b| {
+        b.iter(|| model.vector_field(black_box(T0_YEARS), black_box(&y0), black_box(&forcing)))
     });
-    group.bench_function(BenchmarkId::new("hamiltonian", "f64"), |b| {
-        b.iter(|| model.hamiltonian(black_box(t0), black_box(&y0), black_box(&forcing)))
+    group.bench_function(BenchmarkId::new("hamiltonian", "direct"), |b| {
+        b.iter(|| model.hamiltonian(black_box(T0_YEARS), black_box(&y0), black_box(&forcing)))
     });
-    let mut system = RotationSystem::new(model, orbit);
+    let mut system = RotationSystem::new(model, DirectOrbit::new(&circular));
     let mut dydt = [0.0; 6];
-    group.bench_function(
-        BenchmarkId::new("system_derivatives", "cached_orbit"),
-        |b| {
-            b.iter(|| {
-                system.derivatives(black_box(t0), black_box(&y0), &mut dydt);
-                black_box(dydt[0])
-            })
-        },
-    );
-    let mut abm = Abm::new(system, t0, &y0, 1.6e-4, AbmOptions::default()).unwrap();
-    group.bench_function(BenchmarkId::new("abm10_pece_step", "circular"), |b| {
+    group.bench_function(BenchmarkId::new("system_derivatives", "same_time"), |b| {
         b.iter(|| {
-            abm.step();
-            black_box(abm.state()[0])
+            system.derivatives(black_box(T0_YEARS), black_box(&y0), &mut dydt);
+            black_box(dydt[0])
         })
     });
+
+    let mut ephemerides: Vec<Box<dyn Ephemeris>> =
+        vec![Box::new(circular), Box::new(compact::compact())];
+    let tass_dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/tass17");
+    if let Ok(theory) = TassTheory::load(tass_dir) {
+        ephemerides.push(Box::new(theory.titan().unwrap()));
+    }
+    for eph in &ephemerides {
+        let source = GridOrbit::new(eph.as_ref(), T0_YEARS, STEP_YEARS).unwrap();
+        let name = source.name().to_owned();
+        let system = RotationSystem::new(model, source);
+        let mut abm = Abm::new(system, T0_YEARS, &y0, STEP_YEARS, AbmOptions::default()).unwrap();
+        group.bench_function(BenchmarkId::new("abm10_pece_step", name), |b| {
+            b.iter(|| {
+                abm.step();
+                black_box(abm.state()[0])
+            })
+        });
+    }
     group.finish();
 }
 

@@ -226,11 +226,8 @@ fn floquet_frequencies_of_the_non_averaged_problem() {
     };
     let coarse = run(&mut sys, 1024);
     let fine = run(&mut sys, 4096);
-    for i in 0..6 {
-        assert!(
-            (fine.periodic_state[i] - guess[i]).abs() < 1e-14,
-            "component {i}"
-        );
+    for (i, (found, guessed)) in fine.periodic_state.iter().zip(guess).enumerate() {
+        assert!((found - guessed).abs() < 1e-14, "component {i}");
     }
     assert!(fine.max_multiplier_modulus_defect < 1e-12);
     let f = [
@@ -318,7 +315,11 @@ fn nearest_frequency(decomposition: &naff::Decomposition, target: f64) -> f64 {
         .terms
         .iter()
         .map(|t| t.frequency)
-        .min_by(|a, b| (a.abs() - target).abs().total_cmp(&(b.abs() - target).abs()))
+        .min_by(|a, b| {
+            (a.abs() - target)
+                .abs()
+                .total_cmp(&(b.abs() - target).abs())
+        })
         .unwrap()
         .abs()
 }
@@ -353,9 +354,16 @@ fn full_span_on_the_circular_orbit() {
         &FloquetOptions::default(),
     )
     .unwrap();
-    let linear = [floquet.u_rad_per_year, floquet.v_rad_per_year, floquet.w_rad_per_year];
+    let linear = [
+        floquet.u_rad_per_year,
+        floquet.v_rad_per_year,
+        floquet.w_rad_per_year,
+    ];
     let (dt, t_first) = (s.dt_years, s.samples[0][0]);
-    let engine = naff::Naff::builder().max_terms(10).build(s.samples.len()).unwrap();
+    let engine = naff::Naff::builder()
+        .max_terms(10)
+        .build(s.samples.len())
+        .unwrap();
     let sigma = naff::Series::real(s.column(Column::Sigma), dt, t_first).unwrap();
     let rho = naff::Series::real(s.column(Column::Rho), dt, t_first).unwrap();
     let wobble: Vec<naff::Complex64> = s
@@ -370,11 +378,12 @@ fn full_span_on_the_circular_orbit() {
         nearest_frequency(&engine.decompose(&rho).unwrap(), linear[1]),
         nearest_frequency(&engine.decompose(&wobble).unwrap(), linear[2]),
     ];
-    let analytic = naff::celestial::analytic::AnalyticTheory::new(&SatelliteParameters::titan_2008())
-        .unwrap()
-        .exact
-        .frequencies_rad_per_year
-        .to_array();
+    let analytic =
+        naff::celestial::analytic::AnalyticTheory::new(&SatelliteParameters::titan_2008())
+            .unwrap()
+            .exact
+            .frequencies_rad_per_year
+            .to_array();
     for (i, name) in ["u", "v", "w"].iter().enumerate() {
         println!(
             "ω_{name}: averaged {:.10} | Floquet {:.10} | NAFF {:.10} rad/yr; NAFF/Floquet − 1 = {:+.2e}, Floquet/averaged − 1 = {:+.2e}",
@@ -386,7 +395,10 @@ fn full_span_on_the_circular_orbit() {
         );
     }
     for i in 0..3 {
-        assert!(((found[i] - linear[i]) / linear[i]).abs() < 3e-5, "mode {i}");
+        assert!(
+            ((found[i] - linear[i]) / linear[i]).abs() < 3e-5,
+            "mode {i}"
+        );
     }
 }
 
@@ -528,17 +540,23 @@ fn system_fast_path_matches_direct_vector_field() {
         sys.derivatives(t, &y, &mut dydt);
         let direct = m.vector_field(t, &y, &m.forcing(&eph.state(t)));
         for i in 0..6 {
-            let scale = if i == 0 { 144.0 } else { 1e-2 };
+            // The phasor of n t drifts by ~√k ulp between exact anchors.
+            let tolerance = 1e-13 * direct[i].abs().max(1e-2);
             assert!(
-                (dydt[i] - direct[i]).abs() < 1e-13 * scale,
-                "step {k}, component {i}"
+                (dydt[i] - direct[i]).abs() < tolerance,
+                "step {k}, component {i}: {} vs {}",
+                dydt[i],
+                direct[i]
             );
         }
     }
 }
 
 fn tass_dir() -> Option<std::path::PathBuf> {
-    let dir = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/tass17"));
+    let dir = std::path::PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/data/tass17"
+    ));
     dir.join("tass17_terms.csv").exists().then_some(dir)
 }
 
@@ -560,11 +578,15 @@ fn full_span_against_the_paper() {
     }
     for eph in &ephemerides {
         let settings = RunSettings::default();
-        let source = GridOrbit::new(eph.as_ref(), settings.start_years, settings.step_years).unwrap();
+        let source =
+            GridOrbit::new(eph.as_ref(), settings.start_years, settings.step_years).unwrap();
         let out = run::integrate(m, source, &settings, &mut |_| {}).unwrap();
         let s = out.series(864).unwrap();
         let (dt, t_first) = (s.dt_years, s.samples[0][0]);
-        let engine = naff::Naff::builder().max_terms(20).build(s.samples.len()).unwrap();
+        let engine = naff::Naff::builder()
+            .max_terms(20)
+            .build(s.samples.len())
+            .unwrap();
         let real = |c| naff::Series::real(s.column(c), dt, t_first).unwrap();
         let wobble: Vec<naff::Complex64> = s
             .column(Column::EtaQ)

@@ -274,12 +274,12 @@ impl RotationModel {
     }
 
     /// sin and cos of p = y[0] + n t and r = y[2], directly. p is formed by the
-    /// addition formulas from y[0] and n t: adding them first would round p (up to
-    /// 1.3e6 rad) to 1e-10 rad.
+    /// addition formulas from y[0] and the exact product n t: adding them first would
+    /// round p (up to 1.3e6 rad) to 1e-10 rad.
     #[inline]
     pub fn angles<S: Scalar>(&self, t_years: f64, y: &[S; 6]) -> Angles<S> {
         let (sin_phi, cos_phi) = y[0].sin_cos();
-        let (sin_nt, cos_nt) = (self.n * t_years).sin_cos();
+        let (sin_nt, cos_nt) = super::system::spin_phase(self.n, t_years);
         let (sin_r, cos_r) = y[2].sin_cos();
         Angles {
             sin_p: sin_phi * cos_nt + cos_phi * sin_nt,

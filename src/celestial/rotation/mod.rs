@@ -24,4 +24,4 @@ pub use hamiltonian::{
     RotationModel, RotationState, STATE_DIMENSION,
 };
 pub use stability::{free_libration_frequencies, FloquetOptions, FreeLibrations};
-pub use system::{DirectOrbit, GridOrbit, OrbitSource, RotationSystem};
+pub use system::{spin_phase, DirectOrbit, GridOrbit, OrbitSource, RotationSystem};

@@ -112,8 +112,9 @@ impl NearbySinCos {
         let d = x - self.x0;
         if d.abs() <= Self::WINDOW {
             let d2 = d * d;
-            let sin_d = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0));
-            let cos_d = 1.0 - d2 * 0.5 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+            // Multiplications by rounded reciprocals: the terms they touch are < 2e-7.
+            let sin_d = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0)));
+            let cos_d = 1.0 - d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0)));
             (
                 self.sin0 * cos_d + self.cos0 * sin_d,
                 self.cos0 * cos_d - self.sin0 * sin_d,
@@ -130,6 +131,72 @@ impl NearbySinCos {
     }
 }
 
+/// sin and cos of n·t along a run: between exact anchors (every
+/// [`SpinPhase::ANCHOR_EVERY`] new times, or after a jump |n Δt| > 0.1 rad) the phasor
+/// is rotated by n Δt with sin, cos of n Δt from their Taylor series (to x¹¹, below
+/// 3e-25 for |x| ≤ 0.1); the anchors use the exact product n·t (see [`spin_phase`]).
+#[derive(Debug, Clone, Copy)]
+struct SpinPhase {
+    n: f64,
+    t_prev: f64,
+    sin: f64,
+    cos: f64,
+    since_anchor: u32,
+}
+
+impl SpinPhase {
+    const ANCHOR_EVERY: u32 = 1024;
+
+    fn new(n: f64) -> Self {
+        Self {
+            n,
+            t_prev: f64::NAN,
+            sin: 0.0,
+            cos: 1.0,
+            since_anchor: Self::ANCHOR_EVERY,
+        }
+    }
+
+    #[inline(always)]
+    fn at(&mut self, t: f64) -> (f64, f64) {
+        let x = self.n * (t - self.t_prev);
+        if self.since_anchor < Self::ANCHOR_EVERY && x.abs() <= 0.1 {
+            let x2 = x * x;
+            let sin_x = x
+                * (1.0
+                    - x2 * (1.0 / 6.0)
+                        * (1.0
+                            - x2 * (1.0 / 20.0)
+                                * (1.0 - x2 * (1.0 / 42.0) * (1.0 - x2 * (1.0 / 72.0)))));
+            let cos_x = 1.0
+                - x2 * 0.5
+                    * (1.0
+                        - x2 * (1.0 / 12.0)
+                            * (1.0
+                                - x2 * (1.0 / 30.0)
+                                    * (1.0 - x2 * (1.0 / 56.0) * (1.0 - x2 * (1.0 / 90.0)))));
+            let (s, c) = (self.sin, self.cos);
+            self.sin = s * cos_x + c * sin_x;
+            self.cos = c * cos_x - s * sin_x;
+            self.since_anchor += 1;
+        } else {
+            (self.sin, self.cos) = spin_phase(self.n, t);
+            self.since_anchor = 0;
+        }
+        self.t_prev = t;
+        (self.sin, self.cos)
+    }
+}
+
+/// sin and cos of the exact product n·t (its rounding error, up to 6e-11 rad at 4500 yr,
+/// is recovered with a fused multiply-add and added to first order).
+pub fn spin_phase(n_rad_per_year: f64, t_years: f64) -> (f64, f64) {
+    let hi = n_rad_per_year * t_years;
+    let lo = n_rad_per_year.mul_add(t_years, -hi);
+    let (s, c) = hi.sin_cos();
+    (s + c * lo, c - s * lo)
+}
+
 /// Hamilton's equations of the rotation (eq. hamilton) for the state vector
 /// `[p − n t, P, r, R, ξq, ηq]` (see [`super::hamiltonian`]), time in Julian years.
 ///
@@ -143,6 +210,7 @@ pub struct RotationSystem<O> {
     cached_forcing: Forcing,
     /// sin, cos of n t at the cached time.
     cached_spin_phase: (f64, f64),
+    spin_phase: SpinPhase,
     phi_angle: NearbySinCos,
     r_angle: NearbySinCos,
     orbit_calls: u64,
@@ -160,6 +228,7 @@ impl<O: OrbitSource> RotationSystem<O> {
                 distance_factor: 1.0,
             },
             cached_spin_phase: (0.0, 1.0),
+            spin_phase: SpinPhase::new(model.n_rad_per_year()),
             phi_angle: NearbySinCos::new(),
             r_angle: NearbySinCos::new(),
             orbit_calls: 0,
@@ -191,7 +260,7 @@ impl<O: OrbitSource> RotationSystem<O> {
         if t_years.to_bits() != self.cached_t_years.to_bits() {
             let (saturn_km, distance_km) = self.source.saturn(t_years);
             self.cached_forcing = self.model.forcing_from(saturn_km, distance_km);
-            self.cached_spin_phase = (self.model.n_rad_per_year() * t_years).sin_cos();
+            self.cached_spin_phase = self.spin_phase.at(t_years);
             self.cached_t_years = t_years;
             self.orbit_calls += 1;
         }
