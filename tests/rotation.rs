@@ -645,3 +645,81 @@ fn full_span_against_the_paper() {
         assert!((phi6.amplitude / paper_k_phi6 - 1.0).abs() < 2e-2);
     }
 }
+
+/// `naff titan integrate` on a short span: files, manifest, exit codes.
+#[test]
+fn cli_integrate_writes_the_output_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_naff"))
+        .args([
+            "titan",
+            "integrate",
+            "--ephemeris",
+            "circular",
+            "--years",
+            "1",
+        ])
+        .args(["--decimations", "848,864", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["steps"], 6250);
+    assert_eq!(manifest["ephemeris"], "circular");
+    let text = std::fs::read_to_string(out.join("samples_848.csv")).unwrap();
+    assert_eq!(
+        text.lines().next().unwrap(),
+        "t,P,R,p,r,xi_q,eta_q,sigma,rho,K,J,I6"
+    );
+    assert_eq!(text.lines().count(), 1 + 6250 / 848 + 1);
+
+    for (args, code) in [
+        (vec!["--ephemeris", "nowhere"], 2),
+        (vec!["--decimations", "848,3"], 2),
+        (vec!["--ephemeris", "tass:/nonexistent/dir"], 1),
+    ] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_naff"))
+            .args(["titan", "integrate", "--years", "1", "--quiet", "--out"])
+            .arg(dir.path().join("bad"))
+            .args(&args)
+            .output()
+            .unwrap();
+        assert_eq!(
+            o.status.code(),
+            Some(code),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(stderr.lines().count(), 1, "one-line error: {stderr}");
+    }
+}
+
+/// A backward run (negative step) samples at t0 − k·D·|h| and stays near the Cassini
+/// state, like the forward one.
+#[test]
+fn backward_run_samples_in_decreasing_time() {
+    let m = model(ModelVariants::default());
+    let eph = circular();
+    let settings = RunSettings {
+        start_years: 0.0,
+        span_years: 1.0,
+        step_years: -1.6e-4,
+        decimations: vec![100],
+        ..Default::default()
+    };
+    let out = run::integrate(m, DirectOrbit::new(&eph), &settings, &mut |_| {}).unwrap();
+    let s = out.series(100).unwrap();
+    assert_eq!(s.samples.len(), 63);
+    for (k, row) in s.samples.iter().enumerate() {
+        assert_eq!(row[0], -((k * 100) as f64) * 1.6e-4);
+        assert!(row[7].abs() < 1e-2 && (row[1] - 1.0).abs() < 1e-3);
+    }
+}

@@ -14,6 +14,11 @@
 //! reduction is the canonical change p' = p − n t with H' = H − nP, so Hamilton's
 //! equations are unchanged except dp'/dt = ∂H/∂P − n.
 //!
+//! # Singularities
+//! None at J = 0 (the wobble pair is Cartesian). The pair (r, R) is polar: K = 0 (the
+//! angular momentum on Saturn's equator pole) is singular, as in the paper's variables;
+//! Titan's K stays near 0.011–0.016 rad.
+//!
 //! # Departures from the printed equations (typos)
 //! * Eq. (VsnC) prints the factor (d/d0)³; eq. (Vsatudevxyd0) and eq. (hamilton) have
 //!   (d0/d)³, which is what V ∝ 1/d³ requires. [`DistanceFactor::D0OverD`] (the default)
