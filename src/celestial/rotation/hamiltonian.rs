@@ -278,8 +278,8 @@ impl RotationModel {
         }
     }
 
-    /// sin and cos of p = y[0] + n t and r = y[2], directly. p is formed by the
-    /// addition formulas from y[0] and the exact product n t: adding them first would
+    /// sin and cos of p = `y[0] + n t` and r = `y[2]`, directly. p is formed by the
+    /// addition formulas from `y[0]` and the exact product n t: adding them first would
     /// round p (up to 1.3e6 rad) to 1e-10 rad.
     #[inline]
     pub fn angles<S: Scalar>(&self, t_years: f64, y: &[S; 6]) -> Angles<S> {

@@ -1,18 +1,7 @@
 //! The numerical run of Sect. 4.1: initial conditions (Table "Initial conditions"),
 //! constant-step ABM integration, decimated samples, CSV and a JSON manifest.
 //!
-//! # How a caller uses it
-//! ```no_run
-//! # use naff::celestial::rotation::run::*;
-//! # use naff::celestial::rotation::*;
-//! # fn demo(model: RotationModel, source: impl OrbitSource) -> Result<(), RotationError> {
-//! let settings = RunSettings::default(); // −4500 yr, 9059.5584 yr, h = 1.6e-4 yr, 848 & 864
-//! let output = integrate(model, source, &settings, &mut |_p: Progress| {})?;
-//! let by_864 = output.series(864).unwrap();
-//! let sigma: Vec<f64> = by_864.column(Column::Sigma);
-//! output.write_to_dir("out/titan")?;
-//! # Ok(()) }
-//! ```
+//! See the module documentation of [`super`] for a complete call.
 
 use super::error::RotationError;
 use super::hamiltonian::{ModelVariants, RotationModel, RotationState};
