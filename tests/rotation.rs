@@ -723,3 +723,47 @@ fn backward_run_samples_in_decreasing_time() {
         assert!(row[7].abs() < 1e-2 && (row[1] - 1.0).abs() < 1e-3);
     }
 }
+
+/// The printed distance factor (d/d0)³ equals (d0/d)³ on the circular orbit at d0, so
+/// the runs agree exactly there; on the eccentric `compact` orbit they differ, and so
+/// does the printed free-rotation term (whose effect is O(ξq⁴), tiny but non-zero).
+#[test]
+fn printed_variants_change_the_run_only_where_they_should() {
+    use naff::celestial::ephemeris::compact;
+    let settings = RunSettings {
+        span_years: 0.5,
+        decimations: vec![100],
+        ..Default::default()
+    };
+    let printed_distance = ModelVariants {
+        distance_factor: DistanceFactor::PrintedVsnC,
+        ..Default::default()
+    };
+    let printed_free = ModelVariants {
+        free_rotation: FreeRotation::PrintedTandomod,
+        ..Default::default()
+    };
+    let last = |variants, eph: &dyn Ephemeris| {
+        let out = run::integrate(
+            model(variants),
+            DirectOrbit::new(eph),
+            &settings,
+            &mut |_| {},
+        )
+        .unwrap();
+        *out.series(100).unwrap().samples.last().unwrap()
+    };
+    let circ = circular();
+    assert_eq!(
+        last(ModelVariants::default(), &circ),
+        last(printed_distance, &circ)
+    );
+    let compact = compact::compact();
+    let reference = last(ModelVariants::default(), &compact);
+    let distance = last(printed_distance, &compact);
+    let free = last(printed_free, &compact);
+    // σ reacts to the 6e-2 relative change of the tidal torque at e = 0.029.
+    assert!((distance[7] - reference[7]).abs() > 1e-7);
+    assert!(free != reference);
+    assert!((free[7] - reference[7]).abs() < 1e-9);
+}
