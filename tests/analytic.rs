@@ -470,3 +470,170 @@ fn cli_rejects_a_bad_parameter_value_with_its_name() {
         "{stderr}"
     );
 }
+
+/// With the corrections of `paper.rs`, Appendix B equals the exact Hessian for any
+/// inclination and node rate tried (including the ρ* = π Cassini state at Ω̇ = −0.05).
+#[test]
+fn corrected_appendix_b_equals_exact_for_other_inclinations_and_node_rates() {
+    for gamma in [5.6024e-3, 0.1, 0.3] {
+        for node_rate in [0.0, -0.05, 0.2, 10.0] {
+            let mut p = SatelliteParameters::titan_2008();
+            p.sin_half_inclination = gamma;
+            p.node_rate_rad_per_year = node_rate;
+            let t = AnalyticTheory::new(&p).unwrap();
+            let case = format!("sin(I/2) {gamma}, node rate {node_rate}");
+            let c = t.corrected_formulas.quadratic.named();
+            let x = t.exact.quadratic.named();
+            // 1e-9: at Ω̇ = 10 rad/yr γρρ is 6e-11, while the averaged potential it is the
+            // curvature of is O(δ) = 1e-2, so the AD Hessian's round-off shows at 1.5e-10
+            // relative on γρρ and 7e-11 on ω_v (the closed forms have no such cancellation).
+            for ((name, a), (_, b)) in c.iter().zip(x) {
+                assert!(
+                    rel(*a, b).abs() < 1e-9,
+                    "{case}: {name} corrected {a:e}, exact {b:e}"
+                );
+            }
+            let cf = t.corrected_formulas.frequencies_rad_per_year.to_array();
+            let xf = t.exact.frequencies_rad_per_year.to_array();
+            for (a, b) in cf.iter().zip(xf) {
+                assert!(
+                    rel(*a, b).abs() < 1e-9,
+                    "{case}: corrected {a:e}, exact {b:e}"
+                );
+            }
+        }
+    }
+}
+
+/// The b4 and b5 terms of eq. (msigsig) are wrong: invisible for Titan, but at
+/// sin(I/2) = 0.1 the printed μσσ, even after the (1 + δs) fix, is 1.8e-8 off the exact.
+#[test]
+fn mu_sigma_sigma_b4_b5_errors_show_at_large_inclination() {
+    for (gamma, lower, upper) in [(5.6024e-3, 0.0, 1e-12), (0.1, 1e-8, 3e-8)] {
+        let mut p = SatelliteParameters::titan_2008();
+        p.sin_half_inclination = gamma;
+        let t = AnalyticTheory::new(&p).unwrap();
+        let ds = t.coefficients.delta_s;
+        let kinetic_fixed = t.paper_formulas.quadratic.mu_sigma_sigma - 0.5 * ds / (1.0 + ds);
+        let off = rel(kinetic_fixed, t.exact.quadratic.mu_sigma_sigma).abs();
+        assert!(off >= lower && off < upper, "sin(I/2) {gamma}: {off:e}");
+    }
+}
+
+/// Regression: the untangling's convergence check used signed scales, so it rejected
+/// states where γρρ and μρρ are negative (Ω̇ = −0.3 rad/yr: ρ* = π, μρρ = −355).
+#[test]
+fn decoupling_accepts_negative_rho_curvatures() {
+    for node_rate in [-0.3, -1.0, -30.0] {
+        let mut p = SatelliteParameters::titan_2008();
+        p.node_rate_rad_per_year = node_rate;
+        let t = AnalyticTheory::new(&p).unwrap();
+        assert!(t.corrected_formulas.quadratic.mu_rho_rho < 0.0);
+        let cf = t.corrected_formulas.frequencies_rad_per_year.to_array();
+        let xf = t.exact.frequencies_rad_per_year.to_array();
+        for (a, b) in cf.iter().zip(xf) {
+            assert!(rel(*a, b).abs() < 1e-9, "Ω̇ {node_rate}: {a:e} vs {b:e}");
+        }
+    }
+}
+
+/// The exact route against an independent implementation at 40 digits (Python/mpmath,
+/// `fixtures/titan/exact_periods_mpmath.py`, output recorded in fixtures/README.md).
+#[test]
+#[allow(clippy::excessive_precision)] // the reference as printed, 20 digits
+fn exact_route_matches_the_40_digit_mpmath_reference() {
+    let references = [
+        (
+            0.31,
+            [
+                2.0946048187319751227,
+                167.36642476322315022,
+                306.64171543416618989,
+            ],
+        ),
+        (
+            0.35,
+            [
+                2.2256418221306799009,
+                188.96209247460678251,
+                346.20982673241484659,
+            ],
+        ),
+    ];
+    for (c_over_mr2, reference) in references {
+        let periods = titan(c_over_mr2).exact.periods_years.to_array();
+        for (p, r) in periods.iter().zip(reference) {
+            assert!(rel(*p, r).abs() < 1e-12, "C/MR2 {c_over_mr2}: {p} vs {r}");
+        }
+    }
+}
+
+/// Rotation R3(φ) of the paper (eq. r3), applied to a vector.
+fn r3(phi: f64, v: [f64; 3]) -> [f64; 3] {
+    let (s, c) = phi.sin_cos();
+    [c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]]
+}
+
+/// Rotation R1(φ) of the paper (eq. r1), applied to a vector.
+fn r1(phi: f64, v: [f64; 3]) -> [f64; 3] {
+    let (s, c) = phi.sin_cos();
+    [v[0], c * v[1] - s * v[2], s * v[1] + c * v[2]]
+}
+
+/// The wobbling potential and free rotation of `AveragedHamiltonian` against a direct
+/// transcription of the paper: Andoyer angles (l, J, g, K, h) recovered from the modified
+/// variables, the five rotations of eq. (passage), and T of eq. (Tando) from A, B, C.
+#[test]
+fn hamiltonian_matches_the_euler_angle_transcription_with_wobble() {
+    let t = titan(0.31);
+    let c = &t.coefficients;
+    let h = AveragedHamiltonian::new(&t.parameters, c);
+    let n = c.n_rad_per_year;
+    let inc = t.equilibrium.inclination_rad;
+    let a_over_c = 1.0 - c.gamma1 - c.gamma2;
+    let b_over_c = 1.0 - c.gamma1 + c.gamma2;
+    let states: [(f64, f64, f64, f64, f64, f64); 3] = [
+        (0.2, -0.3, 0.05, -0.08, 1.02, 3e-3),
+        (-1.1, 0.4, -0.3, 0.2, 0.95, 0.1),
+        (2.5, 1.7, 0.01, 0.4, 1.3, 0.02),
+    ];
+    for (sigma, rho, xi, eta, p, r) in states {
+        let cos_k = 1.0 - r / p;
+        let k = cos_k.acos();
+        let rq2 = xi * xi + eta * eta;
+        let j = (1.0 - rq2 / (2.0 * p)).acos();
+        let l = -xi.atan2(eta); // q = −l, ξq = √(2Q) sin q, ηq = √(2Q) cos q
+        let hh = -rho; // ρ = r + Ω6 with Ω6 = 0 and r = −h
+        let mut acc = 0.0;
+        let samples = 64;
+        for i in 0..samples {
+            let lambda = std::f64::consts::TAU * i as f64 / samples as f64;
+            let pp = sigma + lambda - std::f64::consts::PI;
+            let g = pp - l - hh;
+            let xi0 = [
+                -lambda.cos(),
+                -inc.cos() * lambda.sin(),
+                -inc.sin() * lambda.sin(),
+            ];
+            let v = r3(-l, r1(-j, r3(-g, r1(-k, r3(-hh, xi0)))));
+            acc += c.delta1 * (v[0] * v[0] + v[1] * v[1]) + c.delta2 * (v[0] * v[0] - v[1] * v[1]);
+        }
+        let direct_potential = n * (1.0 + c.delta_s) * acc / samples as f64;
+        let code_potential = h.potential(sigma, rho, xi, eta, p, cos_k, k.sin());
+        // The code drops the constant n(1 + δs)δ1 (x² + y² = 1 − z²).
+        let dropped = n * (1.0 + c.delta_s) * c.delta1;
+        assert!(
+            (direct_potential - dropped - code_potential).abs() < 1e-15,
+            "{direct_potential:e} − {dropped:e} vs {code_potential:e}"
+        );
+        // Eq. (Tando) over nC, with G = nCP, L = G cos J.
+        let (sl, cl) = l.sin_cos();
+        let tando = n * p * p / 2.0
+            * (j.cos().powi(2) + j.sin().powi(2) * (sl * sl / a_over_c + cl * cl / b_over_c));
+        let code_kinetic = h.kinetic(p, r, xi, eta) + n * p; // kinetic() includes −nP
+        assert!(
+            rel(code_kinetic, tando).abs() < 1e-14,
+            "{code_kinetic} vs {tando}"
+        );
+    }
+}
