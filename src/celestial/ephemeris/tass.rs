@@ -90,6 +90,11 @@ impl Table {
         })
     }
 
+    /// Fails on the first required column absent from the header.
+    fn require(&self, names: &[&str]) -> Result<(), EphemerisError> {
+        names.iter().try_for_each(|n| self.column(n).map(|_| ()))
+    }
+
     fn column(&self, name: &str) -> Result<usize, EphemerisError> {
         self.columns
             .get(name)
@@ -148,13 +153,11 @@ impl TassTheory {
     pub fn load(dir: impl AsRef<Path>) -> Result<TassTheory, EphemerisError> {
         let dir = dir.as_ref().to_path_buf();
         let constants = Table::read(&dir.join("tass17_constants.csv"))?;
+        constants.require(&["name", "value"])?;
         let mut named = HashMap::new();
-        let (name_col, value_col) = (constants.column("name")?, constants.column("value")?);
         for row in &constants.rows {
-            if let Some(name) = row.1.get(name_col) {
-                let _ = value_col;
-                named.insert(name.clone(), constants.number(row, "value")?);
-            }
+            let name = constants.field(row, "name")?;
+            named.insert(name.to_string(), constants.number(row, "value")?);
         }
         let constant = |name: &str| -> Result<f64, EphemerisError> {
             named
@@ -176,6 +179,13 @@ impl TassTheory {
         let saturn_equator_node_deg = constant("OMA")?;
 
         let sats = Table::read(&dir.join("tass17_satellites.csv"))?;
+        sats.require(&[
+            "sat",
+            "inv_mass_ratio",
+            "n0_rad_per_day",
+            "lambda0_rad",
+            "lambda_rate",
+        ])?;
         let mut satellites = HashMap::new();
         for row in &sats.rows {
             let sat = sats.integer(row, "sat")?;
@@ -205,8 +215,17 @@ impl TassTheory {
         }
 
         let table = Table::read(&dir.join("tass17_terms.csv"))?;
-        let mut terms: HashMap<u8, Vec<Row>> = HashMap::new();
         let mult_names = ["m1", "m2", "m3", "m4", "m5", "m6", "m7", "m8"];
+        table.require(&[
+            "sat",
+            "elem",
+            "long_period",
+            "amplitude",
+            "phase_rad",
+            "freq_rad_per_yr",
+        ])?;
+        table.require(&mult_names)?;
+        let mut terms: HashMap<u8, Vec<Row>> = HashMap::new();
         for row in &table.rows {
             let sat = table.integer(row, "sat")?;
             if !(1..=8).contains(&sat) || sat == 7 {
@@ -245,6 +264,7 @@ impl TassTheory {
         let hyperion_path = dir.join("tass17_hyperion_terms.csv");
         let hyperion = if hyperion_path.exists() {
             let t = Table::read(&hyperion_path)?;
+            t.require(&["elem_name", "amplitude", "phase_rad", "freq_rad_per_day"])?;
             let mut v = Vec::with_capacity(t.rows.len());
             for row in &t.rows {
                 let name = t.field(row, "elem_name")?;
