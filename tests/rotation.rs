@@ -226,11 +226,8 @@ fn floquet_frequencies_of_the_non_averaged_problem() {
     };
     let coarse = run(&mut sys, 1024);
     let fine = run(&mut sys, 4096);
-    for i in 0..6 {
-        assert!(
-            (fine.periodic_state[i] - guess[i]).abs() < 1e-14,
-            "component {i}"
-        );
+    for (i, (found, guessed)) in fine.periodic_state.iter().zip(guess).enumerate() {
+        assert!((found - guessed).abs() < 1e-14, "component {i}");
     }
     assert!(fine.max_multiplier_modulus_defect < 1e-12);
     let f = [
@@ -318,7 +315,11 @@ fn nearest_frequency(decomposition: &naff::Decomposition, target: f64) -> f64 {
         .terms
         .iter()
         .map(|t| t.frequency)
-        .min_by(|a, b| (a.abs() - target).abs().total_cmp(&(b.abs() - target).abs()))
+        .min_by(|a, b| {
+            (a.abs() - target)
+                .abs()
+                .total_cmp(&(b.abs() - target).abs())
+        })
         .unwrap()
         .abs()
 }
@@ -327,7 +328,7 @@ fn nearest_frequency(decomposition: &naff::Decomposition, target: f64) -> f64 {
 /// 1e-12 relative, and NAFF on σ, ρ and ηq + iξq (every 864th step) finds the Floquet
 /// frequencies of the non-averaged problem to 3e-5 relative.
 #[test]
-#[ignore = "the full 9059.6-year run, 56.6 million steps (about 30 s)"]
+#[ignore = "the full 9059.6-year run, 56.6 million steps (1–2 min on a shared machine)"]
 fn full_span_on_the_circular_orbit() {
     let m = model(ModelVariants::default());
     let eph = circular();
@@ -353,9 +354,16 @@ fn full_span_on_the_circular_orbit() {
         &FloquetOptions::default(),
     )
     .unwrap();
-    let linear = [floquet.u_rad_per_year, floquet.v_rad_per_year, floquet.w_rad_per_year];
+    let linear = [
+        floquet.u_rad_per_year,
+        floquet.v_rad_per_year,
+        floquet.w_rad_per_year,
+    ];
     let (dt, t_first) = (s.dt_years, s.samples[0][0]);
-    let engine = naff::Naff::builder().max_terms(10).build(s.samples.len()).unwrap();
+    let engine = naff::Naff::builder()
+        .max_terms(10)
+        .build(s.samples.len())
+        .unwrap();
     let sigma = naff::Series::real(s.column(Column::Sigma), dt, t_first).unwrap();
     let rho = naff::Series::real(s.column(Column::Rho), dt, t_first).unwrap();
     let wobble: Vec<naff::Complex64> = s
@@ -370,11 +378,12 @@ fn full_span_on_the_circular_orbit() {
         nearest_frequency(&engine.decompose(&rho).unwrap(), linear[1]),
         nearest_frequency(&engine.decompose(&wobble).unwrap(), linear[2]),
     ];
-    let analytic = naff::celestial::analytic::AnalyticTheory::new(&SatelliteParameters::titan_2008())
-        .unwrap()
-        .exact
-        .frequencies_rad_per_year
-        .to_array();
+    let analytic =
+        naff::celestial::analytic::AnalyticTheory::new(&SatelliteParameters::titan_2008())
+            .unwrap()
+            .exact
+            .frequencies_rad_per_year
+            .to_array();
     for (i, name) in ["u", "v", "w"].iter().enumerate() {
         println!(
             "ω_{name}: averaged {:.10} | Floquet {:.10} | NAFF {:.10} rad/yr; NAFF/Floquet − 1 = {:+.2e}, Floquet/averaged − 1 = {:+.2e}",
@@ -386,7 +395,10 @@ fn full_span_on_the_circular_orbit() {
         );
     }
     for i in 0..3 {
-        assert!(((found[i] - linear[i]) / linear[i]).abs() < 3e-5, "mode {i}");
+        assert!(
+            ((found[i] - linear[i]) / linear[i]).abs() < 3e-5,
+            "mode {i}"
+        );
     }
 }
 
@@ -528,17 +540,23 @@ fn system_fast_path_matches_direct_vector_field() {
         sys.derivatives(t, &y, &mut dydt);
         let direct = m.vector_field(t, &y, &m.forcing(&eph.state(t)));
         for i in 0..6 {
-            let scale = if i == 0 { 144.0 } else { 1e-2 };
+            // The phasor of n t drifts by ~√k ulp between exact anchors.
+            let tolerance = 1e-13 * direct[i].abs().max(1e-2);
             assert!(
-                (dydt[i] - direct[i]).abs() < 1e-13 * scale,
-                "step {k}, component {i}"
+                (dydt[i] - direct[i]).abs() < tolerance,
+                "step {k}, component {i}: {} vs {}",
+                dydt[i],
+                direct[i]
             );
         }
     }
 }
 
 fn tass_dir() -> Option<std::path::PathBuf> {
-    let dir = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/tass17"));
+    let dir = std::path::PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/data/tass17"
+    ));
     dir.join("tass17_terms.csv").exists().then_some(dir)
 }
 
@@ -547,7 +565,7 @@ fn tass_dir() -> Option<std::path::PathBuf> {
 /// numerical values (which came from TASS1.6 and the printed formulas). Loose checks:
 /// periods within 0.5%, K terms within 2%.
 #[test]
-#[ignore = "two full 9059.6-year runs (several minutes)"]
+#[ignore = "two full 9059.6-year runs, compact and tass (about 10 min on a shared machine)"]
 fn full_span_against_the_paper() {
     use naff::celestial::ephemeris::{compact, tass::TassTheory};
     let paper_periods = [2.09773, 167.49723, 306.33602];
@@ -560,11 +578,15 @@ fn full_span_against_the_paper() {
     }
     for eph in &ephemerides {
         let settings = RunSettings::default();
-        let source = GridOrbit::new(eph.as_ref(), settings.start_years, settings.step_years).unwrap();
+        let source =
+            GridOrbit::new(eph.as_ref(), settings.start_years, settings.step_years).unwrap();
         let out = run::integrate(m, source, &settings, &mut |_| {}).unwrap();
         let s = out.series(864).unwrap();
         let (dt, t_first) = (s.dt_years, s.samples[0][0]);
-        let engine = naff::Naff::builder().max_terms(20).build(s.samples.len()).unwrap();
+        let engine = naff::Naff::builder()
+            .max_terms(20)
+            .build(s.samples.len())
+            .unwrap();
         let real = |c| naff::Series::real(s.column(c), dt, t_first).unwrap();
         let wobble: Vec<naff::Complex64> = s
             .column(Column::EtaQ)
@@ -622,4 +644,126 @@ fn full_span_against_the_paper() {
         assert!((constant / paper_k0 - 1.0).abs() < 2e-2);
         assert!((phi6.amplitude / paper_k_phi6 - 1.0).abs() < 2e-2);
     }
+}
+
+/// `naff titan integrate` on a short span: files, manifest, exit codes.
+#[test]
+fn cli_integrate_writes_the_output_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_naff"))
+        .args([
+            "titan",
+            "integrate",
+            "--ephemeris",
+            "circular",
+            "--years",
+            "1",
+        ])
+        .args(["--decimations", "848,864", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["steps"], 6250);
+    assert_eq!(manifest["ephemeris"], "circular");
+    let text = std::fs::read_to_string(out.join("samples_848.csv")).unwrap();
+    assert_eq!(
+        text.lines().next().unwrap(),
+        "t,P,R,p,r,xi_q,eta_q,sigma,rho,K,J,I6"
+    );
+    assert_eq!(text.lines().count(), 1 + 6250 / 848 + 1);
+
+    for (args, code) in [
+        (vec!["--ephemeris", "nowhere"], 2),
+        (vec!["--decimations", "848,3"], 2),
+        (vec!["--ephemeris", "tass:/nonexistent/dir"], 1),
+    ] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_naff"))
+            .args(["titan", "integrate", "--years", "1", "--quiet", "--out"])
+            .arg(dir.path().join("bad"))
+            .args(&args)
+            .output()
+            .unwrap();
+        assert_eq!(
+            o.status.code(),
+            Some(code),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(stderr.lines().count(), 1, "one-line error: {stderr}");
+    }
+}
+
+/// A backward run (negative step) samples at t0 − k·D·|h| and stays near the Cassini
+/// state, like the forward one.
+#[test]
+fn backward_run_samples_in_decreasing_time() {
+    let m = model(ModelVariants::default());
+    let eph = circular();
+    let settings = RunSettings {
+        start_years: 0.0,
+        span_years: 1.0,
+        step_years: -1.6e-4,
+        decimations: vec![100],
+        ..Default::default()
+    };
+    let out = run::integrate(m, DirectOrbit::new(&eph), &settings, &mut |_| {}).unwrap();
+    let s = out.series(100).unwrap();
+    assert_eq!(s.samples.len(), 63);
+    for (k, row) in s.samples.iter().enumerate() {
+        assert_eq!(row[0], -((k * 100) as f64) * 1.6e-4);
+        assert!(row[7].abs() < 1e-2 && (row[1] - 1.0).abs() < 1e-3);
+    }
+}
+
+/// The printed distance factor (d/d0)³ equals (d0/d)³ on the circular orbit at d0, so
+/// the runs agree exactly there; on the eccentric `compact` orbit they differ, and so
+/// does the printed free-rotation term (whose effect is O(ξq⁴), tiny but non-zero).
+#[test]
+fn printed_variants_change_the_run_only_where_they_should() {
+    use naff::celestial::ephemeris::compact;
+    let settings = RunSettings {
+        span_years: 0.5,
+        decimations: vec![100],
+        ..Default::default()
+    };
+    let printed_distance = ModelVariants {
+        distance_factor: DistanceFactor::PrintedVsnC,
+        ..Default::default()
+    };
+    let printed_free = ModelVariants {
+        free_rotation: FreeRotation::PrintedTandomod,
+        ..Default::default()
+    };
+    let last = |variants, eph: &dyn Ephemeris| {
+        let out = run::integrate(
+            model(variants),
+            DirectOrbit::new(eph),
+            &settings,
+            &mut |_| {},
+        )
+        .unwrap();
+        *out.series(100).unwrap().samples.last().unwrap()
+    };
+    let circ = circular();
+    assert_eq!(
+        last(ModelVariants::default(), &circ),
+        last(printed_distance, &circ)
+    );
+    let compact = compact::compact();
+    let reference = last(ModelVariants::default(), &compact);
+    let distance = last(printed_distance, &compact);
+    let free = last(printed_free, &compact);
+    // σ reacts to the 6e-2 relative change of the tidal torque at e = 0.029.
+    assert!((distance[7] - reference[7]).abs() > 1e-7);
+    assert!(free != reference);
+    assert!((free[7] - reference[7]).abs() < 1e-9);
 }

@@ -14,6 +14,11 @@
 //! reduction is the canonical change p' = p − n t with H' = H − nP, so Hamilton's
 //! equations are unchanged except dp'/dt = ∂H/∂P − n.
 //!
+//! # Singularities
+//! None at J = 0 (the wobble pair is Cartesian). The pair (r, R) is polar: K = 0 (the
+//! angular momentum on Saturn's equator pole) is singular, as in the paper's variables;
+//! Titan's K stays near 0.011–0.016 rad.
+//!
 //! # Departures from the printed equations (typos)
 //! * Eq. (VsnC) prints the factor (d/d0)³; eq. (Vsatudevxyd0) and eq. (hamilton) have
 //!   (d0/d)³, which is what V ∝ 1/d³ requires. [`DistanceFactor::D0OverD`] (the default)
@@ -273,13 +278,13 @@ impl RotationModel {
         }
     }
 
-    /// sin and cos of p = y[0] + n t and r = y[2], directly. p is formed by the
-    /// addition formulas from y[0] and n t: adding them first would round p (up to
-    /// 1.3e6 rad) to 1e-10 rad.
+    /// sin and cos of p = `y[0] + n t` and r = `y[2]`, directly. p is formed by the
+    /// addition formulas from `y[0]` and the exact product n t: adding them first would
+    /// round p (up to 1.3e6 rad) to 1e-10 rad.
     #[inline]
     pub fn angles<S: Scalar>(&self, t_years: f64, y: &[S; 6]) -> Angles<S> {
         let (sin_phi, cos_phi) = y[0].sin_cos();
-        let (sin_nt, cos_nt) = (self.n * t_years).sin_cos();
+        let (sin_nt, cos_nt) = super::system::spin_phase(self.n, t_years);
         let (sin_r, cos_r) = y[2].sin_cos();
         Angles {
             sin_p: sin_phi * cos_nt + cos_phi * sin_nt,
