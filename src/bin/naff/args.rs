@@ -405,8 +405,8 @@ impl ModesArgs {
         };
         let time = match time_unit.map(|u| (u, naff::io::unit_in_days(u))) {
             None => TimeUnit::Years,
-            Some((_, Some(d))) if d == 365.25 => TimeUnit::Years,
-            Some((_, Some(d))) if d == 1.0 => TimeUnit::Days,
+            Some((_, Some(365.25))) => TimeUnit::Years,
+            Some((_, Some(1.0))) => TimeUnit::Days,
             Some((u, _)) => {
                 return Err(CliError::usage(format!(
                     "--modes needs --time-unit years or days, got {u:?}"
