@@ -105,6 +105,11 @@ fn json_round_trips_with_every_field() {
         .success();
     let text = naff.read("x.json");
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let p2 = naff
+        .run(&two_tones_x(&["-f", "json", "--window-order", "2"]))
+        .success();
+    let p2: serde_json::Value = serde_json::from_str(&p2.stdout).unwrap();
+    assert_eq!(p2["window_order"], 2);
     assert_eq!(v["dt"], 0.5);
     assert_eq!(v["t0"], 0.0);
     assert_eq!(v["n_samples"], 512);
@@ -507,6 +512,30 @@ fn data_errors_name_file_line_column_and_text() {
     let e = run("nonuniform.csv", "x").failure(1);
     assert!(
         e.contains("nonuniform.csv: line 9, column t: time 7.5 is not uniformly spaced"),
+        "{e}"
+    );
+    naff.write("inf.csv", "t;x\n0;1\n1;-inf\n2;3\n");
+    let e = naff
+        .run(&["decompose", "inf.csv", "--time", "t", "-c", "x"])
+        .failure(1);
+    assert!(
+        e.ends_with("inf.csv: line 3, column x: value is not finite: \"-inf\""),
+        "{e}"
+    );
+    naff.write("short_row.csv", "t,x\n0,1\n1\n2,3\n");
+    let e = naff
+        .run(&["decompose", "short_row.csv", "--time", "t", "-c", "x"])
+        .failure(1);
+    assert!(
+        e.contains("short_row.csv: line 3: 1 fields, but column x needs at least 2"),
+        "{e}"
+    );
+    naff.write("backwards.csv", "t,x\n0,1\n1,2\n0.5,3\n");
+    let e = naff
+        .run(&["decompose", "backwards.csv", "--time", "t", "-c", "x"])
+        .failure(1);
+    assert!(
+        e.contains("backwards.csv: line 4, column t: time does not increase"),
         "{e}"
     );
     // Fewer samples than the engine's minimum of 16: a data error.

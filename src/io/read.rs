@@ -523,27 +523,26 @@ fn trim_ascii(bytes: &[u8]) -> &[u8] {
 /// text that is not a number; NaN and infinities parse (the caller rejects them by name).
 pub fn parse_number(cell: &[u8]) -> Option<f64> {
     let cell = trim_ascii(cell);
-    if cell.is_empty() {
+    // The common case first: plain decimal or `e` notation.
+    if let Some(x) = std::str::from_utf8(cell).ok().and_then(|s| s.parse().ok()) {
+        return Some(x);
+    }
+    let pos = cell.iter().position(|&b| b == b'D' || b == b'd')?;
+    // Only a digit or a point before and a sign or digit after make a Fortran exponent.
+    let ok_before = pos > 0 && (cell[pos - 1].is_ascii_digit() || cell[pos - 1] == b'.');
+    let ok_after = cell
+        .get(pos + 1)
+        .is_some_and(|&b| b.is_ascii_digit() || b == b'+' || b == b'-');
+    if !(ok_before && ok_after) || cell.len() > 64 {
         return None;
     }
-    if let Some(pos) = cell.iter().position(|&b| b == b'D' || b == b'd') {
-        // Only a digit or a point before and a sign or digit after make a Fortran exponent.
-        let ok_before = pos > 0 && (cell[pos - 1].is_ascii_digit() || cell[pos - 1] == b'.');
-        let ok_after = cell
-            .get(pos + 1)
-            .is_some_and(|&b| b.is_ascii_digit() || b == b'+' || b == b'-');
-        if !(ok_before && ok_after) || cell.len() > 64 {
-            return None;
-        }
-        let mut buffer = [0u8; 64];
-        buffer[..cell.len()].copy_from_slice(cell);
-        buffer[pos] = b'e';
-        return std::str::from_utf8(&buffer[..cell.len()])
-            .ok()?
-            .parse()
-            .ok();
-    }
-    std::str::from_utf8(cell).ok()?.parse().ok()
+    let mut buffer = [0u8; 64];
+    buffer[..cell.len()].copy_from_slice(cell);
+    buffer[pos] = b'e';
+    std::str::from_utf8(&buffer[..cell.len()])
+        .ok()?
+        .parse()
+        .ok()
 }
 
 #[cfg(test)]
