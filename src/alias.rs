@@ -36,6 +36,8 @@
 //! choose, and branch 0 is the only one inside the validity limit. Otherwise the other
 //! branches leave a non-integer `k1` and are rejected by the integer test. Both cases are
 //! reported ([`AliasBranch::consistent`], [`AliasReport::branches_indistinguishable`]).
+//! (The paper's "5.22008 days" for its σ term 5 is `2π/55.1128` rad/d plus `54/h1`
+//! cycles/d: rad and cycles mixed; see `tests/alias.rs`.)
 //! The validity limit `|ν·(h2 − h1)| < 1/2` means periods longer than `2·|h2 − h1|`
 //! (1.87 days for the paper's steps; the paper's "0.54 d⁻¹ … 11.75 days" reads the
 //! limit in cycles as if it were in rad, which is 2π too strict).
@@ -224,7 +226,7 @@ pub struct AliasedLine {
     /// Amplitude in the second decomposition.
     pub amplitude_second: f64,
     /// Phase of the true line (rad) at [`AliasReport::phase_origin`], for the sign of
-    /// [`frequency`](Self::frequency).
+    /// `solution.frequency`.
     pub phase: f64,
     /// Detected frequency in the first sample, rad per time unit, with the sign used in
     /// `ν1 = ν + k1/h1`.
@@ -432,6 +434,8 @@ fn flip(b: AliasBranch) -> AliasBranch {
 /// `h1 = first.dt` and `h2 = second.dt`, and recovers the true frequency of every pair.
 ///
 /// See the module docs for the method, the branch ambiguity and the phase convention.
+/// A pair whose integer threshold reaches 1/2 (frequencies too uncertain for the integer
+/// test to mean anything) is never accepted; its terms are reported as unpaired.
 /// Errors ([`Error::Alias`]) when the kinds differ, the steps are equal, or a value is not
 /// finite.
 pub fn recover(

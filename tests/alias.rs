@@ -72,6 +72,97 @@ fn fifteen_day_line_recovered_from_steps_848h_and_864h() {
     assert!(r.branches_indistinguishable);
 }
 
+#[test]
+fn several_short_lines_including_equal_amplitudes_are_all_recovered() {
+    // Titan-like forcing (Table "Proper modes", rad/yr): λ6, 2λ6, 3λ6, λ5, λ6 − λ8, the last
+    // two with the same amplitude and phase so that only the integer test can pair them,
+    // plus the slow φu and φv.
+    let lines: [(f64, f64, f64); 7] = [
+        (143.92404729, 1.0, 0.4),
+        (2.0 * 143.92404729, 0.1, -1.3),
+        (3.0 * 143.92404729, 0.02, 2.9),
+        (508.00932017, 0.05, 0.0),
+        (143.92404729 - 28.92852233, 0.05, 0.0),
+        (TAU / 2.09773, 0.5, 1.0),
+        (TAU / 167.4883, 0.2, -2.0),
+    ];
+    let n = 16384;
+    let sample = |q: usize| {
+        let dt = q as f64 * H_YEARS;
+        let x = (0..n)
+            .map(|i| {
+                let t = i as f64 * dt;
+                lines.iter().map(|(w, a, p)| a * (w * t + p).cos()).sum()
+            })
+            .collect();
+        let s = Series::real(x, dt, 0.0).unwrap();
+        Naff::builder()
+            .max_terms(lines.len())
+            .build(n)
+            .unwrap()
+            .decompose(&s)
+            .unwrap()
+    };
+    let r = recover(&sample(Q1), &sample(Q2), &AliasOptions::default()).unwrap();
+    assert_eq!(r.lines.len(), lines.len(), "{r:#?}");
+    for (w, a, p) in lines {
+        let l = r
+            .lines
+            .iter()
+            .find(|l| (l.solution.frequency - w).abs() < 1e-6 * w)
+            .unwrap_or_else(|| panic!("{w} rad/yr not recovered: {r:#?}"));
+        let rel = (l.solution.frequency - w).abs() / w;
+        assert!(rel < 1e-8, "{w}: relative error {rel:e}");
+        assert!(l.solution.k1_residual.abs() < 1e-6);
+        assert!((l.amplitude - a).abs() < 1e-8);
+        assert!(naff::term::wrap_phase(l.phase - p).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn noisy_samples_recover_the_period_within_its_uncertainty() {
+    // White noise (deterministic LCG, σ = 1e-6) on the 15.95-day signal: the engine's
+    // frequency errors set the integer threshold, and the true period stays within a few
+    // of its standard errors.
+    let n = 16384;
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut noise = move || {
+        // Sum of 12 uniforms − 6: unit variance, close to normal.
+        (0..12)
+            .map(|_| {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (state >> 11) as f64 / (1u64 << 53) as f64
+            })
+            .sum::<f64>()
+            - 6.0
+    };
+    let mut noisy = |q: usize| {
+        let clean = titan_like(q, n, 15.95);
+        let x: Vec<f64> = match clean.samples() {
+            naff::Samples::Real(v) => v.iter().map(|x| x + 1e-6 * noise()).collect(),
+            naff::Samples::Complex(_) => unreachable!(),
+        };
+        decompose(&Series::real(x, clean.dt(), 0.0).unwrap())
+    };
+    let (a, b) = (noisy(Q1), noisy(Q2));
+    let r = recover(&a, &b, &AliasOptions::default()).unwrap();
+    let l = r.lines.iter().find(|l| l.aliased).expect("the short line");
+    let nu_true = DAYS_PER_YEAR / 15.95;
+    let z = (l.solution.frequency_cycles - nu_true).abs() / (l.frequency_sigma / TAU);
+    eprintln!(
+        "noisy: k1 = {} residual {:.2e} (threshold {:.2e}), period error {:.2e} relative, {z:.2} σ",
+        l.solution.k1,
+        l.solution.k1_residual,
+        l.integer_threshold,
+        (l.solution.frequency_cycles - nu_true).abs() / nu_true
+    );
+    assert_eq!((l.solution.k1, l.solution.k2), (-3, -3));
+    assert!(l.solution.k1_residual.abs() <= l.integer_threshold);
+    assert!(z < 5.0, "{z} σ");
+}
+
 /// A hand-made decomposition holding one line per `(period in years, amplitude, phase°)`.
 fn table(dt: f64, lines: &[(f64, f64, f64)]) -> Decomposition {
     Decomposition {
@@ -175,6 +266,21 @@ fn next_branch_moves_by_one_over_h2_minus_h1() {
         let shift = alt.frequency_cycles - l.solution.frequency_cycles;
         assert!((shift - alt.branch as f64 / (r.h2 - r.h1)).abs() < 1e-6);
     }
+}
+
+#[test]
+fn paper_k11_value_5_22008_days_mixes_rad_and_cycles() {
+    // The paper's σ term 5: 55.1128 d with eq. (k1), "5.22008 days" with eq. (k11). That
+    // number is reproduced by adding 54/h1 (the k1 shift of the printed h2/(h1 − h2) form,
+    // in cycles per day) to the frequency 2π/55.1128 in rad per day: the two are mixed.
+    // The consistent branch shift is 1/(h2 − h1) in cycles (module docs of naff::alias),
+    // and |m| = 1 lands below the validity limit of 1.87 d, so no 5.2 d line follows.
+    let h1_days = 49.55712;
+    let mixed = TAU / (TAU / 55.1128 + 54.0 / h1_days);
+    assert!((mixed - 5.22008).abs() < 1e-5, "{mixed}");
+    let h2_days = 50.49216;
+    let consistent = 1.0 / (1.0 / 55.1128 + 1.0 / (h2_days - h1_days));
+    assert!(consistent < 2.0 * (h2_days - h1_days), "{consistent}");
 }
 
 // ---------------------------------------------------------------------------------------

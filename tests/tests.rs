@@ -1,7 +1,8 @@
 //! The single integration-test binary. Each area has its own module file.
+mod alias;
+mod analytic;
 mod cli;
 mod engine;
+mod identify;
 mod signals;
 mod util;
-mod alias;
-mod identify;
