@@ -460,7 +460,7 @@ fn batch_of_several_columns() {
 fn timings_print_one_line_per_stage() {
     let out = Naff::new()
         .run(&two_tones_x(&["--timings", "-f", "json"]))
-        .success();
+        .success_with_stderr();
     let stages: Vec<&str> = out
         .stderr
         .lines()
@@ -815,7 +815,7 @@ fn modes_identify_each_term_in_json_and_table() {
 
     let mut json_args = args.to_vec();
     json_args.extend(["-f", "json", "--timings"]);
-    let out = naff.run(&json_args).success();
+    let out = naff.run(&json_args).success_with_stderr();
     assert!(out.stderr.contains("identify: "), "{}", out.stderr);
     let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
     let t = &v["terms"];

@@ -24,9 +24,20 @@ pub struct Output {
 }
 
 impl Output {
-    /// Panics with the whole output unless the run exited 0 with an empty stderr.
+    /// Panics with the whole output unless the run exited 0 with an empty stderr (no
+    /// progress display when stderr is not a terminal, no warnings).
     pub fn success(self) -> Output {
         assert_eq!(self.code, 0, "naff failed: {self:#?}");
+        assert!(self.stderr.is_empty(), "unexpected stderr: {self:#?}");
+        self
+    }
+    /// Like [`success`](Self::success), but stderr may hold output (`--timings`).
+    pub fn success_with_stderr(self) -> Output {
+        assert_eq!(self.code, 0, "naff failed: {self:#?}");
+        assert!(
+            !self.stderr.contains("panicked"),
+            "naff panicked: {self:#?}"
+        );
         self
     }
     /// Panics unless the run failed with `code` and printed exactly one line on stderr,

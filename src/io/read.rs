@@ -590,6 +590,16 @@ mod tests {
     }
 
     #[test]
+    fn windows_line_endings_and_blank_lines() {
+        for text in ["t,x\r\n0,1\r\n\r\n1,2\r\n", "t x\r\n0 1\r\n   \r\n1 2\r\n"] {
+            let c =
+                read_columns(&src(text), &CsvOptions::default(), &[ColumnRef::parse("x")]).unwrap();
+            assert_eq!(c.values[0], vec![1.0, 2.0], "{text:?}");
+            assert_eq!(c.lines, vec![2, 4], "{text:?}");
+        }
+    }
+
+    #[test]
     fn detects_delimiters() {
         assert_eq!(Delimiter::detect("a.tsv", b"a b"), Delimiter::Byte(b'\t'));
         assert_eq!(

@@ -9,9 +9,20 @@ mod error;
 
 use clap::{Parser, Subcommand};
 
+const CONVENTIONS: &str = "\
+Conventions: frequencies are angular, in rad per time unit of the input (also given in
+cycles); real series are cosine series Σ A cos(νt + φ) with ν ≥ 0, complex series are
+Σ A exp(i(νt + φ)); phases refer to t = 0 unless --phase-origin says otherwise.
+Columns are chosen by header name or by 1-based number.
+
+Exit codes: 0 success, 2 usage error, 1 data error. A closed output pipe is not an error.
+
+Example:
+  naff decompose orbit.csv --time t --column x --terms 10 --format json";
+
 /// Frequency analysis of time series by Laskar's NAFF method.
 #[derive(Parser, Debug)]
-#[command(name = "naff", version, about, long_about = None)]
+#[command(name = "naff", version, about, long_about = None, after_help = CONVENTIONS)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
