@@ -842,3 +842,26 @@ fn modes_identify_each_term_in_json_and_table() {
     assert_eq!((w, h), (900, 600));
     assert!(ink > 0.01 && dark > 1000, "{ink} {dark}");
 }
+
+/// Regression guard for the engine: with the default term limit (20) the two exact lines
+/// of two_tones.csv must come back as well as with `--terms 2`. At the time of writing a
+/// spurious third term (2.8e-6 at 0.3227 rad/unit, 0.93 resolution units from the 0.3
+/// line) is accepted, re-refinement hits its cap, and the 0.3 line's amplitude is off by
+/// 6e-7.
+#[test]
+#[ignore = "engine bug reported to the lead: default --terms degrades exact lines"]
+fn default_term_limit_keeps_exact_lines_exact() {
+    let path = fixture("two_tones.csv");
+    let out = Naff::new()
+        .run(&[
+            "decompose",
+            path.to_str().unwrap(),
+            "--time",
+            "t",
+            "-c",
+            "x",
+        ])
+        .success();
+    let rows = table_rows(&out.stdout);
+    assert_lines("default terms", &rows[..2], &X_LINES);
+}
