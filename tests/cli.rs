@@ -105,6 +105,11 @@ fn json_round_trips_with_every_field() {
         .success();
     let text = naff.read("x.json");
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let p2 = naff
+        .run(&two_tones_x(&["-f", "json", "--window-order", "2"]))
+        .success();
+    let p2: serde_json::Value = serde_json::from_str(&p2.stdout).unwrap();
+    assert_eq!(p2["window_order"], 2);
     assert_eq!(v["dt"], 0.5);
     assert_eq!(v["t0"], 0.0);
     assert_eq!(v["n_samples"], 512);
@@ -455,7 +460,7 @@ fn batch_of_several_columns() {
 fn timings_print_one_line_per_stage() {
     let out = Naff::new()
         .run(&two_tones_x(&["--timings", "-f", "json"]))
-        .success();
+        .success_with_stderr();
     let stages: Vec<&str> = out
         .stderr
         .lines()
@@ -507,6 +512,30 @@ fn data_errors_name_file_line_column_and_text() {
     let e = run("nonuniform.csv", "x").failure(1);
     assert!(
         e.contains("nonuniform.csv: line 9, column t: time 7.5 is not uniformly spaced"),
+        "{e}"
+    );
+    naff.write("inf.csv", "t;x\n0;1\n1;-inf\n2;3\n");
+    let e = naff
+        .run(&["decompose", "inf.csv", "--time", "t", "-c", "x"])
+        .failure(1);
+    assert!(
+        e.ends_with("inf.csv: line 3, column x: value is not finite: \"-inf\""),
+        "{e}"
+    );
+    naff.write("short_row.csv", "t,x\n0,1\n1\n2,3\n");
+    let e = naff
+        .run(&["decompose", "short_row.csv", "--time", "t", "-c", "x"])
+        .failure(1);
+    assert!(
+        e.contains("short_row.csv: line 3: 1 fields, but column x needs at least 2"),
+        "{e}"
+    );
+    naff.write("backwards.csv", "t,x\n0,1\n1,2\n0.5,3\n");
+    let e = naff
+        .run(&["decompose", "backwards.csv", "--time", "t", "-c", "x"])
+        .failure(1);
+    assert!(
+        e.contains("backwards.csv: line 4, column t: time does not increase"),
         "{e}"
     );
     // Fewer samples than the engine's minimum of 16: a data error.
@@ -786,7 +815,7 @@ fn modes_identify_each_term_in_json_and_table() {
 
     let mut json_args = args.to_vec();
     json_args.extend(["-f", "json", "--timings"]);
-    let out = naff.run(&json_args).success();
+    let out = naff.run(&json_args).success_with_stderr();
     assert!(out.stderr.contains("identify: "), "{}", out.stderr);
     let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
     let t = &v["terms"];
@@ -812,4 +841,27 @@ fn modes_identify_each_term_in_json_and_table() {
     let (w, h, ink, dark) = png_stats(&naff.path("m.png"));
     assert_eq!((w, h), (900, 600));
     assert!(ink > 0.01 && dark > 1000, "{ink} {dark}");
+}
+
+/// Regression guard for the engine: with the default term limit (20) the two exact lines
+/// of two_tones.csv must come back as well as with `--terms 2`. At the time of writing a
+/// spurious third term (2.8e-6 at 0.3227 rad/unit, 0.93 resolution units from the 0.3
+/// line) is accepted, re-refinement hits its cap, and the 0.3 line's amplitude is off by
+/// 6e-7.
+#[test]
+#[ignore = "engine bug reported to the lead: default --terms degrades exact lines"]
+fn default_term_limit_keeps_exact_lines_exact() {
+    let path = fixture("two_tones.csv");
+    let out = Naff::new()
+        .run(&[
+            "decompose",
+            path.to_str().unwrap(),
+            "--time",
+            "t",
+            "-c",
+            "x",
+        ])
+        .success();
+    let rows = table_rows(&out.stdout);
+    assert_lines("default terms", &rows[..2], &X_LINES);
 }
