@@ -363,7 +363,11 @@ impl DecompositionJson {
                 stop: match d.refinement.stop {
                     RefinementStop::Converged => "converged",
                     RefinementStop::IterationCap => "iteration_cap",
+                    RefinementStop::ConvergedJointly => "converged_jointly",
                     RefinementStop::Disabled => "disabled",
+                    // RefinementStop is #[non_exhaustive]-style growing; keep JSON total.
+                    #[allow(unreachable_patterns)]
+                    _ => "other",
                 }
                 .to_string(),
                 last_max_shift: d.refinement.last_max_shift,
