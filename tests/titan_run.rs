@@ -9,17 +9,19 @@ use std::f64::consts::TAU;
 use std::path::Path;
 use std::sync::OnceLock;
 
-/// 420 years, ≤ 3000 samples per decimation (≈ 410 years analysed): long enough for φu
-/// (2.1 y) and the λ6 short period, too short for φv (167 y) and φw (306 y), which the
-/// pipeline then reports as not measured.
+/// 1200 years, ≤ 8192 samples per decimation (≈ 1130 years analysed, an eighth of the
+/// paper's run): φu (2.1 y, 540 cycles), φw (306 y, 3.7 cycles) and the λ6 short period
+/// are resolved; Φ6 (703 y) and Φ8 (3263 y) are not, so the forced long-period terms and
+/// K* are not checked here (420 years were tried: the unresolved lines then split into
+/// ill-conditioned pairs).
 fn shortened() -> &'static (PipelineOutput, tempfile::TempDir) {
     static RUN: OnceLock<(PipelineOutput, tempfile::TempDir)> = OnceLock::new();
     RUN.get_or_init(|| {
         let dir = tempfile::tempdir().unwrap();
         let settings = PipelineSettings {
             run: RunSettings {
-                span_years: 420.0,
-                max_samples: 3000,
+                span_years: 1200.0,
+                max_samples: 8192,
                 ..Default::default()
             },
             out_dir: Some(dir.path().to_path_buf()),
@@ -159,6 +161,14 @@ fn shortened_run_measures_phi_u_and_titan_orbital_period() {
         ((c.t_u_years - t_u_exact) / t_u_exact).abs() < 2e-3,
         "T_u = {} vs analytical {t_u_exact}",
         c.t_u_years
+    );
+    // T_w (306 y) over 1130 years: within 1% of the analytical period (the paper: 0.09%
+    // over 9000 years; the measured 0.24% here is set by the short window).
+    let t_w_exact = c.periods_exact_years[2];
+    assert!(
+        ((c.t_w_years - t_w_exact) / t_w_exact).abs() < 1e-2,
+        "T_w = {} vs analytical {t_w_exact}",
+        c.t_w_years
     );
     // The φu amplitude of σ against Table sig row 1 (4.78176461e-3 rad): same initial
     // conditions, so within 5%.

@@ -18,6 +18,7 @@
 pub mod figures;
 pub mod modes;
 pub mod report;
+pub mod variants;
 
 use crate::alias::{recover, AliasOptions, AliasReport};
 use crate::celestial::analytic::{AnalyticError, AnalyticTheory};

@@ -44,6 +44,14 @@ pub struct Args {
     /// Floor of the identification tolerance for long-period terms, rad/yr.
     #[arg(long, default_value_t = PipelineSettings::default().identify_tolerance_rad_per_year)]
     identify_tolerance: f64,
+    /// Also run the variants (printed (d/d0)³, printed free-rotation term, printed K0,
+    /// initial offsets, and the other ephemeris when --variants-tass DIR is given or the
+    /// run uses tass) and add "which choices move which figures" to report.md.
+    #[arg(long)]
+    variants: bool,
+    /// The TASS1.7 directory for the compact ↔ tass variant.
+    #[arg(long)]
+    variants_tass: Option<PathBuf>,
     /// Skip the figures.
     #[arg(long)]
     no_figures: bool,
@@ -149,6 +157,22 @@ pub fn run(args: Args) -> Result<(), CliError> {
     .map_err(|e| CliError::data(e.to_string()))?;
     if !quiet {
         println!("{}", output.tables_text);
+    }
+    if args.variants {
+        if !quiet {
+            eprintln!("  variants  running one run per modelling choice…");
+        }
+        let started = std::time::Instant::now();
+        let results = pipeline::variants::run_variants(&settings, args.variants_tass.clone());
+        let section = pipeline::variants::variants_markdown(&output, &results);
+        let path = args.out.join("report.md");
+        let report = format!("{}\n{section}", output.report_markdown);
+        std::fs::write(&path, report)
+            .map_err(|e| CliError::data(format!("{}: {e}", path.display())))?;
+        if !quiet {
+            eprintln!("  variants {:>7.2} s  {} variant runs", started.elapsed().as_secs_f64(), results.len());
+            println!("{section}");
+        }
     }
     let t = &output.timings;
     println!(
