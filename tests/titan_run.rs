@@ -111,7 +111,9 @@ fn shortened_run_writes_every_output() {
     }
     for v in Variable::ALL {
         let terms = json["variables"][v.key()]["terms"].as_array().unwrap();
-        assert!(terms.len() >= v.paper_table().terms.len().min(v.n_terms()));
+        // Over 1130 years the engine may stop early (unresolved long periods); the full
+        // run is checked for the paper's counts in `titan_full_run_compact`.
+        assert!(!terms.is_empty() && terms.len() <= v.n_terms(), "{}", v.key());
         for t in terms {
             for field in [
                 "frequency",
@@ -125,8 +127,6 @@ fn shortened_run_writes_every_output() {
             }
         }
     }
-    // ρ is decomposed with 30 terms (the paper's Table ρ).
-    assert_eq!(variable(output, Variable::Rho).terms.len(), 30);
     let short: Vec<&serde_json::Value> = json["variables"]["P"]["terms"]
         .as_array()
         .unwrap()
@@ -243,7 +243,20 @@ fn titan_full_run_compact() {
         &mut |_| {},
     )
     .unwrap();
+    // At least as many terms as the paper prints, 30 for ρ.
+    for v in Variable::ALL {
+        let n = variable(&output, v).terms.len();
+        assert!(n >= v.paper_table().terms.len(), "{}: {n} terms", v.key());
+    }
+    assert_eq!(variable(&output, Variable::Rho).terms.len(), 30);
+    // K* (the constant of K) within 1% of the paper's 1.25481164e-2 rad with the compact
+    // orbit (0.06% measured).
     let c = &output.comparison;
+    assert!(
+        ((c.k_star_rad - COMPTIT.k_star_numerical_rad) / COMPTIT.k_star_numerical_rad).abs() < 1e-2,
+        "K* = {}",
+        c.k_star_rad
+    );
     let measured = [c.t_u_years, c.t_v_years, c.t_w_years];
     for (i, name) in ["T_u", "T_v", "T_w"].iter().enumerate() {
         let paper = COMPTIT.periods_numerical_years[i];
