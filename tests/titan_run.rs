@@ -72,7 +72,10 @@ fn shortened_run_writes_every_output() {
         "Comparison between our analytical and numerical results",
         "Mean inclination of Titan over the run",
     ] {
-        assert!(output.tables_text.contains(caption), "tables lack {caption}");
+        assert!(
+            output.tables_text.contains(caption),
+            "tables lack {caption}"
+        );
     }
     // report.md sections.
     for section in [
@@ -86,7 +89,10 @@ fn shortened_run_writes_every_output() {
         "## Where and why this reproduction differs from the paper",
         "## Timings",
     ] {
-        assert!(output.report_markdown.contains(section), "report lacks {section}");
+        assert!(
+            output.report_markdown.contains(section),
+            "report lacks {section}"
+        );
     }
     // Every paper row of Table ρ appears in the report (30 rows, matched or not).
     let rho = output.report_markdown.split("### ρ").nth(1).unwrap();
@@ -104,7 +110,10 @@ fn shortened_run_writes_every_output() {
         "T_w_years",
         "mean_inclination_rad",
     ] {
-        assert!(json["comparison"].get(key).is_some(), "comparison.{key} missing");
+        assert!(
+            json["comparison"].get(key).is_some(),
+            "comparison.{key} missing"
+        );
     }
     for key in ["integrate", "decompose", "recover", "identify", "plot"] {
         assert!(json["timings"][key].is_number(), "timings.{key} missing");
@@ -113,7 +122,11 @@ fn shortened_run_writes_every_output() {
         let terms = json["variables"][v.key()]["terms"].as_array().unwrap();
         // Over 1130 years the engine may stop early (unresolved long periods); the full
         // run is checked for the paper's counts in `titan_full_run_compact`.
-        assert!(!terms.is_empty() && terms.len() <= v.n_terms(), "{}", v.key());
+        assert!(
+            !terms.is_empty() && terms.len() <= v.n_terms(),
+            "{}",
+            v.key()
+        );
         for t in terms {
             for field in [
                 "frequency",
@@ -145,7 +158,11 @@ fn shortened_run_writes_every_output() {
     for p in pngs {
         let (w, h, ink) = ink_fraction(p);
         assert_eq!((w, h), (1400, 900), "{}", p.display());
-        assert!(ink > 0.02 && ink < 0.9, "{}: ink fraction {ink}", p.display());
+        assert!(
+            ink > 0.02 && ink < 0.9,
+            "{}: ink fraction {ink}",
+            p.display()
+        );
     }
 }
 
@@ -191,7 +208,11 @@ fn shortened_run_measures_phi_u_and_titan_orbital_period() {
         .iter()
         .find(|t| t.identification.label == "constant")
         .expect("constant in P");
-    assert!((constant.amplitude - 1.0).abs() < 1e-6, "{}", constant.amplitude);
+    assert!(
+        (constant.amplitude - 1.0).abs() < 1e-6,
+        "{}",
+        constant.amplitude
+    );
     // The strongest short period of P is Titan's orbital period λ6 (the paper's "15.6612
     // days" comes from its eq. k1 typo): within 0.01 day of 2π/λ6, with exact integers.
     let lambda6 = output.modes.iter().find(|m| m.name == "λ6").unwrap();
@@ -261,6 +282,10 @@ fn titan_full_run_compact() {
     for (i, name) in ["T_u", "T_v", "T_w"].iter().enumerate() {
         let paper = COMPTIT.periods_numerical_years[i];
         let rel = (measured[i] - paper) / paper;
-        assert!(rel.abs() < 2e-3, "{name} = {} vs paper {paper} ({rel:+.2e})", measured[i]);
+        assert!(
+            rel.abs() < 2e-3,
+            "{name} = {} vs paper {paper} ({rel:+.2e})",
+            measured[i]
+        );
     }
 }

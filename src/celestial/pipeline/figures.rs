@@ -97,13 +97,14 @@ pub fn spectrum_figure(
             path: path.display().to_string(),
             message: format!("no result for {}", variable.key()),
         })?;
-    let series = variable
-        .series(&output.run.series[1])
-        .map_err(|source| PipelineError::Engine {
-            stage: "figure series",
-            variable: variable.key(),
-            source,
-        })?;
+    let series =
+        variable
+            .series(&output.run.series[1])
+            .map_err(|source| PipelineError::Engine {
+                stage: "figure series",
+                variable: variable.key(),
+                source,
+            })?;
     let spectrum = amplitude_spectrum(&series, 1, 1);
     let lines: Vec<LineMarker> = result.decompositions[1]
         .terms

@@ -463,7 +463,14 @@ fn io_error(path: &Path, e: impl std::fmt::Display) -> PipelineError {
 /// The Titan orbit and, for the full theory, Rhea and Iapetus (for their modes).
 fn load_ephemerides(
     choice: &EphemerisChoice,
-) -> Result<(SeriesEphemeris, Option<SeriesEphemeris>, Option<SeriesEphemeris>), PipelineError> {
+) -> Result<
+    (
+        SeriesEphemeris,
+        Option<SeriesEphemeris>,
+        Option<SeriesEphemeris>,
+    ),
+    PipelineError,
+> {
     match choice {
         EphemerisChoice::Compact => Ok((compact::compact(), None, None)),
         EphemerisChoice::Tass(dir) => {
@@ -478,10 +485,7 @@ fn load_ephemerides(
 }
 
 /// Reads `manifest.json` and the samples of an earlier `naff titan integrate` run.
-fn read_run_directory(
-    dir: &Path,
-    model: &RotationModel,
-) -> Result<RunOutput, PipelineError> {
+fn read_run_directory(dir: &Path, model: &RotationModel) -> Result<RunOutput, PipelineError> {
     let bad = |reason: String| PipelineError::BadRunDirectory {
         path: dir.display().to_string(),
         reason,
@@ -505,7 +509,11 @@ fn read_run_directory(
         if name.is_empty() || decimation == 0 || !dt_years.is_finite() {
             return Err(bad(format!("manifest.json: bad file entry {f}")));
         }
-        series.push(SampleSeries::read_csv(&dir.join(name), decimation, dt_years)?);
+        series.push(SampleSeries::read_csv(
+            &dir.join(name),
+            decimation,
+            dt_years,
+        )?);
     }
     if series.len() != 2 {
         return Err(bad(format!(
@@ -517,7 +525,10 @@ fn read_run_directory(
         settings,
         coefficients: *model.coefficients(),
         variants: model.variants(),
-        ephemeris: manifest["ephemeris"].as_str().unwrap_or("unknown").to_string(),
+        ephemeris: manifest["ephemeris"]
+            .as_str()
+            .unwrap_or("unknown")
+            .to_string(),
         initial,
         steps: manifest["steps"].as_u64().unwrap_or(0),
         series,
@@ -553,7 +564,8 @@ pub fn decompose_all(run: &RunOutput) -> Result<Vec<[Decomposition; 2]>, Pipelin
                 .max_terms(n_terms)
                 .build(series.len())
                 .map_err(engine_error("plan", v))?;
-            plan.decompose(&series).map_err(engine_error("decomposition", v))
+            plan.decompose(&series)
+                .map_err(engine_error("decomposition", v))
         })
         .collect();
     let mut out = Vec::new();
@@ -576,16 +588,15 @@ fn table_phase(form: SeriesForm, cosine_phase_rad: f64) -> f64 {
     }
 }
 
-fn label_of(
-    identification: &Identification,
-    modes: &ModeSet,
-) -> TermLabel {
+fn label_of(identification: &Identification, modes: &ModeSet) -> TermLabel {
     use crate::identify::NameStyle;
     match &identification.best {
         Some(best) => TermLabel {
             status: identification.status.to_string(),
             label: best.label.clone(),
-            coefficients: best.combination.coefficients_by_name(modes, NameStyle::Unicode),
+            coefficients: best
+                .combination
+                .coefficients_by_name(modes, NameStyle::Unicode),
             residual_rad_per_year: Some(best.residual),
             tolerance_rad_per_year: Some(best.tolerance),
             cause: best.cause.clone(),
@@ -596,7 +607,9 @@ fn label_of(
                 .chain(identification.runners_up.iter().map(|c| (c, false)))
                 .map(|(c, same_class)| Alternative {
                     label: c.label.clone(),
-                    coefficients: c.combination.coefficients_by_name(modes, NameStyle::Unicode),
+                    coefficients: c
+                        .combination
+                        .coefficients_by_name(modes, NameStyle::Unicode),
                     residual_rad_per_year: c.residual,
                     same_class,
                 })
@@ -730,13 +743,13 @@ pub fn run(
         })?;
     let mut aliases = Vec::new();
     for (v, d) in Variable::ALL.iter().zip(&decompositions) {
-        aliases.push(
-            recover(&d[0], &d[1], &alias_options).map_err(|source| PipelineError::Engine {
+        aliases.push(recover(&d[0], &d[1], &alias_options).map_err(|source| {
+            PipelineError::Engine {
                 stage: "two-sample recovery",
                 variable: v.key(),
                 source,
-            })?,
-        );
+            }
+        })?);
     }
     let n_short: usize = aliases
         .iter()

@@ -25,12 +25,22 @@ struct Candidate<'a> {
     term: &'a SeriesTerm,
 }
 
-fn candidates<'a>(eph: &'a SeriesEphemeris, label: &str, z: bool, zeta: bool, lambda: bool) -> Vec<Candidate<'a>> {
+fn candidates<'a>(
+    eph: &'a SeriesEphemeris,
+    label: &str,
+    z: bool,
+    zeta: bool,
+    lambda: bool,
+) -> Vec<Candidate<'a>> {
     let mut out = Vec::new();
     let mut push = |name: &str, terms: &'a [SeriesTerm]| {
         for (i, term) in terms.iter().enumerate() {
             out.push(Candidate {
-                what: format!("{label}: {name} term {} of satellite {}", i + 1, eph.satellite),
+                what: format!(
+                    "{label}: {name} term {} of satellite {}",
+                    i + 1,
+                    eph.satellite
+                ),
                 term,
             });
         }
@@ -84,7 +94,9 @@ pub fn orbital_modes(
             Some((f, s)) => (f, s, false),
             None => (
                 selector(mode),
-                format!("not in the `{name}` ephemeris: the built-in printed value (Table propmodes)"),
+                format!(
+                    "not in the `{name}` ephemeris: the built-in printed value (Table propmodes)"
+                ),
                 true,
             ),
         };

@@ -230,7 +230,10 @@ pub fn tables_text(output: &PipelineOutput) -> String {
             b.period()
         );
     }
-    for (h, table) in [(1, &paper_results::PTITS1_H1), (2, &paper_results::PTITS1_H2)] {
+    for (h, table) in [
+        (1, &paper_results::PTITS1_H1),
+        (2, &paper_results::PTITS1_H2),
+    ] {
         for row in table.terms {
             let _ = writeln!(
                 s,
@@ -242,7 +245,10 @@ pub fn tables_text(output: &PipelineOutput) -> String {
     s.push('\n');
 
     // Proper modes.
-    let _ = writeln!(s, "Proper modes of the system (this run; paper's Table propmodes)");
+    let _ = writeln!(
+        s,
+        "Proper modes of the system (this run; paper's Table propmodes)"
+    );
     let _ = writeln!(
         s,
         "{:<4} {:>16} {:>16} {:>16} {:>16}  source",
@@ -255,7 +261,11 @@ pub fn tables_text(output: &PipelineOutput) -> String {
         } else {
             format!("{period_years:.5} years")
         };
-        let unit = if paper.period_in_days { "days" } else { "years" };
+        let unit = if paper.period_in_days {
+            "days"
+        } else {
+            "years"
+        };
         let _ = writeln!(
             s,
             "{:<4} {:>16.8} {:>16.8} {:>16} {:>16}  {}",
@@ -442,7 +452,10 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
     // Comparison table.
     let c = &output.comparison;
     let paper = paper_results::comparison_for(st.c_over_mr2);
-    let _ = writeln!(s, "## Comparison between the analytical and numerical results\n");
+    let _ = writeln!(
+        s,
+        "## Comparison between the analytical and numerical results\n"
+    );
     let _ = writeln!(
         s,
         "| Parameter | paper analytical | this run analytical (App. B printed / exact) | paper numerical | this run numerical | difference from paper numerical |"
@@ -500,7 +513,10 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
 
     // Proper modes.
     let _ = writeln!(s, "## Proper modes\n");
-    let _ = writeln!(s, "| mode | paper ν (rad/yr) | this run ν (rad/yr) | relative difference | source |");
+    let _ = writeln!(
+        s,
+        "| mode | paper ν (rad/yr) | this run ν (rad/yr) | relative difference | source |"
+    );
     let _ = writeln!(s, "|---|---|---|---|---|");
     for (m, p) in output.modes.iter().zip(paper_results::PROPER_MODES.iter()) {
         let paper_f = if p.name.starts_with('φ') && ["φu", "φv", "φw"].contains(&p.name) {
@@ -526,7 +542,10 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
     let mut unknown_identified = Vec::new();
     let mut amplitude_outliers = Vec::new();
     let mut missing = Vec::new();
-    let _ = writeln!(s, "## Tables P, R, ηq + iξq, σ, ρ, K side by side (phases at J1980)\n");
+    let _ = writeln!(
+        s,
+        "## Tables P, R, ηq + iξq, σ, ρ, K side by side (phases at J1980)\n"
+    );
     for v in &output.variables {
         let table = v.variable.paper_table();
         let _ = writeln!(
@@ -553,7 +572,13 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
                     paper_period_text(p),
                     p.label
                 );
-                missing.push(format!("{} row {} ({}, T = {})", table.key, p.number, p.label, paper_period_text(p)));
+                missing.push(format!(
+                    "{} row {} ({}, T = {})",
+                    table.key,
+                    p.number,
+                    p.label,
+                    paper_period_text(p)
+                ));
                 continue;
             };
             let t = &v.terms[i];
@@ -676,10 +701,18 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
         &amplitude_outliers,
         "None.",
     );
-    list(&mut s, "Paper rows not found in this run", &missing, "None.");
+    list(
+        &mut s,
+        "Paper rows not found in this run",
+        &missing,
+        "None.",
+    );
 
     // Short periods.
-    let _ = writeln!(s, "## Recovered short periods (two samples, eqs. nu1–k1 with the k1 prefactor corrected)\n");
+    let _ = writeln!(
+        s,
+        "## Recovered short periods (two samples, eqs. nu1–k1 with the k1 prefactor corrected)\n"
+    );
     let _ = writeln!(s, "| variable | amp. | detected T h1 (y) | detected T h2 (y) | true T (days) | k1 | k2 | k1 residual | ident. |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
     for v in &output.variables {
@@ -704,7 +737,10 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
     s.push('\n');
 
     // Plain statements.
-    let _ = writeln!(s, "## Where and why this reproduction differs from the paper\n");
+    let _ = writeln!(
+        s,
+        "## Where and why this reproduction differs from the paper\n"
+    );
     let fallback: Vec<&str> = output
         .modes
         .iter()

@@ -42,7 +42,10 @@ pub fn variant_settings(
     };
     out.push((
         "distance factor".into(),
-        format!("{:?} instead of {:?}", s.variants.distance_factor, base.variants.distance_factor),
+        format!(
+            "{:?} instead of {:?}",
+            s.variants.distance_factor, base.variants.distance_factor
+        ),
         s,
     ));
     let mut s = quiet(base.clone());
@@ -52,7 +55,10 @@ pub fn variant_settings(
     };
     out.push((
         "free-rotation term".into(),
-        format!("{:?} instead of {:?}", s.variants.free_rotation, base.variants.free_rotation),
+        format!(
+            "{:?} instead of {:?}",
+            s.variants.free_rotation, base.variants.free_rotation
+        ),
         s,
     ));
     let mut s = quiet(base.clone());
@@ -112,27 +118,26 @@ fn amplitudes(output: &PipelineOutput) -> Vec<(String, u32, String, f64)> {
 }
 
 /// Runs every variant (two at a time on rayon's pool) and returns their results.
-pub fn run_variants(
-    base: &PipelineSettings,
-    tass_dir: Option<PathBuf>,
-) -> Vec<VariantResult> {
+pub fn run_variants(base: &PipelineSettings, tass_dir: Option<PathBuf>) -> Vec<VariantResult> {
     use rayon::prelude::*;
     variant_settings(base, tass_dir)
         .into_par_iter()
-        .map(|(name, description, settings)| match run(&settings, &mut |_| {}) {
-            Ok(o) => VariantResult {
-                name,
-                description,
-                amplitudes: amplitudes(&o),
-                comparison: Ok(o.comparison),
+        .map(
+            |(name, description, settings)| match run(&settings, &mut |_| {}) {
+                Ok(o) => VariantResult {
+                    name,
+                    description,
+                    amplitudes: amplitudes(&o),
+                    comparison: Ok(o.comparison),
+                },
+                Err(e) => VariantResult {
+                    name,
+                    description,
+                    comparison: Err(e.to_string()),
+                    amplitudes: Vec::new(),
+                },
             },
-            Err(e) => VariantResult {
-                name,
-                description,
-                comparison: Err(e.to_string()),
-                amplitudes: Vec::new(),
-            },
-        })
+        )
         .collect()
 }
 
@@ -145,14 +150,21 @@ pub fn variants_markdown(base: &PipelineOutput, variants: &[VariantResult]) -> S
         s,
         "Each variant switches one modelling choice of this run. Columns: the change of each comparison figure, then the paper rows whose amplitude moves by more than 5% (relative to this run).\n"
     );
-    let _ = writeln!(s, "| variant | ΔK* (%) | Δε (′) | ΔT_u (%) | ΔT_v (%) | ΔT_w (%) | amplitudes moved > 5% |");
+    let _ = writeln!(
+        s,
+        "| variant | ΔK* (%) | Δε (′) | ΔT_u (%) | ΔT_v (%) | ΔT_w (%) | amplitudes moved > 5% |"
+    );
     let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     let b = &base.comparison;
     let base_amp = amplitudes(base);
     for v in variants {
         match &v.comparison {
             Err(e) => {
-                let _ = writeln!(s, "| {} ({}) | failed: {e} | | | | | |", v.name, v.description);
+                let _ = writeln!(
+                    s,
+                    "| {} ({}) | failed: {e} | | | | | |",
+                    v.name, v.description
+                );
             }
             Ok(c) => {
                 let pct = |x: f64, y: f64| 100.0 * (x - y) / y;
@@ -160,9 +172,7 @@ pub fn variants_markdown(base: &PipelineOutput, variants: &[VariantResult]) -> S
                     .amplitudes
                     .iter()
                     .filter_map(|(key, row, label, a)| {
-                        let base = base_amp
-                            .iter()
-                            .find(|(k, r, _, _)| k == key && r == row)?;
+                        let base = base_amp.iter().find(|(k, r, _, _)| k == key && r == row)?;
                         let d = (a - base.3) / base.3;
                         (d.abs() > 0.05).then(|| format!("{key} {row} {label} {:+.0}%", 100.0 * d))
                     })

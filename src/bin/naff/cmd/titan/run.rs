@@ -127,7 +127,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let bar = if args.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
     } else {
-        let bar = ProgressBar::with_draw_target(Some(settings.run.total_steps()), ProgressDrawTarget::stderr());
+        let bar = ProgressBar::with_draw_target(
+            Some(settings.run.total_steps()),
+            ProgressDrawTarget::stderr(),
+        );
         bar.set_style(
             ProgressStyle::with_template(
                 "{spinner} integrating [{bar:40}] {percent:>3}% {human_pos}/{human_len} steps, {elapsed} (eta {eta})",
@@ -170,7 +173,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
         std::fs::write(&path, report)
             .map_err(|e| CliError::data(format!("{}: {e}", path.display())))?;
         if !quiet {
-            eprintln!("  variants {:>7.2} s  {} variant runs", started.elapsed().as_secs_f64(), results.len());
+            eprintln!(
+                "  variants {:>7.2} s  {} variant runs",
+                started.elapsed().as_secs_f64(),
+                results.len()
+            );
             println!("{section}");
         }
     }
