@@ -754,6 +754,26 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
         "Free librations (φu, φv, φw and every combination containing them): their amplitudes and phases are set by the initial conditions (Table condini1, K0 from eq. hs with the factor I that eq. kzero lacks) and the start epoch, not by the dynamics, so they are expected to differ from the paper more than the forced terms (Φ6, Φ8, λ9 …), whose phases agree to a fraction of a degree. See the variant runs for how much each choice moves them.".to_string(),
         "Table ρ row 14 is printed as φv − 3Φ6, the same label as row 7; its period 61.714 y is 2φv − 3Φ6 (paper typo), so that row is listed as a disagreement.".to_string(),
     ];
+    // The free-libration amplitudes set every term ∝ √U, √V, √W (d'Alembert): the ratio
+    // run/paper of the dominant free term, and its square for the V-terms, is the evidence.
+    let ratio = |v: Variable, label: &str| {
+        let result = output.variables.iter().find(|x| x.variable == v)?;
+        let table = v.paper_table();
+        match_rows(table, result, &modes)
+            .into_iter()
+            .find(|m| m.paper.label == label)
+            .and_then(|m| m.run_index.map(|i| result.terms[i].amplitude / m.paper.amplitude))
+    };
+    if let (Some(rv), Some(rw), Some(ru)) = (
+        ratio(Variable::Rho, "φv"),
+        ratio(Variable::EtaXi, "φw"),
+        ratio(Variable::Sigma, "φu"),
+    ) {
+        notes.push(format!(
+            "Free-libration amplitudes, run/paper: φu in σ {ru:.3}, φv in ρ {rv:.3}, φw in ηq + iξq {rw:.3}. Terms ∝ V (2φv, 2φv − kΦ6) should then scale by ≈ {:.3} and terms ∝ √V by ≈ {rv:.3}: the amplitude differences of those rows listed above follow from the free amplitudes (initial conditions), not from the forced dynamics.",
+            rv * rv
+        ));
+    }
     if output.run.ephemeris == "compact" {
         notes.push("The `compact` ephemeris is a truncation of TASS1.7 (terms ≥ 1e-5): forced terms from the dropped orbital terms are missing or weaker, and the mean inclination and K* move with the orbit; run with `--ephemeris tass:DIR` for the full theory.".into());
     }
