@@ -289,3 +289,64 @@ fn titan_full_run_compact() {
         );
     }
 }
+
+#[test]
+fn bad_settings_and_run_directories_are_structured_errors() {
+    use naff::celestial::pipeline::{EphemerisChoice, PipelineError};
+    assert!(matches!(
+        EphemerisChoice::parse("tass:"),
+        Err(PipelineError::InvalidSetting {
+            name: "ephemeris",
+            ..
+        })
+    ));
+    assert_eq!(
+        EphemerisChoice::parse("tass:/data").unwrap(),
+        EphemerisChoice::Tass("/data".into())
+    );
+    let bad = PipelineSettings {
+        c_over_mr2: 1.5,
+        ..Default::default()
+    };
+    let err = pipeline::run(&bad, &mut |_| {}).unwrap_err();
+    assert!(err.to_string().contains("c_over_mr2 = 1.5"), "{err}");
+    let empty = tempfile::tempdir().unwrap();
+    let from = PipelineSettings {
+        from_dir: Some(empty.path().to_path_buf()),
+        figures: false,
+        ..Default::default()
+    };
+    let err = pipeline::run(&from, &mut |_| {}).unwrap_err();
+    assert!(matches!(err, PipelineError::Io { .. }), "{err}");
+    assert!(err.to_string().contains("manifest.json"), "{err}");
+}
+
+#[test]
+fn reusing_the_shortened_run_directory_gives_the_same_tables() {
+    let (output, dir) = shortened();
+    let again = pipeline::run(
+        &PipelineSettings {
+            from_dir: Some(dir.path().join("integration")),
+            figures: false,
+            ..Default::default()
+        },
+        &mut |_| {},
+    )
+    .unwrap();
+    // The CSV round trip keeps 17 significant digits: identical decompositions.
+    let c = (&output.comparison, &again.comparison);
+    assert_eq!(c.0.t_u_years, c.1.t_u_years);
+    assert_eq!(c.0.k_star_rad, c.1.k_star_rad);
+    // A different C/MR² is refused: the samples were integrated with 0.31.
+    let err = pipeline::run(
+        &PipelineSettings {
+            from_dir: Some(dir.path().join("integration")),
+            c_over_mr2: 0.35,
+            figures: false,
+            ..Default::default()
+        },
+        &mut |_| {},
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("another C/MR²"), "{err}");
+}

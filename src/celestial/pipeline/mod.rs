@@ -498,6 +498,19 @@ fn read_run_directory(dir: &Path, model: &RotationModel) -> Result<RunOutput, Pi
         .map_err(|e| bad(format!("manifest.json settings: {e}")))?;
     let initial = serde_json::from_value(manifest["initial"].clone())
         .map_err(|e| bad(format!("manifest.json initial: {e}")))?;
+    // The run must have been made with this C/MR² (γ1 = J2·MR²/C, eq. gamma1): compare
+    // the manifest's γ1 with the model's.
+    let gamma1 = manifest["coefficients"]["gamma1"]
+        .as_f64()
+        .unwrap_or(f64::NAN);
+    let expected = model.coefficients().gamma1;
+    if (gamma1 - expected).abs() > 1e-12 * expected.abs() {
+        return Err(bad(format!(
+            "manifest.json: coefficients.gamma1 = {gamma1} but C/MR² of this run gives {expected}: the run was made with another C/MR²"
+        )));
+    }
+    let variants = serde_json::from_value(manifest["variants"].clone())
+        .map_err(|e| bad(format!("manifest.json variants: {e}")))?;
     let files = manifest["files"]
         .as_array()
         .ok_or_else(|| bad("manifest.json has no `files` list".into()))?;
@@ -524,7 +537,7 @@ fn read_run_directory(dir: &Path, model: &RotationModel) -> Result<RunOutput, Pi
     Ok(RunOutput {
         settings,
         coefficients: *model.coefficients(),
-        variants: model.variants(),
+        variants,
         ephemeris: manifest["ephemeris"]
             .as_str()
             .unwrap_or("unknown")

@@ -762,7 +762,10 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
         match_rows(table, result, &modes)
             .into_iter()
             .find(|m| m.paper.label == label)
-            .and_then(|m| m.run_index.map(|i| result.terms[i].amplitude / m.paper.amplitude))
+            .and_then(|m| {
+                m.run_index
+                    .map(|i| result.terms[i].amplitude / m.paper.amplitude)
+            })
     };
     if let (Some(rv), Some(rw), Some(ru)) = (
         ratio(Variable::Rho, "φv"),
