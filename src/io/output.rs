@@ -222,9 +222,11 @@ pub struct DecompositionJson {
     pub refinement: RefinementJson,
     /// Whether the final least-squares polish was applied.
     pub polished: bool,
-    /// RMS of the residual.
+    /// RMS of the residual (null if not finite).
+    #[serde(with = "nan_as_null")]
     pub residual_rms: f64,
-    /// RMS of the input.
+    /// RMS of the input (null if not finite).
+    #[serde(with = "nan_as_null")]
     pub signal_rms: f64,
     /// The terms.
     pub terms: Vec<TermJson>,
@@ -255,8 +257,26 @@ pub struct RefinementJson {
     pub iterations: usize,
     /// `converged`, `iteration_cap` or `disabled`.
     pub stop: String,
-    /// Largest frequency change in the last pass, rad per time unit.
+    /// Largest frequency change in the last pass, rad per time unit (null if not finite).
+    #[serde(with = "nan_as_null")]
     pub last_max_shift: f64,
+}
+
+/// JSON has no NaN or infinity: such a number is written as `null` and read back as NaN.
+mod nan_as_null {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if x.is_finite() {
+            s.serialize_f64(*x)
+        } else {
+            s.serialize_none()
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+    }
 }
 
 /// One term. Non-finite numbers (a period of a zero frequency, an unknown σ) are `null`.
@@ -894,6 +914,15 @@ mod tests {
             assert_eq!(b.refinement, d.refinement);
             assert!(b.terms[1].frequency_sigma.is_nan());
         }
+        // Non-finite summary numbers survive as null.
+        let mut odd = d.clone();
+        odd.residual_rms = f64::NAN;
+        let mut buf = Vec::new();
+        write_json(&mut buf, &[report(&odd, SeriesForm::Cos)]).unwrap();
+        let text = String::from_utf8(buf).unwrap();
+        assert!(text.contains("\"residual_rms\": null"), "{text}");
+        let back = parse_decompositions_json("mem", &text).unwrap();
+        assert!(back[0].decomposition.residual_rms.is_nan());
     }
 
     #[test]
