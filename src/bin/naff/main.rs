@@ -3,14 +3,26 @@
 //! Exit codes: 0 on success, 2 on usage errors, 1 on data errors. A broken pipe is not an
 //! error.
 
+mod args;
 mod cmd;
 mod error;
 
 use clap::{Parser, Subcommand};
 
+const CONVENTIONS: &str = "\
+Conventions: frequencies are angular, in rad per time unit of the input (also given in
+cycles); real series are cosine series Σ A cos(νt + φ) with ν ≥ 0, complex series are
+Σ A exp(i(νt + φ)); phases refer to t = 0 unless --phase-origin says otherwise.
+Columns are chosen by header name or by 1-based number.
+
+Exit codes: 0 success, 2 usage error, 1 data error. A closed output pipe is not an error.
+
+Example:
+  naff decompose orbit.csv --time t --column x --terms 10 --format json";
+
 /// Frequency analysis of time series by Laskar's NAFF method.
 #[derive(Parser, Debug)]
-#[command(name = "naff", version, about, long_about = None)]
+#[command(name = "naff", version, about, long_about = None, after_help = CONVENTIONS)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -35,10 +47,22 @@ enum Command {
 fn main() {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
-        Err(e) => {
-            // clap prints help/version to stdout with exit 0, usage errors with exit 2.
+        Err(e) if !e.use_stderr() => {
+            // --help and --version go to stdout with exit 0.
             let _ = e.print();
-            std::process::exit(if e.use_stderr() { 2 } else { 0 });
+            std::process::exit(0);
+        }
+        Err(e) => {
+            // A usage error is one line (clap's first paragraph, joined), exit 2.
+            let rendered = e.render().to_string();
+            let line: Vec<&str> = rendered
+                .lines()
+                .map(str::trim)
+                .skip_while(|l| l.is_empty())
+                .take_while(|l| !l.is_empty() && !l.starts_with("Usage:"))
+                .collect();
+            eprintln!("naff: {}", line.join(" ").trim_start_matches("error: "));
+            std::process::exit(2);
         }
     };
     let result = match cli.command {
