@@ -192,6 +192,8 @@ pub(crate) fn run(naff: &Naff, series: &Series) -> Result<Decomposition> {
     let mut first_peak = None;
     let mut leak = 0.0;
     let mut stop = StopReason::MaxTerms;
+    // The number of terms at the last clean-up re-refinement (see below).
+    let mut cleaned_at = None;
     let first_accept = if opts.max_refinement_iterations == 0 {
         FINAL_ACCEPT_BINS
     } else {
@@ -233,6 +235,35 @@ pub(crate) fn run(naff: &Naff, series: &Series) -> Result<Decomposition> {
                 projection: r.data_projection,
             }
         };
+        // A peak inside the main lobe of a term already found may be the first-pass error of
+        // that term (refined while later lines still leaked into it) rather than a line.
+        // Re-refine everything found so far, start again from the true residual, and look
+        // again; a real close line survives this, an artefact does not.
+        let cluster_radius = 2.0 * (opts.window_order as f64 + 1.0) * bin;
+        if cleaned_at != Some(found.len())
+            && found
+                .iter()
+                .any(|f| (f.omega - candidate.omega).abs() < cluster_radius)
+        {
+            cleaned_at = Some(found.len());
+            rerefine(
+                naff,
+                &projector,
+                window,
+                real,
+                bin,
+                &mut found,
+                &mut components,
+            );
+            spectrum.reset(
+                naff.spectrum_plan(),
+                window,
+                &residual(series, &components),
+                &components,
+            );
+            leak = 0.0;
+            continue;
+        }
         if let Some(f) = found
             .iter()
             .find(|f| (f.omega - candidate.omega).abs() < opts.duplicate_tolerance * bin)
@@ -295,7 +326,9 @@ pub(crate) fn run(naff: &Naff, series: &Series) -> Result<Decomposition> {
         &mut found,
         &mut components,
     );
-    if refinement.stop == RefinementStop::IterationCap {
+    if refinement.stop == RefinementStop::IterationCap
+        && refinement.iterations == opts.max_refinement_iterations
+    {
         if let Some(joint) =
             crate::polish::weighted_least_squares(series, &components, window, &projector)
         {

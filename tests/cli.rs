@@ -849,7 +849,6 @@ fn modes_identify_each_term_in_json_and_table() {
 /// line) is accepted, re-refinement hits its cap, and the 0.3 line's amplitude is off by
 /// 6e-7.
 #[test]
-#[ignore = "engine bug reported to the lead: default --terms degrades exact lines"]
 fn default_term_limit_keeps_exact_lines_exact() {
     let path = fixture("two_tones.csv");
     let out = Naff::new()

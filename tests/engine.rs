@@ -272,3 +272,21 @@ fn batch_matches_one_by_one() {
         assert_eq!(naff.decompose(s).unwrap(), b.unwrap());
     }
 }
+
+/// Regression: with the default term limit (20) on a two-line signal, the first-pass error
+/// of the strong line (refined while the other line still leaked into it) was taken as a
+/// third line 0.93 bins away, and re-refinement of the artificial close pair degraded both.
+#[test]
+fn spare_term_budget_adds_no_artefact_next_to_a_strong_line() {
+    let x: Vec<f64> = (0..512)
+        .map(|n| {
+            let t = 0.5 * n as f64;
+            (0.3 * t + 0.5).cos() + 0.25 * (1.1 * t - 1.0).cos()
+        })
+        .collect();
+    let d = naff::decompose(&Series::real(x, 0.5, 0.0).unwrap(), Naff::builder()).unwrap();
+    assert_eq!(d.terms.len(), 2, "{:?}", d.stop_reason);
+    assert!((d.terms[0].frequency - 0.3).abs() < 1e-14);
+    assert!((d.terms[0].amplitude - 1.0).abs() < 1e-12);
+    assert!((d.terms[1].frequency - 1.1).abs() < 1e-14);
+}

@@ -383,7 +383,9 @@ impl DecompositionJson {
                 stop: match d.refinement.stop {
                     RefinementStop::Converged => "converged",
                     RefinementStop::IterationCap => "iteration_cap",
+                    RefinementStop::ConvergedJointly => "converged_jointly",
                     RefinementStop::Disabled => "disabled",
+                    _ => "unknown",
                 }
                 .to_string(),
                 last_max_shift: d.refinement.last_max_shift,
@@ -478,6 +480,7 @@ impl DecompositionJson {
         let stop = match self.refinement.stop.as_str() {
             "converged" => RefinementStop::Converged,
             "iteration_cap" => RefinementStop::IterationCap,
+            "converged_jointly" => RefinementStop::ConvergedJointly,
             "disabled" => RefinementStop::Disabled,
             other => return Err(bad(format!("unknown refinement stop {other:?}"))),
         };
