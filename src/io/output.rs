@@ -385,7 +385,6 @@ impl DecompositionJson {
                     RefinementStop::IterationCap => "iteration_cap",
                     RefinementStop::ConvergedJointly => "converged_jointly",
                     RefinementStop::Disabled => "disabled",
-                    _ => "unknown",
                 }
                 .to_string(),
                 last_max_shift: d.refinement.last_max_shift,
