@@ -481,6 +481,10 @@ fn short_run_writes_samples_and_manifest() {
     let back =
         run::SampleSeries::read_csv(&dir.path().join("samples_864.csv"), 864, s.dt_years).unwrap();
     assert_eq!(&back, s);
+    let stored = run::read_run_dir(dir.path()).unwrap();
+    assert_eq!(stored.settings, settings);
+    assert_eq!(stored.ephemeris, "circular");
+    assert_eq!(stored.series, out.series);
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("manifest.json")).unwrap())
             .unwrap();

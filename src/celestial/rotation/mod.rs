@@ -30,6 +30,9 @@
 //! let every_864 = output.series(864).expect("decimation 864 was requested");
 //! let sigma = every_864.column(Column::Sigma); // dt = every_864.dt_years, t0 = −4500
 //! output.write_to_dir("titan-integration")?; // samples_848.csv, samples_864.csv, manifest.json
+//! // Later, without integrating again:
+//! let stored = naff::celestial::rotation::read_run_dir("titan-integration")?;
+//! assert_eq!(stored.series(864), Some(every_864));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -46,8 +49,9 @@ pub use hamiltonian::{
     RotationModel, RotationState, STATE_DIMENSION,
 };
 pub use run::{
-    initial_conditions, integrate, Column, InitialConditionSettings, InitialConditions,
-    ObliquityFormula, Progress, RunOutput, RunSettings, Sample, SampleSeries,
+    initial_conditions, integrate, read_run_dir, Column, InitialConditionSettings,
+    InitialConditions, ObliquityFormula, Progress, RunOutput, RunSettings, Sample, SampleSeries,
+    StoredRun,
 };
 pub use stability::{free_libration_frequencies, FloquetOptions, FreeLibrations};
 pub use system::{spin_phase, DirectOrbit, GridOrbit, OrbitSource, RotationSystem};

@@ -526,6 +526,76 @@ impl RunOutput {
     }
 }
 
+/// A run read back from an output directory written by [`RunOutput::write_to_dir`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct StoredRun {
+    /// The settings, from `manifest.json`.
+    pub settings: RunSettings,
+    /// The orbit source's name, from `manifest.json`.
+    pub ephemeris: String,
+    /// One series per file listed in the manifest, in its order.
+    pub series: Vec<SampleSeries>,
+}
+
+impl StoredRun {
+    /// The series of decimation D.
+    pub fn series(&self, decimation: usize) -> Option<&SampleSeries> {
+        self.series.iter().find(|s| s.decimation == decimation)
+    }
+}
+
+/// Reads `manifest.json` and the sample files it lists from `dir`, so that a long run
+/// can be analysed again without integrating it again.
+pub fn read_run_dir(dir: impl AsRef<Path>) -> Result<StoredRun, RotationError> {
+    let dir = dir.as_ref();
+    let path = dir.join("manifest.json");
+    let shown = path.display().to_string();
+    let bad = |column: &str, message: String| RotationError::BadSamples {
+        path: shown.clone(),
+        row: 0,
+        column: column.to_owned(),
+        message,
+    };
+    let text = std::fs::read_to_string(&path).map_err(|e| RotationError::Io {
+        path: shown.clone(),
+        message: e.to_string(),
+    })?;
+    let manifest: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| bad("manifest", e.to_string()))?;
+    let settings: RunSettings = serde_json::from_value(manifest["settings"].clone())
+        .map_err(|e| bad("settings", e.to_string()))?;
+    let ephemeris = manifest["ephemeris"]
+        .as_str()
+        .ok_or_else(|| bad("ephemeris", "missing".into()))?
+        .to_owned();
+    let files = manifest["files"]
+        .as_array()
+        .ok_or_else(|| bad("files", "missing".into()))?;
+    let mut series = Vec::with_capacity(files.len());
+    for file in files {
+        let name = file["file"]
+            .as_str()
+            .ok_or_else(|| bad("files.file", format!("{file}")))?;
+        let decimation = file["decimation"]
+            .as_u64()
+            .ok_or_else(|| bad("files.decimation", format!("{file}")))?
+            as usize;
+        let dt_years = file["dt_years"]
+            .as_f64()
+            .ok_or_else(|| bad("files.dt_years", format!("{file}")))?;
+        series.push(SampleSeries::read_csv(
+            &dir.join(name),
+            decimation,
+            dt_years,
+        )?);
+    }
+    Ok(StoredRun {
+        settings,
+        ephemeris,
+        series,
+    })
+}
+
 fn sample<O: OrbitSource>(system: &mut RotationSystem<O>, t: f64, y: &[f64]) -> Sample {
     let model = *system.model();
     let orbit = system.orbit(t);
