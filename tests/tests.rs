@@ -6,5 +6,6 @@ mod engine;
 mod ephemeris;
 mod identify;
 mod ode;
+mod rotation;
 mod signals;
 mod util;
