@@ -31,6 +31,33 @@ impl Default for AbmOptions {
     }
 }
 
+/// `acc += Σ_i coefficients[i] · window[i·D .. (i+1)·D]`, with the dimension known at
+/// compile time for the common sizes so the inner loop is unrolled.
+fn combine(acc: &mut [f64], coefficients: &[f64], window: &[f64]) {
+    fn fixed<const D: usize>(acc: &mut [f64], coefficients: &[f64], window: &[f64]) {
+        let acc: &mut [f64; D] = acc.try_into().expect("dimension D");
+        for (&c, f) in coefficients.iter().zip(window.chunks_exact(D)) {
+            let f: &[f64; D] = f.try_into().expect("dimension D");
+            for d in 0..D {
+                acc[d] += c * f[d];
+            }
+        }
+    }
+    match acc.len() {
+        1 => fixed::<1>(acc, coefficients, window),
+        2 => fixed::<2>(acc, coefficients, window),
+        4 => fixed::<4>(acc, coefficients, window),
+        6 => fixed::<6>(acc, coefficients, window),
+        dim => {
+            for (&c, f) in coefficients.iter().zip(window.chunks_exact(dim)) {
+                for (a, &fi) in acc.iter_mut().zip(f) {
+                    *a += c * fi;
+                }
+            }
+        }
+    }
+}
+
 /// A constant-step Adams–Bashforth–Moulton integrator bound to one system.
 ///
 /// Time after `n` steps is `t0 + n·h` (computed from the step count, so it does not
@@ -46,11 +73,18 @@ pub struct Abm<S: OdeSystem> {
     y: Vec<f64>,
     compensation: Vec<f64>,
     compensated: bool,
-    /// Ring of the last `order` derivatives: slot `(newest + order - j) % order` is f_{n-j}.
+    /// Ring of the last `order` derivatives, stored twice (slot `s` at `s` and `s + order`)
+    /// so that the last `order` of them are always contiguous, oldest first, at slots
+    /// `newest + 1 ..= newest + order`: the step needs no modulo per slot.
     history: Vec<f64>,
     newest: usize,
+    /// Adams–Bashforth coefficients in window order: `predictor[i]` multiplies the i-th
+    /// oldest of the last `order` derivatives (f_{n−order+1+i}).
     predictor: Vec<f64>,
+    /// Adams–Moulton coefficients in the same window order (entry 0, f_{n−order+1}, is 0),
+    /// and the coefficient of the predicted derivative.
     corrector: Vec<f64>,
+    corrector_new: f64,
     y_predicted: Vec<f64>,
     f_new: Vec<f64>,
     increment: Vec<f64>,
@@ -94,10 +128,16 @@ impl<S: OdeSystem> Abm<S> {
             });
         }
         options.starter.validate()?;
-        let predictor = adams_bashforth(order).iter().map(|r| r.to_f64()).collect();
-        let corrector = adams_moulton(order).iter().map(|r| r.to_f64()).collect();
+        let ab: Vec<f64> = adams_bashforth(order).iter().map(|r| r.to_f64()).collect();
+        let am: Vec<f64> = adams_moulton(order).iter().map(|r| r.to_f64()).collect();
+        // ab[j] multiplies f_{n−j}; am[0] multiplies f_{n+1}, am[j] f_{n+1−j}.
+        let predictor = (0..order).map(|i| ab[order - 1 - i]).collect();
+        let corrector = (0..order)
+            .map(|i| if i == 0 { 0.0 } else { am[order - i] })
+            .collect();
+        let corrector_new = am[0];
 
-        let mut history = vec![0.0; order * dim];
+        let mut history = vec![0.0; 2 * order * dim];
         let mut y = y0.to_vec();
         let mut f = vec![0.0; dim];
         let sub_h = h / options.starter.substeps as f64;
@@ -120,6 +160,7 @@ impl<S: OdeSystem> Abm<S> {
                 return Err(OdeError::NonFiniteDerivative { index, t });
             }
             history[n * dim..(n + 1) * dim].copy_from_slice(&f);
+            history[(n + order) * dim..(n + order + 1) * dim].copy_from_slice(&f);
         }
         Ok(Abm {
             system,
@@ -135,6 +176,7 @@ impl<S: OdeSystem> Abm<S> {
             newest: order - 1,
             predictor,
             corrector,
+            corrector_new,
             y_predicted: vec![0.0; dim],
             f_new: vec![0.0; dim],
             increment: vec![0.0; dim],
@@ -148,52 +190,63 @@ impl<S: OdeSystem> Abm<S> {
         let k = self.order;
         let t_new = self.t0 + (self.steps + 1) as f64 * self.h;
         let h = self.h;
-
+        let first = (self.newest + 1) * dim;
         // P: y_p = y_n + h Σ_j β_j f_{n-j}
         self.increment.fill(0.0);
-        for (j, &beta) in self.predictor.iter().enumerate() {
-            let slot = (self.newest + k - j) % k;
-            let f = &self.history[slot * dim..(slot + 1) * dim];
-            for (acc, &fi) in self.increment.iter_mut().zip(f) {
-                *acc += beta * fi;
-            }
-        }
-        for i in 0..dim {
-            self.y_predicted[i] = self.y[i] + (h * self.increment[i] - self.compensation[i]);
+        combine(
+            &mut self.increment,
+            &self.predictor,
+            &self.history[first..first + k * dim],
+        );
+        for ((p, &y), (&inc, &c)) in self
+            .y_predicted
+            .iter_mut()
+            .zip(&self.y)
+            .zip(self.increment.iter().zip(&self.compensation))
+        {
+            *p = y + (h * inc - c);
         }
         // E
         self.system
             .derivatives(t_new, &self.y_predicted, &mut self.f_new);
         // C: y_{n+1} = y_n + h (β*_0 f_p + Σ_{j≥1} β*_j f_{n+1-j})
-        let beta0 = self.corrector[0];
         for (acc, &fp) in self.increment.iter_mut().zip(&self.f_new) {
-            *acc = beta0 * fp;
+            *acc = self.corrector_new * fp;
         }
-        for (j, &beta) in self.corrector.iter().enumerate().skip(1) {
-            let slot = (self.newest + k + 1 - j) % k;
-            let f = &self.history[slot * dim..(slot + 1) * dim];
-            for (acc, &fi) in self.increment.iter_mut().zip(f) {
-                *acc += beta * fi;
-            }
-        }
+        combine(
+            &mut self.increment,
+            &self.corrector,
+            &self.history[first..first + k * dim],
+        );
         if self.compensated {
-            for i in 0..dim {
-                let add = h * self.increment[i] - self.compensation[i];
-                let sum = self.y[i] + add;
-                self.compensation[i] = (sum - self.y[i]) - add;
-                self.y[i] = sum;
+            for ((y, c), &inc) in self
+                .y
+                .iter_mut()
+                .zip(self.compensation.iter_mut())
+                .zip(&self.increment)
+            {
+                let add = h * inc - *c;
+                let sum = *y + add;
+                *c = (sum - *y) - add;
+                *y = sum;
             }
         } else {
-            for i in 0..dim {
-                self.y[i] += h * self.increment[i];
+            for (y, &inc) in self.y.iter_mut().zip(&self.increment) {
+                *y += h * inc;
             }
         }
-        // E: the oldest slot receives f_{n+1}.
-        self.newest = (self.newest + 1) % k;
+        // E: the oldest slot (and its copy) receives f_{n+1}.
+        self.newest = if self.newest + 1 == k {
+            0
+        } else {
+            self.newest + 1
+        };
         let slot = self.newest;
         let (y, history) = (&self.y, &mut self.history);
-        self.system
-            .derivatives(t_new, y, &mut history[slot * dim..(slot + 1) * dim]);
+        let (low, high) = history.split_at_mut(k * dim);
+        let target = &mut low[slot * dim..(slot + 1) * dim];
+        self.system.derivatives(t_new, y, target);
+        high[slot * dim..(slot + 1) * dim].copy_from_slice(target);
         self.steps += 1;
     }
 
