@@ -1,0 +1,319 @@
+#!/usr/bin/env python3
+"""Times naff against its Python peers on one signal, interleaved, and prints a table.
+
+Driver:  peers.py run SIGNAL_DIR [--rounds R] [--terms K] [--naff-bin PATH]
+                      [--bench-file PATH] [--old-python PATH] [--json OUT]
+Worker:  peers.py worker TOOL SIGNAL_DIR K   (used by the driver; one process per peer)
+
+Each peer runs in its own persistent worker process (NAFFlib 1.x lives in a second venv,
+since it shares its PyPI name with nafflib 2.x). Every round times each tool once, in a
+rotated order, so that load from other processes on the machine hits all tools alike; the
+table reports medians over the rounds. A peer's time is the wall time of its one library
+call (window, FFT search, refinement, subtraction: everything), measured in its worker
+with time.perf_counter. naff's time is build + decompose, measured inside the release
+binary (`naff decompose --timings`, or examples/bench_file before that CLI exists), so
+process start and CSV parsing are excluded for naff as interpreter start and .npy loading
+are for the peers.
+
+Accuracy: for each true line, the nearest reported frequency (cycles/sample, wrapped to
+[-1/2, 1/2)); the table gives the largest such error over the K lines, and how many lines
+were found within 1e-6 cycles/sample.
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+# Tool name -> (settings shown in the table, whether it needs the NAFFlib 1.x venv).
+PEERS = {
+    "nafflib": ("nafflib 2.x harmonics, Hann window_order=2", False),
+    "sussix": ("sussix NAFF, Hann_order=1", False),
+    "PyNAFF": ("PyNAFF naff, window=1, turns=N-1 (rounded to a multiple of 6)", False),
+    "NAFFlib": ("NAFFlib 1.x get_tunes_all, order=2, interpolation=0", True),
+}
+
+
+# ---------------------------------------------------------------------------------------
+# Worker side: one peer, one signal, time one call per "run" line on stdin.
+
+
+def peer_call(tool, z, terms):
+    """Runs one decomposition; returns (frequencies_cycles, amplitudes) as numpy arrays."""
+    if tool == "nafflib":
+        import nafflib
+
+        amps, freqs = nafflib.harmonics(z, num_harmonics=terms, window_order=2)
+        return np.asarray(freqs), np.abs(amps)
+    if tool == "sussix":
+        import sussix
+
+        # sussix analyses z = x - i*px, so px = -Im z gives back our z.
+        table = sussix.NAFF(z.real, -z.imag, number_of_harmonics=terms, Hann_order=1)
+        return table["frequency"].to_numpy(), np.abs(table["amplitude"].to_numpy())
+    if tool == "PyNAFF":
+        import PyNAFF
+
+        rows = PyNAFF.naff(
+            z, turns=len(z) - 1, nterms=terms, window=1, getFullSpectrum=True, warnings=False
+        )
+        return rows[:, 1], rows[:, 2]
+    if tool == "NAFFlib":
+        import NAFFlib
+
+        freqs, amps = NAFFlib.get_tunes_all(z, terms, 2, 0)
+        return np.asarray(freqs), np.abs(amps)
+    raise ValueError(f"unknown tool {tool}")
+
+
+def tool_version(tool):
+    import importlib.metadata as metadata
+
+    return metadata.version(tool)
+
+
+def worker(tool, signal_dir, terms):
+    try:
+        z = np.load(os.path.join(signal_dir, "signal.npy"))
+        peer_call(tool, z[:4096], min(terms, 4))  # imports, JIT, first-call costs
+        info = {"ready": True, "version": tool_version(tool), "numpy": np.__version__}
+        try:
+            import threadpoolctl
+
+            info["blas"] = [
+                f"{p.get('internal_api')} {p.get('version')} {p.get('architecture')} "
+                f"threads={p.get('num_threads')}"
+                for p in threadpoolctl.threadpool_info()
+            ]
+        except ImportError:
+            pass
+    except Exception as exc:  # report why the peer is unavailable, then quit
+        print(json.dumps({"ready": False, "error": f"{type(exc).__name__}: {exc}"}), flush=True)
+        return
+    print(json.dumps(info), flush=True)
+    for line in sys.stdin:
+        if line.strip() != "run":
+            break
+        start = time.perf_counter()
+        freqs, amps = peer_call(tool, z, terms)
+        seconds = time.perf_counter() - start
+        print(
+            json.dumps(
+                {
+                    "seconds": seconds,
+                    "frequencies_cycles": np.real(freqs).tolist(),
+                    "amplitudes": np.real(amps).tolist(),
+                }
+            ),
+            flush=True,
+        )
+
+
+# ---------------------------------------------------------------------------------------
+# Driver side.
+
+
+class PeerProcess:
+    def __init__(self, tool, python, signal_dir, terms):
+        self.name = tool
+        self.settings = PEERS[tool][0]
+        self.proc = subprocess.Popen(
+            [python, os.path.abspath(__file__), "worker", tool, signal_dir, str(terms)],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+        )
+        line = self.proc.stdout.readline()
+        self.info = json.loads(line) if line else {"ready": False, "error": "worker died"}
+        self.ready = self.info.get("ready", False)
+        self.version = self.info.get("version", "?")
+
+    def run(self):
+        self.proc.stdin.write("run\n")
+        self.proc.stdin.flush()
+        return json.loads(self.proc.stdout.readline())
+
+    def close(self):
+        if self.proc.poll() is None:
+            self.proc.stdin.close()
+            self.proc.wait(timeout=30)
+
+
+class NaffProcess:
+    """Our release binary: the CLI when `naff decompose` works, else examples/bench_file."""
+
+    def __init__(self, naff_bin, bench_file, signal_dir, terms):
+        self.name = "naff"
+        self.version = "this crate"
+        self.ready = True
+        self.info = {}
+        csv_path = os.path.join(signal_dir, "signal.csv")
+        cli = [naff_bin, "decompose", csv_path, "--re", "re", "--im", "im", "--dt", "1"]
+        cli += ["--terms", str(terms), "--format", "json", "--timings"]
+        self.mode = None
+        if os.path.exists(naff_bin):
+            probe = subprocess.run(cli, capture_output=True, text=True)
+            if probe.returncode == 0 and "decompose:" in probe.stderr:
+                self.mode, self.command = "cli", cli
+        if self.mode is None:
+            if not os.path.exists(bench_file):
+                raise SystemExit(f"neither `{naff_bin} decompose` nor {bench_file} works")
+            self.mode = "bench_file"
+            self.command = [bench_file, csv_path, "--terms", str(terms), "--reps", "1"]
+        self.settings = (
+            "naff decompose --timings (build+decompose), default Hann p=1"
+            if self.mode == "cli"
+            else "examples/bench_file (build+decompose), default Hann p=1"
+        )
+
+    def run(self):
+        out = subprocess.run(
+            self.command, capture_output=True, text=True, check=True, env=single_thread_env()
+        )
+        if self.mode == "cli":
+            seconds = next(
+                float(line.split(":", 1)[1])
+                for line in out.stderr.splitlines()
+                if line.startswith("decompose:")
+            )
+            doc = json.loads(out.stdout)
+            doc = doc[0] if isinstance(doc, list) else doc
+            freqs = [t["frequency_cycles"] for t in doc["terms"]]
+            amps = [t["amplitude"] for t in doc["terms"]]
+            return {"seconds": seconds, "frequencies_cycles": freqs, "amplitudes": amps}
+        doc = json.loads(out.stdout)
+        doc["seconds"] = doc["median_s"]
+        return doc
+
+    def close(self):
+        pass
+
+
+def single_thread_env():
+    env = dict(os.environ)
+    env["RAYON_NUM_THREADS"] = "1"
+    return env
+
+
+def accuracy(result, truth):
+    found = np.asarray(result["frequencies_cycles"], dtype=np.float64)
+    amps = np.asarray(result["amplitudes"], dtype=np.float64)
+    worst, matched, worst_amp = 0.0, 0, 0.0
+    for f, a in zip(truth["frequencies_cycles"], truth["amplitudes"]):
+        if found.size == 0:
+            worst = np.inf
+            continue
+        d = (found - f + 0.5) % 1.0 - 0.5
+        i = int(np.argmin(np.abs(d)))
+        worst = max(worst, abs(d[i]))
+        if abs(d[i]) < 1e-6:
+            matched += 1
+            worst_amp = max(worst_amp, abs(amps[i] - a) / a)
+    return worst, matched, worst_amp
+
+
+def drive(args):
+    with open(os.path.join(args.signal_dir, "truth.json")) as fh:
+        truth = json.load(fh)
+    terms = args.terms
+    tools = [NaffProcess(args.naff_bin, args.bench_file, args.signal_dir, terms)]
+    skipped = []
+    for tool, (_, old_venv) in PEERS.items():
+        python = args.old_python if old_venv else sys.executable
+        if not python or not os.path.exists(python):
+            skipped.append((tool, "its venv is missing (pip install failed?)"))
+            continue
+        peer = PeerProcess(tool, python, args.signal_dir, terms)
+        if peer.ready:
+            tools.append(peer)
+        else:
+            skipped.append((tool, peer.info.get("error")))
+            peer.close()
+    times = {t.name: [] for t in tools}
+    last = {}
+    for r in range(args.rounds):
+        order = tools[r % len(tools):] + tools[: r % len(tools)]
+        for tool in order:
+            result = tool.run()
+            times[tool.name].append(result["seconds"])
+            last[tool.name] = result
+        print(
+            f"round {r + 1}/{args.rounds}: "
+            + ", ".join(f"{t.name} {times[t.name][-1]:.4f} s" for t in tools),
+            file=sys.stderr,
+            flush=True,
+        )
+    for tool in tools:
+        tool.close()
+
+    naff_median = statistics.median(times["naff"])
+    rows = []
+    for tool in tools:
+        median = statistics.median(times[tool.name])
+        err, matched, amp_err = accuracy(last[tool.name], truth)
+        rows.append(
+            {
+                "tool": tool.name,
+                "version": tool.version,
+                "settings": tool.settings,
+                "median_s": median,
+                "min_s": min(times[tool.name]),
+                "ratio_to_naff": median / naff_median,
+                "max_frequency_error_cycles": err,
+                "lines_matched": matched,
+                "max_relative_amplitude_error": amp_err,
+                "times_s": times[tool.name],
+            }
+        )
+    print(f"\nN = {truth['n_samples']}, K = {terms} complex terms, {args.rounds} rounds, "
+          f"interleaved; OPENBLAS_CORETYPE={os.environ.get('OPENBLAS_CORETYPE', '(unset)')}")
+    for tool in tools:
+        if "blas" in tool.info:
+            print(f"{tool.name}: numpy {tool.info.get('numpy')}, {'; '.join(tool.info['blas'])}")
+    print()
+    print("| tool | version | median s | min s | ratio to naff | max freq. error (cycles/sample) "
+          "| lines within 1e-6 | max rel. amplitude error |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|")
+    for row in rows:
+        print(
+            f"| {row['tool']} | {row['version']} | {row['median_s']:.4f} | {row['min_s']:.4f} "
+            f"| {row['ratio_to_naff']:.1f} | {row['max_frequency_error_cycles']:.2e} "
+            f"| {row['lines_matched']}/{terms} | {row['max_relative_amplitude_error']:.1e} |"
+        )
+    print()
+    for row in rows:
+        print(f"- {row['tool']}: {row['settings']}")
+    for tool, why in skipped:
+        print(f"- {tool}: not run ({why})")
+    fastest_peer = min((r for r in rows if r["tool"] in ("nafflib", "sussix")),
+                       key=lambda r: r["median_s"], default=None)
+    if fastest_peer:
+        print(f"\nnaff vs the faster of nafflib 2.x and sussix ({fastest_peer['tool']}): "
+              f"{fastest_peer['ratio_to_naff']:.1f}x faster (target: >= 20x)")
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump({"truth": truth, "rows": rows, "skipped": skipped}, fh, indent=1)
+
+
+def main():
+    if len(sys.argv) >= 2 and sys.argv[1] == "worker":
+        worker(sys.argv[2], sys.argv[3], int(sys.argv[4]))
+        return
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("mode", choices=["run"])
+    parser.add_argument("signal_dir")
+    parser.add_argument("--rounds", type=int, default=7)
+    parser.add_argument("--terms", type=int, default=30)
+    parser.add_argument("--naff-bin", default="target/release/naff")
+    parser.add_argument("--bench-file", default="target/release/examples/bench_file")
+    parser.add_argument("--old-python", default="")
+    parser.add_argument("--json", default="")
+    drive(parser.parse_args())
+
+
+if __name__ == "__main__":
+    main()
