@@ -13,7 +13,9 @@ call (window, FFT search, refinement, subtraction: everything), measured in its 
 with time.perf_counter. naff's time is build + decompose, measured inside the release
 binary (`naff decompose --timings`, or examples/bench_file before that CLI exists), so
 process start and CSV parsing are excluded for naff as interpreter start and .npy loading
-are for the peers.
+are for the peers. The `naff` row is one decomposition per fresh process (cold caches and
+page faults: the conservative number, and the one the ratios use); `naff-warm` is the
+median of 5 in-process runs, like a library user decomposing many series.
 
 Accuracy: for each true line, the nearest reported frequency (cycles/sample, wrapped to
 [-1/2, 1/2)); the table gives the largest such error over the K lines, and how many lines
@@ -32,7 +34,7 @@ import numpy as np
 # Tool name -> (settings shown in the table, whether it needs the NAFFlib 1.x venv).
 PEERS = {
     "nafflib": ("nafflib 2.x harmonics, Hann window_order=2", False),
-    "sussix": ("sussix NAFF, Hann_order=1", False),
+    "sussix": ("sussix NAFF, Hann_order=2", False),
     "PyNAFF": ("PyNAFF naff, window=1, turns=N-1 (rounded to a multiple of 6)", False),
     "NAFFlib": ("NAFFlib 1.x get_tunes_all, order=2, interpolation=0", True),
 }
@@ -52,8 +54,9 @@ def peer_call(tool, z, terms):
     if tool == "sussix":
         import sussix
 
-        # sussix analyses z = x - i*px, so px = -Im z gives back our z.
-        table = sussix.NAFF(z.real, -z.imag, number_of_harmonics=terms, Hann_order=1)
+        # sussix analyses z = x - i*px, so px = -Im z gives back our z. Hann_order=2 is
+        # its best here: as accurate as any order and fastest (p=1 is 1e3x less accurate).
+        table = sussix.NAFF(z.real, -z.imag, number_of_harmonics=terms, Hann_order=2)
         return table["frequency"].to_numpy(), np.abs(table["amplitude"].to_numpy())
     if tool == "PyNAFF":
         import PyNAFF
@@ -144,10 +147,13 @@ class PeerProcess:
 
 
 class NaffProcess:
-    """Our release binary: the CLI when `naff decompose` works, else examples/bench_file."""
+    """Our release binary, one decomposition per process (as a CLI user runs it): the CLI
+    when `naff decompose` works, else examples/bench_file --reps 1. With `warm_reps`, it is
+    examples/bench_file instead, reporting the median of that many in-process runs (warm
+    caches and allocator, as in the criterion benches)."""
 
-    def __init__(self, naff_bin, bench_file, signal_dir, terms):
-        self.name = "naff"
+    def __init__(self, naff_bin, bench_file, signal_dir, terms, warm_reps=None):
+        self.name = "naff" if warm_reps is None else "naff-warm"
         self.version = "this crate"
         self.ready = True
         self.info = {}
@@ -155,7 +161,7 @@ class NaffProcess:
         cli = [naff_bin, "decompose", csv_path, "--re", "re", "--im", "im", "--dt", "1"]
         cli += ["--terms", str(terms), "--format", "json", "--timings"]
         self.mode = None
-        if os.path.exists(naff_bin):
+        if warm_reps is None and os.path.exists(naff_bin):
             probe = subprocess.run(cli, capture_output=True, text=True)
             if probe.returncode == 0 and "decompose:" in probe.stderr:
                 self.mode, self.command = "cli", cli
@@ -163,12 +169,17 @@ class NaffProcess:
             if not os.path.exists(bench_file):
                 raise SystemExit(f"neither `{naff_bin} decompose` nor {bench_file} works")
             self.mode = "bench_file"
-            self.command = [bench_file, csv_path, "--terms", str(terms), "--reps", "1"]
-        self.settings = (
-            "naff decompose --timings (build+decompose), default Hann p=1"
-            if self.mode == "cli"
-            else "examples/bench_file (build+decompose), default Hann p=1"
-        )
+            reps = str(warm_reps or 1)
+            self.command = [bench_file, csv_path, "--terms", str(terms), "--reps", reps]
+        if self.mode == "cli":
+            self.settings = "naff decompose --timings: build+decompose, one per process, Hann p=1"
+        elif warm_reps is None:
+            self.settings = "examples/bench_file --reps 1: build+decompose, one per process, Hann p=1"
+        else:
+            self.settings = (
+                f"examples/bench_file --reps {warm_reps}: median of {warm_reps} in-process "
+                "build+decompose runs, Hann p=1"
+            )
 
     def run(self):
         out = subprocess.run(
@@ -221,6 +232,10 @@ def drive(args):
         truth = json.load(fh)
     terms = args.terms
     tools = [NaffProcess(args.naff_bin, args.bench_file, args.signal_dir, terms)]
+    if os.path.exists(args.bench_file):
+        tools.append(
+            NaffProcess(args.naff_bin, args.bench_file, args.signal_dir, terms, warm_reps=5)
+        )
     skipped = []
     for tool, (_, old_venv) in PEERS.items():
         python = args.old_python if old_venv else sys.executable
