@@ -6,6 +6,7 @@
 //! - `decompose_complex_by_len`: N = 2^10 … 2^20 at K = 30, complex input;
 //! - `decompose_complex_by_terms`: K = 1 … 64 at N = 65536, complex input;
 //! - `decompose_real_by_len`: a real cosine series, K = 30, N = 2^12, 2^16, 2^20;
+//! - `build`: planning alone (window, FFT plans, noise gains), N = 65536, K = 30;
 //! - `build_and_decompose`: planning included, N = 65536, K = 30, complex.
 //!
 //! Plans are built outside the timed loop except in `build_and_decompose`. Run with
@@ -182,6 +183,12 @@ fn build_and_decompose(c: &mut Criterion) {
     const LEN: usize = 65_536;
     const TERMS: usize = 30;
     let series = complex_series(LEN, TERMS);
+    let mut group = c.benchmark_group("build");
+    group.sample_size(samples_for(LEN));
+    group.bench_with_input(BenchmarkId::from_parameter(LEN), &LEN, |b, &len| {
+        b.iter(|| plan(black_box(len), TERMS))
+    });
+    group.finish();
     let mut group = c.benchmark_group("build_and_decompose");
     group.sample_size(samples_for(LEN));
     group.bench_with_input(BenchmarkId::from_parameter(LEN), &series, |b, s| {

@@ -3,6 +3,7 @@
 
 Driver:  peers.py run SIGNAL_DIR [--rounds R] [--terms K] [--naff-bin PATH]
                       [--bench-file PATH] [--old-python PATH] [--json OUT]
+                      [--skip TOOL ...]
 Worker:  peers.py worker TOOL SIGNAL_DIR K   (used by the driver; one process per peer)
 
 Each peer runs in its own persistent worker process (NAFFlib 1.x lives in a second venv,
@@ -19,7 +20,8 @@ median of 5 in-process runs, like a library user decomposing many series.
 
 Accuracy: for each true line, the nearest reported frequency (cycles/sample, wrapped to
 [-1/2, 1/2)); the table gives the largest such error over the K lines, and how many lines
-were found within 1e-6 cycles/sample.
+were found within 1e-6 cycles/sample. "ratio to naff" divides the medians; "per-round
+ratio" is the median over rounds of (tool time / naff time in the same round).
 """
 import argparse
 import json
@@ -238,6 +240,9 @@ def drive(args):
         )
     skipped = []
     for tool, (_, old_venv) in PEERS.items():
+        if tool in args.skip:
+            skipped.append((tool, "--skip"))
+            continue
         python = args.old_python if old_venv else sys.executable
         if not python or not os.path.exists(python):
             skipped.append((tool, "its venv is missing (pip install failed?)"))
@@ -266,6 +271,12 @@ def drive(args):
         tool.close()
 
     naff_median = statistics.median(times["naff"])
+    # Within one round every tool saw about the same machine load, so the ratio of the
+    # two times in the same round is less noisy than the ratio of the medians.
+    per_round = {
+        name: statistics.median(t / n for t, n in zip(ts, times["naff"]))
+        for name, ts in times.items()
+    }
     rows = []
     for tool in tools:
         median = statistics.median(times[tool.name])
@@ -278,6 +289,7 @@ def drive(args):
                 "median_s": median,
                 "min_s": min(times[tool.name]),
                 "ratio_to_naff": median / naff_median,
+                "per_round_ratio_to_naff": per_round[tool.name],
                 "max_frequency_error_cycles": err,
                 "lines_matched": matched,
                 "max_relative_amplitude_error": amp_err,
@@ -290,13 +302,14 @@ def drive(args):
         if "blas" in tool.info:
             print(f"{tool.name}: numpy {tool.info.get('numpy')}, {'; '.join(tool.info['blas'])}")
     print()
-    print("| tool | version | median s | min s | ratio to naff | max freq. error (cycles/sample) "
-          "| lines within 1e-6 | max rel. amplitude error |")
-    print("|---|---|---:|---:|---:|---:|---:|---:|")
+    print("| tool | version | median s | min s | ratio to naff | per-round ratio "
+          "| max freq. error (cycles/sample) | lines within 1e-6 | max rel. amplitude error |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|")
     for row in rows:
         print(
             f"| {row['tool']} | {row['version']} | {row['median_s']:.4f} | {row['min_s']:.4f} "
-            f"| {row['ratio_to_naff']:.1f} | {row['max_frequency_error_cycles']:.2e} "
+            f"| {row['ratio_to_naff']:.1f} | {row['per_round_ratio_to_naff']:.1f} "
+            f"| {row['max_frequency_error_cycles']:.2e} "
             f"| {row['lines_matched']}/{terms} | {row['max_relative_amplitude_error']:.1e} |"
         )
     print()
@@ -308,7 +321,9 @@ def drive(args):
                        key=lambda r: r["median_s"], default=None)
     if fastest_peer:
         print(f"\nnaff vs the faster of nafflib 2.x and sussix ({fastest_peer['tool']}): "
-              f"{fastest_peer['ratio_to_naff']:.1f}x faster (target: >= 20x)")
+              f"{fastest_peer['ratio_to_naff']:.1f}x faster by medians, "
+              f"{fastest_peer['per_round_ratio_to_naff']:.1f}x by per-round ratios "
+              "(target: >= 20x)")
     if args.json:
         with open(args.json, "w") as fh:
             json.dump({"truth": truth, "rows": rows, "skipped": skipped}, fh, indent=1)
@@ -327,6 +342,8 @@ def main():
     parser.add_argument("--bench-file", default="target/release/examples/bench_file")
     parser.add_argument("--old-python", default="")
     parser.add_argument("--json", default="")
+    parser.add_argument("--skip", action="append", default=[], choices=sorted(PEERS),
+                        help="leave this peer out (repeatable), e.g. the slow PyNAFF")
     drive(parser.parse_args())
 
 

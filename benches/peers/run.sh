@@ -2,7 +2,8 @@
 # Times naff against nafflib 2.1.1, sussix, PyNAFF and NAFFlib 1.x on one signal
 # (N = 65536, 30 complex terms), interleaved, and prints a table. See README.md here.
 #
-# Usage: benches/peers/run.sh [ROUNDS]      (from anywhere; default 7 rounds)
+# Usage: benches/peers/run.sh [ROUNDS [peers.py options, e.g. --skip PyNAFF]]
+#        (from anywhere; default 7 rounds)
 # Environment: PYTHON (default python3) makes the venvs.
 # OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE are left as the machine sets them.
 set -euo pipefail
@@ -11,6 +12,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 out="$root/target/peers"
 rounds="${1:-7}"
+shift || true
 python="${PYTHON:-python3}"
 mkdir -p "$out"
 cd "$root"
@@ -41,4 +43,4 @@ cargo build --release --quiet --bin naff --example bench_file
 "$out/venv/bin/python" "$here/peers.py" run "$out" --rounds "$rounds" --terms 30 \
     --naff-bin "$root/target/release/naff" \
     --bench-file "$root/target/release/examples/bench_file" \
-    --old-python "$old_python" --json "$out/results.json"
+    --old-python "$old_python" --json "$out/results.json" "$@"
