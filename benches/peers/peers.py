@@ -15,8 +15,9 @@ with time.perf_counter. naff's time is build + decompose, measured inside the re
 binary (`naff decompose --timings`, or examples/bench_file before that CLI exists), so
 process start and CSV parsing are excluded for naff as interpreter start and .npy loading
 are for the peers. The `naff` row is one decomposition per fresh process (cold caches and
-page faults: the conservative number, and the one the ratios use); `naff-warm` is the
-median of 5 in-process runs, like a library user decomposing many series.
+page faults: the conservative number, and the one the ratios use), run 3 times per round
+(the round's time is their median); `naff-warm` is the median of 5 in-process runs, like a
+library user decomposing many series.
 
 Accuracy: for each true line, the nearest reported frequency (cycles/sample, wrapped to
 [-1/2, 1/2)); the table gives the largest such error over the K lines, and how many lines
@@ -184,6 +185,14 @@ class NaffProcess:
             )
 
     def run(self):
+        # naff takes ~1/30 of a peer's time, so one scheduler time slice lost to another
+        # process on this shared machine weighs 30x more on it; the median of 3 runs per
+        # round evens that out (each run is still a fresh process).
+        runs = [self.run_once() for _ in range(3)]
+        runs.sort(key=lambda r: r["seconds"])
+        return runs[1]
+
+    def run_once(self):
         out = subprocess.run(
             self.command, capture_output=True, text=True, check=True, env=single_thread_env()
         )
