@@ -13,6 +13,9 @@ use std::path::{Path, PathBuf};
 /// Figure size, pixels: large enough to read the labels, small enough to stay fast.
 const SIZE: (u32, u32) = (1400, 900);
 
+/// Lines labelled per spectrum (the strongest ones).
+const MAX_LABELS: usize = 12;
+
 fn plot_error(path: &Path) -> impl Fn(crate::plot::PlotError) -> PipelineError + '_ {
     move |source| PipelineError::Plot {
         path: path.display().to_string(),
@@ -110,11 +113,13 @@ pub fn spectrum_figure(
         .terms
         .iter()
         .zip(&result.terms)
-        .filter(|(t, _)| t.frequency.abs() > 0.5 * result.decompositions[1].resolution())
-        .map(|(t, r)| LineMarker {
+        .enumerate()
+        .filter(|(_, (t, _))| t.frequency.abs() > 0.5 * result.decompositions[1].resolution())
+        // Only the first (strongest) lines are labelled, so that the labels stay legible.
+        .map(|(i, (t, r))| LineMarker {
             frequency: t.frequency,
             amplitude: t.amplitude,
-            label: Some(match &r.short_period {
+            label: (i < MAX_LABELS).then(|| match &r.short_period {
                 Some(sp) => format!("{} ({:.3} d)", r.identification.label, sp.period_days),
                 None => r.identification.label.clone(),
             }),

@@ -777,6 +777,47 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
             rv * rv
         ));
     }
+    // A free mode measured next to another line closer than two Fourier frequencies
+    // (paper eq. splitNAFF) is not reliably split from it.
+    for (name, v, period) in [
+        ("T_u", Variable::BigP, c.t_u_years),
+        ("T_v", Variable::Rho, c.t_v_years),
+        ("T_w", Variable::EtaXi, c.t_w_years),
+    ] {
+        let Some(result) = output.variables.iter().find(|x| x.variable == v) else {
+            continue;
+        };
+        let f = TAU / period;
+        let nu0 = result.decompositions[1].resolution();
+        let neighbours: Vec<String> = result
+            .terms
+            .iter()
+            .filter(|t| t.short_period.is_none())
+            .filter(|t| {
+                // Signed for the complex ηq + iξq (−φw is far from +φw), |ν| for the real ones.
+                let nu = if v == Variable::EtaXi {
+                    t.frequency
+                } else {
+                    t.frequency.abs()
+                };
+                let d = (nu - f).abs();
+                d > 1e-12 && d < 2.0 * nu0
+            })
+            .map(|t| {
+                format!(
+                    "{:.3} y ({}, amplitude {:.3e})",
+                    t.period_years, t.identification.label, t.amplitude
+                )
+            })
+            .collect();
+        if !neighbours.is_empty() {
+            notes.push(format!(
+                "{name} = {period:.5} y is measured from a line with neighbours closer than 2ν0 = {:.2e} rad/yr (paper eq. splitNAFF): {}. The engine cannot split such lines over this span, so {name} is uncertain by about the spacing.",
+                2.0 * nu0,
+                neighbours.join(", ")
+            ));
+        }
+    }
     if output.run.ephemeris == "compact" {
         notes.push("The `compact` ephemeris is a truncation of TASS1.7 (terms ≥ 1e-5): forced terms from the dropped orbital terms are missing or weaker, and the mean inclination and K* move with the orbit; run with `--ephemeris tass:DIR` for the full theory.".into());
     }
