@@ -14,23 +14,33 @@ use num_complex::Complex64;
 use realfft::{RealFftPlanner, RealToComplex};
 use rustfft::{Fft, FftPlanner};
 use std::f64::consts::TAU;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
-/// FFT plans for one series length and padding.
+/// FFT plans for one series length and padding. The real and the complex plan are each
+/// made on first use, since a plan usually serves series of one kind only.
 pub(crate) struct SpectrumPlan {
     fft_len: usize,
-    real: Arc<dyn RealToComplex<f64>>,
-    complex: Arc<dyn Fft<f64>>,
+    real: OnceLock<Arc<dyn RealToComplex<f64>>>,
+    complex: OnceLock<Arc<dyn Fft<f64>>>,
 }
 
 impl SpectrumPlan {
     pub fn new(len: usize, padding: usize) -> Self {
-        let fft_len = (len * padding).next_power_of_two();
         Self {
-            fft_len,
-            real: RealFftPlanner::<f64>::new().plan_fft_forward(fft_len),
-            complex: FftPlanner::<f64>::new().plan_fft_forward(fft_len),
+            fft_len: (len * padding).next_power_of_two(),
+            real: OnceLock::new(),
+            complex: OnceLock::new(),
         }
+    }
+
+    fn real(&self) -> &Arc<dyn RealToComplex<f64>> {
+        self.real
+            .get_or_init(|| RealFftPlanner::<f64>::new().plan_fft_forward(self.fft_len))
+    }
+
+    fn complex(&self) -> &Arc<dyn Fft<f64>> {
+        self.complex
+            .get_or_init(|| FftPlanner::<f64>::new().plan_fft_forward(self.fft_len))
     }
 }
 
@@ -136,15 +146,15 @@ impl CoarseSpectrum {
             for (i, v) in weighted.iter().enumerate() {
                 input[i] = v.re;
             }
-            let mut output = plan.real.make_output_vec();
-            plan.real
-                .process(&mut input, &mut output)
+            let fft = plan.real();
+            let mut output = fft.make_output_vec();
+            fft.process(&mut input, &mut output)
                 .expect("FFT buffers sized by the plan");
             self.base = output;
         } else {
             let mut buffer = vec![Complex64::new(0.0, 0.0); self.fft_len];
             buffer[..weighted.len()].copy_from_slice(weighted);
-            plan.complex.process(&mut buffer);
+            plan.complex().process(&mut buffer);
             self.base = buffer;
         }
         self.current = self.base.clone();
