@@ -339,7 +339,7 @@ pub(crate) fn run(naff: &Naff, series: &Series) -> Result<Decomposition> {
 
     let mut residual_samples = residual(series, &components);
     let mut polished = false;
-    if should_polish(opts.polish, series, &residual_samples) && !real {
+    if should_polish(opts.polish, series, &residual_samples) {
         if let Some(better) = crate::polish::least_squares(series, &components) {
             components = better;
             residual_samples = residual(series, &components);

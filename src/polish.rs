@@ -12,7 +12,7 @@
 //! It is applied automatically only when the residual is white (see [`is_white`]) and above
 //! round-off: with unmodelled lines left in the data, a rectangular fit would let their
 //! leakage bias the result, and the windowed estimate is the better one. It applies to
-//! complex input.
+//! complex input, and to real input as conjugate pairs of exponentials.
 
 use crate::jet::Jet;
 use crate::refine::{Component, Projector};

@@ -290,3 +290,41 @@ fn spare_term_budget_adds_no_artefact_next_to_a_strong_line() {
     assert!((d.terms[0].amplitude - 1.0).abs() < 1e-12);
     assert!((d.terms[1].frequency - 1.1).abs() < 1e-14);
 }
+
+#[test]
+fn noisy_real_line_reaches_the_cramer_rao_bound() {
+    // x = cos(2π·0.1234 n + 0.3) + 0.3 cos(2π·0.2871 n − 1) + white noise, σ = 0.01.
+    let len = 4096;
+    let sd = 0.01;
+    let naff = Naff::builder().max_terms(2).build(len).unwrap();
+    let mut rng = SplitMix(0xfeed);
+    let truth = TAU * 0.1234;
+    let (mut sum_sq, mut sum_sigma, trials) = (0.0, 0.0, 200);
+    let mut polished = 0;
+    for _ in 0..trials {
+        let x: Vec<f64> = (0..len)
+            .map(|n| {
+                let n = n as f64;
+                (TAU * 0.1234 * n + 0.3).cos()
+                    + 0.3 * (TAU * 0.2871 * n - 1.0).cos()
+                    + sd * rng.normal()
+            })
+            .collect();
+        let d = naff.decompose(&Series::real(x, 1.0, 0.0).unwrap()).unwrap();
+        polished += d.polished as usize;
+        let t = d.terms[0];
+        sum_sq += (t.frequency - truth).powi(2);
+        sum_sigma += t.frequency_sigma;
+    }
+    let rms = (sum_sq / trials as f64).sqrt();
+    let n = len as f64;
+    // Real CRB: var(ω) = 24 σ² / (A² N (N² − 1)).
+    let crb = (24.0 * sd * sd / (n * (n * n - 1.0))).sqrt();
+    let sigma_ratio = sum_sigma / trials as f64 / rms;
+    eprintln!(
+        "real: RMS/CRB = {:.3}, σ ratio {sigma_ratio:.3}, polished {polished}/{trials}",
+        rms / crb
+    );
+    assert!(rms / crb < 1.2, "RMS {:.3} × CRB", rms / crb);
+    assert!((0.5..2.0).contains(&sigma_ratio));
+}
