@@ -100,13 +100,22 @@ impl std::fmt::Display for StopReason {
         match self {
             StopReason::MaxTerms => write!(f, "maximum number of terms reached"),
             StopReason::AmplitudeFloor { amplitude, floor } => {
-                write!(f, "next amplitude {amplitude:.3e} below the floor {floor:.3e}")
+                write!(
+                    f,
+                    "next amplitude {amplitude:.3e} below the floor {floor:.3e}"
+                )
             }
             StopReason::DuplicateFrequency { frequency } => {
-                write!(f, "next frequency {frequency:.12e} duplicates a term already found")
+                write!(
+                    f,
+                    "next frequency {frequency:.12e} duplicates a term already found"
+                )
             }
             StopReason::NoiseFloor { signal_to_noise } => {
-                write!(f, "next term not significant (amplitude/σ = {signal_to_noise:.2})")
+                write!(
+                    f,
+                    "next term not significant (amplitude/σ = {signal_to_noise:.2})"
+                )
             }
             StopReason::ResidualExhausted => write!(f, "residual is zero to round-off"),
             StopReason::DataExhausted => write!(f, "as many terms as the data support"),
