@@ -29,6 +29,9 @@ const FIRST_PASS_ACCEPT_BINS: f64 = 1e-6;
 /// Newton tolerance of re-refinement and of a first pass without it (machine precision).
 const FINAL_ACCEPT_BINS: f64 = 1e-10;
 
+/// The closest two terms may come during refinement, in resolution bins `2π/T`.
+const MIN_SEPARATION_BINS: f64 = 0.5;
+
 /// Joint re-refinement sweeps over a cluster of close terms during the first pass.
 const CLUSTER_SWEEPS: usize = 30;
 
@@ -395,6 +398,15 @@ fn resolve_cluster(
                 .map(|(_, c)| *c)
                 .collect();
             let w = trial[k].omega;
+            let Some((lower, upper)) = keep_apart(
+                &trial,
+                k,
+                (w - bin).max(lowest),
+                (w + bin).min(highest),
+                bin,
+            ) else {
+                continue;
+            };
             let r = maximize(
                 projector,
                 window,
@@ -402,8 +414,8 @@ fn resolve_cluster(
                 real,
                 Bracket {
                     start: w,
-                    lower: (w - bin).max(lowest),
-                    upper: (w + bin).min(highest),
+                    lower,
+                    upper,
                     accept_bins: FIRST_PASS_ACCEPT_BINS,
                 },
             );
@@ -424,6 +436,27 @@ fn resolve_cluster(
         }
     }
     moved
+}
+
+/// Narrows the search interval of term `k` so that it stays at least
+/// [`MIN_SEPARATION_BINS`] away from every other term. Without this, re-refinement can pull
+/// two terms onto one broad line, where they fit it as a near-degenerate pair with large,
+/// cancelling amplitudes. `None` when no room is left (the term keeps its frequency).
+fn keep_apart(found: &[Found], k: usize, lower: f64, upper: f64, bin: f64) -> Option<(f64, f64)> {
+    let w = found[k].omega;
+    let gap = MIN_SEPARATION_BINS * bin;
+    let (mut lo, mut hi) = (lower, upper);
+    for (j, f) in found.iter().enumerate() {
+        if j == k {
+            continue;
+        }
+        if f.omega <= w {
+            lo = lo.max(f.omega + gap);
+        } else {
+            hi = hi.min(f.omega - gap);
+        }
+    }
+    (lo <= w && w <= hi).then_some((lo, hi))
 }
 
 /// For real input, a peak in the first bin is either a constant or a line below one
@@ -503,6 +536,16 @@ fn rerefine(
                 .filter(|(j, _)| *j != k)
                 .map(|(_, c)| *c)
                 .collect();
+            let Some((lower, upper)) = keep_apart(
+                found,
+                k,
+                (f.omega - 0.5 * bin).max(lowest),
+                (f.omega + 0.5 * bin).min(highest),
+                bin,
+            ) else {
+                next.push(*f);
+                continue;
+            };
             let r = maximize(
                 projector,
                 window,
@@ -510,8 +553,8 @@ fn rerefine(
                 real,
                 Bracket {
                     start: f.omega,
-                    lower: (f.omega - 0.5 * bin).max(lowest),
-                    upper: (f.omega + 0.5 * bin).min(highest),
+                    lower,
+                    upper,
                     accept_bins: FINAL_ACCEPT_BINS,
                 },
             );
