@@ -606,7 +606,7 @@ pub fn recover(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::term::{RefinementReport, RefinementStop, StopReason, Term};
+    use crate::term::Term;
 
     const H: f64 = 1.6e-4; // yr, the paper's integration step (Sect. 4.2)
 
@@ -633,24 +633,7 @@ mod tests {
                 }
             })
             .collect();
-        Decomposition {
-            terms,
-            kind,
-            dt,
-            t0: 0.0,
-            n_samples: 65536,
-            window_order: 1,
-            phase_origin: 0.0,
-            stop_reason: StopReason::MaxTerms,
-            refinement: RefinementReport {
-                iterations: 0,
-                stop: RefinementStop::Disabled,
-                last_max_shift: 0.0,
-            },
-            polished: false,
-            residual_rms: 0.0,
-            signal_rms: 1.0,
-        }
+        Decomposition::from_terms(kind, terms, dt, 0.0, 65536)
     }
 
     fn titan_cycles_per_year() -> f64 {

@@ -190,6 +190,36 @@ pub struct Decomposition {
 }
 
 impl Decomposition {
+    /// A decomposition assembled from known terms (read from a file, or made by hand in
+    /// tests), with no search history: window order 1, phases at t = 0, stop reason
+    /// `MaxTerms`, re-refinement `Disabled`, residual 0 and signal RMS 1.
+    pub fn from_terms(
+        kind: SignalKind,
+        terms: Vec<Term>,
+        dt: f64,
+        t0: f64,
+        n_samples: usize,
+    ) -> Self {
+        Decomposition {
+            terms,
+            kind,
+            dt,
+            t0,
+            n_samples,
+            window_order: 1,
+            phase_origin: 0.0,
+            stop_reason: StopReason::MaxTerms,
+            refinement: RefinementReport {
+                iterations: 0,
+                stop: RefinementStop::Disabled,
+                last_max_shift: 0.0,
+            },
+            polished: false,
+            residual_rms: 0.0,
+            signal_rms: 1.0,
+        }
+    }
+
     /// Evaluates the series of terms at time `t` (complex; for real input, the real part is
     /// the cosine series and the imaginary part is zero).
     pub fn evaluate(&self, t: f64) -> Complex64 {

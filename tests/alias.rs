@@ -2,7 +2,7 @@
 //! Table P numbers, and the `naff alias` command line.
 
 use naff::alias::{recover, AliasOptions};
-use naff::term::{RefinementReport, RefinementStop, SignalKind, StopReason, Term};
+use naff::term::{SignalKind, Term};
 use naff::{Decomposition, Naff, Series};
 use std::f64::consts::TAU;
 
@@ -165,8 +165,9 @@ fn noisy_samples_recover_the_period_within_its_uncertainty() {
 
 /// A hand-made decomposition holding one line per `(period in years, amplitude, phase°)`.
 fn table(dt: f64, lines: &[(f64, f64, f64)]) -> Decomposition {
-    Decomposition {
-        terms: lines
+    Decomposition::from_terms(
+        SignalKind::Real,
+        lines
             .iter()
             .map(|&(p, a, deg)| Term {
                 frequency: TAU / p,
@@ -177,22 +178,10 @@ fn table(dt: f64, lines: &[(f64, f64, f64)]) -> Decomposition {
                 phase_sigma: 0.0,
             })
             .collect(),
-        kind: SignalKind::Real,
         dt,
-        t0: 0.0,
-        n_samples: 65536,
-        window_order: 1,
-        phase_origin: 0.0,
-        stop_reason: StopReason::MaxTerms,
-        refinement: RefinementReport {
-            iterations: 0,
-            stop: RefinementStop::Disabled,
-            last_max_shift: 0.0,
-        },
-        polished: false,
-        residual_rms: 0.0,
-        signal_rms: 1.0,
-    }
+        0.0,
+        65536,
+    )
 }
 
 /// The paper's Table "Ptits1" (decomposition of P with both steps; phases at the origin of

@@ -497,13 +497,14 @@ mod tests {
 
     #[test]
     fn residual_of_exact_terms_is_zero() {
-        use crate::term::{RefinementReport, RefinementStop, SignalKind, StopReason, Term};
+        use crate::term::{SignalKind, Term};
         let x: Vec<f64> = (0..64)
             .map(|k| 2.0 * (0.4 * k as f64 + 0.1).cos())
             .collect();
         let series = Series::real(x, 1.0, 0.0).unwrap();
-        let d = Decomposition {
-            terms: vec![Term {
+        let d = Decomposition::from_terms(
+            SignalKind::Real,
+            vec![Term {
                 frequency: 0.4,
                 amplitude: 2.0,
                 phase: 0.1,
@@ -511,22 +512,10 @@ mod tests {
                 amplitude_sigma: 0.0,
                 phase_sigma: 0.0,
             }],
-            kind: SignalKind::Real,
-            dt: 1.0,
-            t0: 0.0,
-            n_samples: 64,
-            window_order: 1,
-            phase_origin: 0.0,
-            stop_reason: StopReason::MaxTerms,
-            refinement: RefinementReport {
-                iterations: 0,
-                stop: RefinementStop::Disabled,
-                last_max_shift: 0.0,
-            },
-            polished: false,
-            residual_rms: 0.0,
-            signal_rms: 1.0,
-        };
+            1.0,
+            0.0,
+            64,
+        );
         let r = residual_series(&series, &d);
         let Samples::Real(r) = r.samples() else {
             panic!()
