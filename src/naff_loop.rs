@@ -30,7 +30,7 @@ const FIRST_PASS_ACCEPT_BINS: f64 = 1e-6;
 const FINAL_ACCEPT_BINS: f64 = 1e-10;
 
 /// The closest two terms may come during refinement, in resolution bins `2π/T`.
-const MIN_SEPARATION_BINS: f64 = 0.5;
+const MIN_SEPARATION_BINS: f64 = 0.25;
 
 /// Joint re-refinement sweeps over a cluster of close terms during the first pass.
 const CLUSTER_SWEEPS: usize = 30;
