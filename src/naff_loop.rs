@@ -178,6 +178,23 @@ fn residual(series: &Series, components: &[Component]) -> Vec<Complex64> {
     }
 }
 
+/// Restarts the coarse spectrum from an FFT of the true residual of `components`;
+/// returns the far-field bound of the local updates, now zero.
+fn restart_spectrum(
+    spectrum: &mut CoarseSpectrum,
+    naff: &Naff,
+    series: &Series,
+    components: &[Component],
+) -> f64 {
+    spectrum.reset(
+        naff.spectrum_plan(),
+        naff.window(),
+        &residual(series, components),
+        components,
+    );
+    0.0
+}
+
 pub(crate) fn run(naff: &Naff, series: &Series) -> Result<Decomposition> {
     let opts = naff.options();
     let window = naff.window();
@@ -258,13 +275,7 @@ pub(crate) fn run(naff: &Naff, series: &Series) -> Result<Decomposition> {
                 &mut found,
                 &mut components,
             );
-            spectrum.reset(
-                naff.spectrum_plan(),
-                window,
-                &residual(series, &components),
-                &components,
-            );
-            leak = 0.0;
+            leak = restart_spectrum(&mut spectrum, naff, series, &components);
             continue;
         }
         if let Some(f) = found
@@ -306,14 +317,8 @@ pub(crate) fn run(naff: &Naff, series: &Series) -> Result<Decomposition> {
             &mut found,
             &mut components,
         ) {
-            // Terms moved: their cached local spectra are stale, start from the true residual.
-            spectrum.reset(
-                naff.spectrum_plan(),
-                window,
-                &residual(series, &components),
-                &components,
-            );
-            leak = 0.0;
+            // Terms moved: their cached local spectra are stale.
+            leak = restart_spectrum(&mut spectrum, naff, series, &components);
         } else {
             spectrum.add_component(window, components.last().expect("just added"));
             leak = spectrum.update(&components);

@@ -1,6 +1,7 @@
 //! Two-sample alias recovery (issue 3): synthetic signals through the engine, the paper's
 //! Table P numbers, and the `naff alias` command line.
 
+use crate::util::naff_command;
 use naff::alias::{recover, AliasOptions};
 use naff::term::{SignalKind, Term};
 use naff::{Decomposition, Naff, Series};
@@ -275,10 +276,6 @@ fn paper_k11_value_5_22008_days_mixes_rad_and_cycles() {
 // ---------------------------------------------------------------------------------------
 // Command line
 
-fn naff_bin() -> std::process::Command {
-    std::process::Command::new(env!("CARGO_BIN_EXE_naff"))
-}
-
 /// Writes a decomposition the way `naff decompose --format json` does (with the extra
 /// fields the alias reader must tolerate).
 fn decompose_json(d: &Decomposition) -> serde_json::Value {
@@ -331,7 +328,7 @@ fn cli_alias_two_json_files() {
         let d = decompose(&titan_like(q, n, 15.95));
         std::fs::write(dir.path().join(file), decompose_json(&d).to_string()).unwrap();
     }
-    let out = naff_bin()
+    let out = naff_command()
         .current_dir(dir.path())
         .args([
             "alias",
@@ -359,7 +356,7 @@ fn cli_alias_two_json_files() {
     assert!((v["shortest_period_days"].as_f64().unwrap() - 1.87008).abs() < 1e-5);
     assert_eq!(v["branches_indistinguishable"], true);
     // The table form names the validity limit.
-    let out = naff_bin()
+    let out = naff_command()
         .current_dir(dir.path())
         .args(["alias", "first.json", "second.json", "--time-unit", "years"])
         .output()
@@ -386,7 +383,7 @@ fn cli_alias_csv_with_two_decimations_then_identify() {
         csv.push_str(&format!("{t:e},{x:e}\n"));
     }
     std::fs::write(dir.path().join("p.csv"), csv).unwrap();
-    let out = naff_bin()
+    let out = naff_command()
         .current_dir(dir.path())
         .args([
             "alias",
@@ -424,7 +421,7 @@ fn cli_alias_csv_with_two_decimations_then_identify() {
     let nu = short["frequency"].as_f64().unwrap();
     assert!((nu - lambda6).abs() / lambda6 < 1e-8, "{nu}");
     // The recovered frequencies go straight into the identifier.
-    let out = naff_bin()
+    let out = naff_command()
         .current_dir(dir.path())
         .args([
             "identify",
@@ -463,7 +460,7 @@ fn cli_alias_errors_are_one_line_with_exit_codes() {
         r#"{"dt": 1.0, "terms": [{"frequency": 1.0}]}"#,
     )
     .unwrap();
-    let out = naff_bin()
+    let out = naff_command()
         .current_dir(dir.path())
         .args(["alias", "bad.json", "bad.json"])
         .output()
@@ -475,7 +472,7 @@ fn cli_alias_errors_are_one_line_with_exit_codes() {
         "{err}"
     );
     assert_eq!(err.lines().count(), 1);
-    let out = naff_bin()
+    let out = naff_command()
         .current_dir(dir.path())
         .args([
             "alias",

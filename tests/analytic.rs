@@ -10,7 +10,6 @@ use naff::celestial::analytic::paper_tables::{self, Printed};
 use naff::celestial::analytic::{AnalyticTheory, Decoupling};
 use naff::celestial::constants::{HamiltonianCoefficients, SatelliteParameters};
 use std::path::Path;
-use std::process::Command;
 
 fn titan(c_over_mr2: f64) -> AnalyticTheory {
     AnalyticTheory::new(&SatelliteParameters::titan_2008().with_c_over_mr2(c_over_mr2)).unwrap()
@@ -391,7 +390,7 @@ fn toml_fixture_matches_builtin_titan() {
 }
 
 fn naff(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_naff"))
+    crate::util::naff_command()
         .args(args)
         .output()
         .expect("runs naff")

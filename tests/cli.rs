@@ -639,7 +639,7 @@ fn usage_errors_exit_2_with_one_line() {
 
 #[test]
 fn broken_pipe_is_not_an_error() {
-    use std::process::{Command, Stdio};
+    use std::process::Stdio;
     // The reader closes its end at once and the output (~250 kB) exceeds any pipe buffer,
     // so naff's writes fail with EPIPE: it must exit 0 and print nothing on stderr.
     let mut args: Vec<String> = ["decompose", fixture("two_tones.csv").to_str().unwrap()]
@@ -650,7 +650,7 @@ fn broken_pipe_is_not_an_error() {
     for _ in 0..300 {
         args.extend(["-c", "x"].map(String::from));
     }
-    let mut child = Command::new(env!("CARGO_BIN_EXE_naff"))
+    let mut child = crate::util::naff_command()
         .args(&args)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

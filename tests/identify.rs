@@ -343,7 +343,7 @@ fn cli_identify_json_gives_combination_coefficients_and_residual() {
         "/fixtures/modes/titan_modes.csv"
     );
     for modes_arg in ["titan", fixture] {
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_naff"))
+        let out = crate::util::naff_command()
             .current_dir(dir.path())
             .args([
                 "identify",
@@ -376,7 +376,7 @@ fn cli_identify_json_gives_combination_coefficients_and_residual() {
         assert!(t[3]["combination"].is_null());
     }
     // Table form, ASCII names.
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_naff"))
+    let out = crate::util::naff_command()
         .current_dir(dir.path())
         .args(["identify", "terms.json", "--modes", "titan", "--ascii"])
         .output()
@@ -395,7 +395,7 @@ fn cli_identify_bad_modes_file_is_a_usage_error() {
     )
     .unwrap();
     std::fs::write(dir.path().join("t.json"), r#"{"dt":1,"terms":[]}"#).unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_naff"))
+    let out = crate::util::naff_command()
         .current_dir(dir.path())
         .args(["identify", "t.json", "--modes", "m.csv"])
         .output()

@@ -655,7 +655,7 @@ fn full_span_against_the_paper() {
 fn cli_integrate_writes_the_output_directory() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_naff"))
+    let status = crate::util::naff_command()
         .args([
             "titan",
             "integrate",
@@ -689,7 +689,7 @@ fn cli_integrate_writes_the_output_directory() {
         (vec!["--decimations", "848,3"], 2),
         (vec!["--ephemeris", "tass:/nonexistent/dir"], 1),
     ] {
-        let o = std::process::Command::new(env!("CARGO_BIN_EXE_naff"))
+        let o = crate::util::naff_command()
             .args(["titan", "integrate", "--years", "1", "--quiet", "--out"])
             .arg(dir.path().join("bad"))
             .args(&args)

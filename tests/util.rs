@@ -55,6 +55,11 @@ impl Output {
     }
 }
 
+/// A command for the `naff` binary built for these tests.
+pub fn naff_command() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_naff"))
+}
+
 /// A temporary working directory in which to run `naff`.
 pub struct Naff {
     dir: tempfile::TempDir,
@@ -91,7 +96,7 @@ impl Naff {
 
     /// Runs `naff ARGS` with `stdin` as standard input.
     pub fn run_with_stdin<S: AsRef<std::ffi::OsStr>>(&self, args: &[S], stdin: &[u8]) -> Output {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_naff"))
+        let mut child = naff_command()
             .args(args)
             .current_dir(self.dir.path())
             .stdin(Stdio::piped())
