@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use naff::celestial::ephemeris::interpolated;
 use naff::celestial::ephemeris::tass::TassTheory;
 use naff::celestial::ephemeris::{
     compact, CircularEphemeris, Ephemeris, EphemerisError, EphemerisStepper, GridCursor,
@@ -494,4 +495,77 @@ fn ephemerides_are_built_from_their_command_line_names() {
         let e = from_spec(&format!("tass:{}", dir.display())).unwrap();
         assert_eq!(e.name(), "tass");
     }
+}
+
+/// Max over the run of |Δr|/|r| and |Δd|/d between the interpolated stepper (stride
+/// `stride`) and exact-time direct evaluation, checking every fine point of the first
+/// nodes and then every `check_every`-th.
+fn interpolated_vs_direct(
+    eph: &SeriesEphemeris,
+    t0: f64,
+    h: f64,
+    stride: i64,
+    steps: i64,
+    check_every: i64,
+) -> (f64, f64) {
+    let mut stepper = eph.interpolated_stepper(t0, h, stride).unwrap();
+    let mut worst_position: f64 = 0.0;
+    let mut worst_distance: f64 = 0.0;
+    for n in 0..=steps {
+        if n > 0 {
+            stepper.advance();
+        }
+        assert_eq!(stepper.index(), n);
+        if n < 64 || n % check_every == 0 || n == steps {
+            let direct = eph.state_on_grid(t0, h, n);
+            let r = direct.saturn_from_satellite_km;
+            worst_position =
+                worst_position.max(diff(stepper.saturn_from_satellite_km(), r) / norm(r));
+            worst_distance = worst_distance
+                .max((stepper.distance_km() - direct.distance_km).abs() / direct.distance_km);
+        }
+    }
+    (worst_position, worst_distance)
+}
+
+/// The stride rule: the chosen stride keeps the interpolated stepper within 1e-13 of
+/// direct evaluation, and the next stride up, which the rule rejects, is measurably worse
+/// and within its own error estimate (so the estimate is an upper bound where it matters).
+fn check_interpolation(eph: &SeriesEphemeris, expected_stride: i64) {
+    let spectrum = eph.position_spectrum();
+    let h = 1.6e-4;
+    let stride = interpolated::stride_for(&spectrum, h);
+    assert_eq!(stride, expected_stride, "{}", eph.name());
+    for (t0, h) in [(-4500.0, h), (4559.0, -h), (123.4, h)] {
+        let (p, d) = interpolated_vs_direct(eph, t0, h, stride, 40_000, 7);
+        println!(
+            "{} interpolated, stride {stride}, t0={t0}: position {p:.2e}, distance {d:.2e} \
+             (estimate {:.1e})",
+            eph.name(),
+            interpolated::error_estimate(&spectrum, h, stride)
+        );
+        assert!(p < 1e-13 && d < 1e-13, "{p:e} {d:e}");
+    }
+    let coarser = 2 * stride;
+    let estimate = interpolated::error_estimate(&spectrum, h, coarser);
+    let (p, _) = interpolated_vs_direct(eph, -4500.0, h, coarser, 20_000, 13);
+    println!(
+        "{} stride {coarser}: position {p:.2e}, estimate {estimate:.1e}",
+        eph.name()
+    );
+    assert!(
+        estimate > interpolated::TOLERANCE && p <= estimate,
+        "{p:e} {estimate:e}"
+    );
+}
+
+#[test]
+fn interpolated_compact_stepper_matches_direct_evaluation_to_1e13() {
+    check_interpolation(&compact::compact(), 4);
+}
+
+#[test]
+fn interpolated_tass_stepper_matches_direct_evaluation_to_1e13() {
+    let Some(eph) = tass_titan() else { return };
+    check_interpolation(&eph, 4);
 }

@@ -186,6 +186,75 @@ impl<S: OdeSystem> Abm<S> {
     /// One PECE step: `y_{n+1}`, and `f(t_{n+1}, y_{n+1})` enters the history.
     /// Both evaluations of `f` are at `t_{n+1}`.
     pub fn step(&mut self) {
+        match self.dim {
+            // Fixed sizes unroll the sums and turn the slice copies into moves.
+            6 => self.step_fixed::<6>(),
+            4 => self.step_fixed::<4>(),
+            2 => self.step_fixed::<2>(),
+            _ => self.step_any(),
+        }
+    }
+
+    /// [`Abm::step`] for a dimension known at compile time. The predictor's sum and the
+    /// history part of the corrector's sum are formed in one pass before the evaluation
+    /// (they do not depend on it), so only `β*_0·f_p` remains after it.
+    #[inline(always)]
+    fn step_fixed<const D: usize>(&mut self) {
+        let k = self.order;
+        let t_new = self.t0 + (self.steps + 1) as f64 * self.h;
+        let h = self.h;
+        let first = (self.newest + 1) * D;
+        let window = &self.history[first..first + k * D];
+        let mut predicted = [0.0; D];
+        let mut corrected = [0.0; D];
+        for ((&cp, &cc), f) in self
+            .predictor
+            .iter()
+            .zip(&self.corrector)
+            .zip(window.chunks_exact(D))
+        {
+            for d in 0..D {
+                predicted[d] += cp * f[d];
+                corrected[d] += cc * f[d];
+            }
+        }
+        let y: &mut [f64; D] = (&mut self.y[..]).try_into().expect("dimension D");
+        let compensation: &mut [f64; D] = (&mut self.compensation[..])
+            .try_into()
+            .expect("dimension D");
+        let y_predicted: [f64; D] =
+            std::array::from_fn(|d| y[d] + (h * predicted[d] - compensation[d]));
+        // E
+        let mut f_predicted = [0.0; D];
+        self.system
+            .derivatives(t_new, &y_predicted, &mut f_predicted);
+        // C
+        for d in 0..D {
+            let increment = self.corrector_new * f_predicted[d] + corrected[d];
+            if self.compensated {
+                let add = h * increment - compensation[d];
+                let sum = y[d] + add;
+                compensation[d] = (sum - y[d]) - add;
+                y[d] = sum;
+            } else {
+                y[d] += h * increment;
+            }
+        }
+        // E: the oldest slot (and its copy) receives f_{n+1}.
+        self.newest = if self.newest + 1 == k {
+            0
+        } else {
+            self.newest + 1
+        };
+        let slot = self.newest;
+        let mut f_new = [0.0; D];
+        self.system.derivatives(t_new, &y[..], &mut f_new);
+        self.history[slot * D..(slot + 1) * D].copy_from_slice(&f_new);
+        self.history[(slot + k) * D..(slot + k + 1) * D].copy_from_slice(&f_new);
+        self.steps += 1;
+    }
+
+    fn step_any(&mut self) {
         let dim = self.dim;
         let k = self.order;
         let t_new = self.t0 + (self.steps + 1) as f64 * self.h;

@@ -30,6 +30,7 @@
 
 pub mod circular;
 pub mod compact;
+pub mod interpolated;
 mod precise;
 mod series;
 mod stepper;

@@ -8,6 +8,7 @@
 
 use num_complex::Complex64;
 
+use super::interpolated::{self, InterpolatedStepper};
 use super::precise::{grid_time, reduced_angle};
 use super::stepper::SeriesStepper;
 use super::{
@@ -202,6 +203,63 @@ impl SeriesEphemeris {
         SeriesStepper::new(self, t0_years, step_years)
     }
 
+    /// The exact stepper on the coarse grid `t0 + m·(stride·h)`, interpolated onto the
+    /// grid `t0 + n·h` (see [`super::interpolated`]); `stride` must be a power of two.
+    pub fn interpolated_stepper(
+        &self,
+        t0_years: f64,
+        step_years: f64,
+        stride: i64,
+    ) -> Result<InterpolatedStepper<'_>, EphemerisError> {
+        let coarse = SeriesStepper::new(self, t0_years, stride as f64 * step_years)?;
+        Ok(InterpolatedStepper::new(
+            self,
+            Box::new(coarse),
+            t0_years,
+            step_years,
+            stride,
+        ))
+    }
+
+    /// An estimate of the spectrum of Saturn's vector seen from the satellite, relative to
+    /// `a`: (amplitude, |frequency| rad/yr) pairs, used to choose the interpolation
+    /// stride (see [`super::interpolated::stride_for`]).
+    ///
+    /// The vector is `a·(e^{iλ} + ½ z̄ e^{2iλ} − (3/2) z + …)` in the plane and
+    /// `≈ 2a·Im(ζ̄ e^{iλ})` out of it (the first-order expansion in e and sin(I/2)), so
+    /// to first order a term of frequency ν enters at |λ̇ ± ν| (dn, λ, ζ) or at |ν| and
+    /// |2λ̇ − ν| (z); each gets twice its amplitude at the larger frequency, and its
+    /// products with the eccentricity e (the largest z amplitude) a further harmonic of
+    /// λ. The Keplerian harmonics k·λ̇ get (2e)^(k−1), for k ≤ 16 (their true size is of
+    /// the order of J_{k−1}(ke) ≤ (ke/2)^(k−1)/(k−1)!, below (2e)^(k−1)).
+    pub fn position_spectrum(&self) -> Vec<(f64, f64)> {
+        let rate = self.lambda_rate_rad_per_year.abs();
+        let e = self.z.iter().map(|t| t.amplitude.abs()).fold(0.0, f64::max);
+        let mut spectrum: Vec<(f64, f64)> = (1..=16)
+            .map(|k| ((2.0 * e).powi(k - 1), k as f64 * rate))
+            .collect();
+        let terms = [
+            (&self.dn, false),
+            (&self.lambda, false),
+            (&self.z, true),
+            (&self.zeta, false),
+        ];
+        for (terms, is_z) in terms {
+            for t in terms {
+                let nu = t.frequency_rad_per_year;
+                let w = if is_z {
+                    nu.abs().max((2.0 * rate - nu).abs())
+                } else {
+                    rate + nu.abs()
+                };
+                let a = 2.0 * t.amplitude.abs();
+                spectrum.push((a, w));
+                spectrum.push((2.0 * e * a, w + rate));
+            }
+        }
+        spectrum
+    }
+
     /// The state at grid index `n` of `t0 + n·h`, by direct evaluation at the exact grid
     /// time (for checking steppers).
     pub fn state_on_grid(&self, t0_years: f64, step_years: f64, n: i64) -> OrbitState {
@@ -229,6 +287,13 @@ impl Ephemeris for SeriesEphemeris {
         t0_years: f64,
         step_years: f64,
     ) -> Result<Box<dyn EphemerisStepper + '_>, EphemerisError> {
-        Ok(Box::new(SeriesStepper::new(self, t0_years, step_years)?))
+        let stride = interpolated::stride_for(&self.position_spectrum(), step_years);
+        if stride == 1 {
+            Ok(Box::new(SeriesStepper::new(self, t0_years, step_years)?))
+        } else {
+            Ok(Box::new(
+                self.interpolated_stepper(t0_years, step_years, stride)?,
+            ))
+        }
     }
 }

@@ -279,19 +279,28 @@ fn multiply(a: &Series, b: &Series, nt: usize) -> Series {
     c
 }
 
-/// sin and cos of |x| ≤ 0.05 by their Taylor series to x⁷ and x⁸ (truncation below
-/// 0.05⁹/9! = 5e-18; at Titan's 0.024 rad per step, below 1e-20).
+/// sin and cos of |x| ≤ [`SMALL_ANGLE_RAD`] by their Taylor series to x¹³ and x¹⁴
+/// (truncation below 0.2¹⁵/15! = 3e-23; at Titan's 0.024 rad per step far below).
+/// A coarse grid (the interpolated stepper's nodes, 4 steps apart) moves F by ~0.1 rad.
 #[inline]
 fn small_sin_cos(x: f64) -> (f64, f64) {
-    // Estrin's scheme (x², x⁴ and x⁶ in parallel) to shorten the dependency chain;
+    // Estrin's scheme (x², x⁴, x⁸ in parallel) to shorten the dependency chain;
     // reciprocals fold to constants, so there is no division.
     let x2 = x * x;
     let x4 = x2 * x2;
-    let x6 = x4 * x2;
-    let s = x * ((1.0 - x2 * (1.0 / 6.0)) + (x4 * (1.0 / 120.0) - x6 * (1.0 / 5040.0)));
-    let c = (1.0 - x2 * 0.5) + (x4 * (1.0 / 24.0) - x6 * (1.0 / 720.0) + x4 * x4 * (1.0 / 40320.0));
+    let x8 = x4 * x4;
+    let s_low = (1.0 - x2 * (1.0 / 6.0)) + x4 * (1.0 / 120.0 - x2 * (1.0 / 5040.0));
+    let s_high = (1.0 / 362_880.0 - x2 * (1.0 / 39_916_800.0)) + x4 * (1.0 / 6_227_020_800.0);
+    let s = x * (s_low + x8 * s_high);
+    let c_low = (1.0 - x2 * 0.5) + x4 * (1.0 / 24.0 - x2 * (1.0 / 720.0));
+    let c_high = (1.0 / 40_320.0 - x2 * (1.0 / 3_628_800.0))
+        + x4 * (1.0 / 479_001_600.0 - x2 * (1.0 / 87_178_291_200.0));
+    let c = c_low + x8 * c_high;
     (s, c)
 }
+
+/// Largest argument of [`small_sin_cos`], rad.
+const SMALL_ANGLE_RAD: f64 = 0.2;
 
 /// Power-major evaluation of all node polynomials at `tau`: independent multiply-adds
 /// across quantities. A separate function so that the slices are known not to alias
@@ -851,14 +860,14 @@ impl<'a> SeriesStepper<'a> {
 
     /// Newton on w = F − λ with cos F, sin F obtained by rotating the previous step's
     /// values (Taylor series of the small rotation), renormalised to the unit circle.
-    /// Falls back to exact evaluation if a rotation would exceed 0.05 rad.
+    /// Falls back to exact evaluation if a rotation would exceed `SMALL_ANGLE_RAD`.
     #[inline]
     fn kepler_by_rotation(&self, lambda: f64, k: f64, h: f64, guess: f64) -> (f64, f64, f64) {
         let mut delta = wrap(lambda - self.lambda) + (guess - self.w);
         let (mut c, mut s) = (self.cos_f, self.sin_f);
         let mut w = guess;
         for _ in 0..4 {
-            if delta.abs() > 0.05 {
+            if delta.abs() > SMALL_ANGLE_RAD {
                 return solve_kepler(lambda, k, h, w);
             }
             let (sd, cd) = small_sin_cos(delta);
