@@ -185,6 +185,7 @@ impl<S: OdeSystem> Abm<S> {
 
     /// One PECE step: `y_{n+1}`, and `f(t_{n+1}, y_{n+1})` enters the history.
     /// Both evaluations of `f` are at `t_{n+1}`.
+    #[inline(always)]
     pub fn step(&mut self) {
         match self.dim {
             // Fixed sizes unroll the sums and turn the slice copies into moves.

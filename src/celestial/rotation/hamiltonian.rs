@@ -303,7 +303,7 @@ impl RotationModel {
 
     /// [`RotationModel::vector_field`] with sin and cos of p and r supplied by the
     /// caller (they must be those of `y[0] + n t` and `y[2]`).
-    #[inline]
+    #[inline(always)]
     pub fn vector_field_with_angles<S: Scalar>(
         &self,
         y: &[S; 6],

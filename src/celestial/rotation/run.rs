@@ -616,6 +616,71 @@ fn sample<O: OrbitSource>(system: &mut RotationSystem<O>, t: f64, y: &[f64]) -> 
     ]
 }
 
+/// What the step loop needs besides the integrator.
+struct Sampler<'a, 'p> {
+    total: u64,
+    wanted: &'a [usize],
+    series: &'a mut [SampleSeries],
+    progress_every_steps: u64,
+    progress: &'p mut dyn FnMut(Progress),
+}
+
+/// The steps of the run, with the samples and the progress calls. `#[inline(always)]`
+/// so that each entry point compiles it (and the integrator and the vector field, which
+/// inline into it) for its own target features.
+#[inline(always)]
+fn step_loop<O: OrbitSource>(
+    abm: &mut Abm<RotationSystem<O>>,
+    sampler: &mut Sampler<'_, '_>,
+) -> Result<(), RotationError> {
+    let mut next_progress = sampler.progress_every_steps;
+    while abm.step_count() < sampler.total {
+        abm.step();
+        let k = abm.step_count();
+        for (s, &count) in sampler.series.iter_mut().zip(sampler.wanted) {
+            if k % s.decimation as u64 == 0 && s.samples.len() < count {
+                let t = abm.time();
+                let y: [f64; 6] = std::array::from_fn(|i| abm.state()[i]);
+                if let Some(component) = y.iter().position(|v| !v.is_finite()) {
+                    return Err(RotationError::NonFinite {
+                        step: k,
+                        t_years: t,
+                        component,
+                    });
+                }
+                let row = sample(abm.system_mut(), t, &y);
+                s.samples.push(row);
+            }
+        }
+        if k >= next_progress {
+            (sampler.progress)(Progress {
+                steps_done: k,
+                steps_total: sampler.total,
+            });
+            next_progress += sampler.progress_every_steps;
+        }
+    }
+    (sampler.progress)(Progress {
+        steps_done: abm.step_count(),
+        steps_total: sampler.total,
+    });
+    Ok(())
+}
+
+/// [`step_loop`] compiled with AVX2 and FMA (three-operand encodings and 256-bit lanes for
+/// the integrator's sums; no fused operations are introduced, so results are the same).
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn step_loop_avx2<O: OrbitSource>(
+    abm: &mut Abm<RotationSystem<O>>,
+    sampler: &mut Sampler<'_, '_>,
+) -> Result<(), RotationError> {
+    step_loop(abm, sampler)
+}
+
 /// Integrates the rotation of `model` forced by `source` with the settings, calling
 /// `progress` every `settings.progress_every_steps` steps and at the end.
 pub fn integrate<O: OrbitSource>(
@@ -663,37 +728,25 @@ pub fn integrate<O: OrbitSource>(
     }
 
     let mut abm = Abm::new(system, t0, &y0, h, AbmOptions::default())?;
-    let mut next_progress = settings.progress_every_steps;
-    while abm.step_count() < total {
-        abm.step();
-        let k = abm.step_count();
-        for (s, &count) in series.iter_mut().zip(&wanted) {
-            if k % s.decimation as u64 == 0 && s.samples.len() < count {
-                let t = abm.time();
-                let y: [f64; 6] = std::array::from_fn(|i| abm.state()[i]);
-                if let Some(component) = y.iter().position(|v| !v.is_finite()) {
-                    return Err(RotationError::NonFinite {
-                        step: k,
-                        t_years: t,
-                        component,
-                    });
-                }
-                let row = sample(abm.system_mut(), t, &y);
-                s.samples.push(row);
-            }
-        }
-        if k >= next_progress {
-            progress(Progress {
-                steps_done: k,
-                steps_total: total,
-            });
-            next_progress += settings.progress_every_steps;
+    let mut sampler = Sampler {
+        total,
+        wanted: &wanted,
+        series: &mut series,
+        progress_every_steps: settings.progress_every_steps,
+        progress,
+    };
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+            unsafe { step_loop_avx2(&mut abm, &mut sampler)? }
+        } else {
+            step_loop(&mut abm, &mut sampler)?;
         }
     }
-    progress(Progress {
-        steps_done: abm.step_count(),
-        steps_total: total,
-    });
+    #[cfg(not(target_arch = "x86_64"))]
+    step_loop(&mut abm, &mut sampler)?;
     Ok(RunOutput {
         settings: settings.clone(),
         coefficients: *model.coefficients(),

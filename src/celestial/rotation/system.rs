@@ -255,7 +255,7 @@ impl<O: OrbitSource> RotationSystem<O> {
         self.source.orbit(t_years)
     }
 
-    #[inline]
+    #[inline(always)]
     fn refresh(&mut self, t_years: f64) {
         if t_years.to_bits() != self.cached_t_years.to_bits() {
             let (saturn_km, distance_km) = self.source.saturn(t_years);
@@ -289,7 +289,7 @@ impl<O: OrbitSource> OdeSystem for RotationSystem<O> {
         STATE_DIMENSION
     }
 
-    #[inline]
+    #[inline(always)]
     fn derivatives(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
         self.refresh(t);
         let state: &[f64; STATE_DIMENSION] = y
