@@ -569,3 +569,28 @@ fn interpolated_tass_stepper_matches_direct_evaluation_to_1e13() {
     let Some(eph) = tass_titan() else { return };
     check_interpolation(&eph, 4);
 }
+
+/// The angles that samples use: at nodes they come from the coarse stepper, between
+/// nodes from direct evaluation; both agree with direct evaluation.
+#[test]
+fn interpolated_stepper_angles_match_direct_evaluation() {
+    let eph = compact::compact();
+    let (t0, h) = (-4500.0, 1.6e-4);
+    let mut stepper = eph.interpolated_stepper(t0, h, 4).unwrap();
+    let mut worst: f64 = 0.0;
+    for n in 1..=5000 {
+        stepper.advance();
+        if n % 848 == 0 || n % 7 == 0 {
+            let direct = eph.state_on_grid(t0, h, n);
+            let a = stepper.angles();
+            // λ is unreduced (~−6.5e5 rad here): compare relative to its size.
+            let dl = (a.mean_longitude_rad - direct.mean_longitude_rad).abs()
+                / direct.mean_longitude_rad.abs();
+            let dn = (a.node_longitude_rad - direct.node_longitude_rad).abs();
+            let di = (a.inclination_rad - direct.inclination_rad).abs();
+            worst = worst.max(dl).max(dn).max(di);
+        }
+    }
+    println!("interpolated stepper angles: worst difference {worst:.2e}");
+    assert!(worst < 1e-13, "{worst:e}");
+}

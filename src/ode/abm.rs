@@ -189,9 +189,23 @@ impl<S: OdeSystem> Abm<S> {
     pub fn step(&mut self) {
         match self.dim {
             // Fixed sizes unroll the sums and turn the slice copies into moves.
-            6 => self.step_fixed::<6>(),
-            4 => self.step_fixed::<4>(),
-            2 => self.step_fixed::<2>(),
+            6 => self.step_fixed::<6, false>(),
+            4 => self.step_fixed::<4, false>(),
+            2 => self.step_fixed::<2, false>(),
+            _ => self.step_any(),
+        }
+    }
+
+    /// [`Abm::step`] with the predictor and corrector sums formed by fused multiply-adds
+    /// (one rounding per term instead of two). Meant to be inlined into code compiled with
+    /// the `fma` target feature, where it is one instruction per term; elsewhere
+    /// `f64::mul_add` is a slow library call.
+    #[inline(always)]
+    pub fn step_fused(&mut self) {
+        match self.dim {
+            6 => self.step_fixed::<6, true>(),
+            4 => self.step_fixed::<4, true>(),
+            2 => self.step_fixed::<2, true>(),
             _ => self.step_any(),
         }
     }
@@ -200,7 +214,7 @@ impl<S: OdeSystem> Abm<S> {
     /// history part of the corrector's sum are formed in one pass before the evaluation
     /// (they do not depend on it), so only `β*_0·f_p` remains after it.
     #[inline(always)]
-    fn step_fixed<const D: usize>(&mut self) {
+    fn step_fixed<const D: usize, const FUSED: bool>(&mut self) {
         let k = self.order;
         let t_new = self.t0 + (self.steps + 1) as f64 * self.h;
         let h = self.h;
@@ -215,8 +229,13 @@ impl<S: OdeSystem> Abm<S> {
             .zip(window.chunks_exact(D))
         {
             for d in 0..D {
-                predicted[d] += cp * f[d];
-                corrected[d] += cc * f[d];
+                if FUSED {
+                    predicted[d] = cp.mul_add(f[d], predicted[d]);
+                    corrected[d] = cc.mul_add(f[d], corrected[d]);
+                } else {
+                    predicted[d] += cp * f[d];
+                    corrected[d] += cc * f[d];
+                }
             }
         }
         let y: &mut [f64; D] = (&mut self.y[..]).try_into().expect("dimension D");

@@ -17,10 +17,10 @@
 //! direct evaluation in `tests/ephemeris.rs` (`interpolated_*`).
 
 use super::precise::grid_time;
-use super::{Ephemeris, EphemerisStepper, OrbitState};
+use super::{Ephemeris, EphemerisStepper, OrbitAngles, OrbitState};
 
 /// Interpolation nodes (degree 27), centred on the interval that holds the point.
-pub const NODES: usize = 28;
+pub const NODES: usize = 28; // a multiple of 4 (see `weighted_sum`)
 /// Nodes before the interval's start node, that node included.
 const BEHIND: usize = NODES / 2;
 /// Largest stride.
@@ -64,6 +64,17 @@ pub fn stride_for(components: &[(f64, f64)], step_years: f64) -> i64 {
     stride
 }
 
+fn has_avx2_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
 /// Lagrange weights of the nodes at −(BEHIND − 1) … BEHIND for the point x.
 fn lagrange_weights(x: f64) -> [f64; NODES] {
     let position = |i: usize| i as f64 - (BEHIND - 1) as f64;
@@ -78,7 +89,9 @@ fn lagrange_weights(x: f64) -> [f64; NODES] {
 
 /// A stepper on the fine grid `t0 + n·h` that interpolates a coarse exact stepper
 /// (see the module docs). [`EphemerisStepper::orbit_state`] evaluates the ephemeris
-/// directly at the exact grid time (it is needed at samples only).
+/// directly at the exact grid time (runs need it at the start only);
+/// [`EphemerisStepper::angles`] is the coarse stepper's at nodes (samples fall on nodes
+/// when their decimation is a multiple of the stride) and direct elsewhere.
 pub struct InterpolatedStepper<'a> {
     ephemeris: &'a dyn Ephemeris,
     coarse: Box<dyn EphemerisStepper + 'a>,
@@ -90,9 +103,13 @@ pub struct InterpolatedStepper<'a> {
     phase: usize,
     /// Saturn's vector (km) and distance (km) at the coarse nodes m − 7 … m + 8.
     nodes: [[f64; 4]; NODES],
+    /// λ, Ω and I at the same nodes (for samples, which fall on nodes).
+    node_angles: [OrbitAngles; NODES],
     /// Weights per fraction j (entry 0 unused).
     weights: Vec<[f64; NODES]>,
     value: [f64; 4],
+    /// Whether the CPU has AVX2 and FMA (then the weighted sums use them).
+    avx2_fma: bool,
 }
 
 impl<'a> InterpolatedStepper<'a> {
@@ -123,8 +140,10 @@ impl<'a> InterpolatedStepper<'a> {
             index: 0,
             phase: 0,
             nodes: [[0.0; 4]; NODES],
+            node_angles: [OrbitAngles::default(); NODES],
             weights,
             value: [0.0; 4],
+            avx2_fma: has_avx2_fma(),
         };
         s.seek(0);
         s
@@ -147,14 +166,46 @@ impl<'a> InterpolatedStepper<'a> {
             return;
         }
         let w = &self.weights[self.phase];
-        let mut acc = [0.0; 4];
-        for (wi, node) in w.iter().zip(&self.nodes) {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2_fma {
+            // SAFETY: the CPU supports AVX2 and FMA (detected in `new`).
+            self.value = unsafe { weighted_sum_avx2_fma(w, &self.nodes) };
+            return;
+        }
+        self.value = weighted_sum::<false>(w, &self.nodes);
+    }
+}
+
+/// Σ_i w_i·node_i, component-wise; `FUSED` uses fused multiply-adds. Four partial sums
+/// (nodes i mod 4) keep the dependency chains short: the sum is on the path to every
+/// vector-field evaluation.
+#[inline(always)]
+fn weighted_sum<const FUSED: bool>(w: &[f64; NODES], nodes: &[[f64; 4]; NODES]) -> [f64; 4] {
+    const LANES: usize = 4;
+    let mut acc = [[0.0; 4]; LANES];
+    for (w4, n4) in w.chunks_exact(LANES).zip(nodes.chunks_exact(LANES)) {
+        for lane in 0..LANES {
             for c in 0..4 {
-                acc[c] += wi * node[c];
+                acc[lane][c] = if FUSED {
+                    w4[lane].mul_add(n4[lane][c], acc[lane][c])
+                } else {
+                    acc[lane][c] + w4[lane] * n4[lane][c]
+                };
             }
         }
-        self.value = acc;
     }
+    std::array::from_fn(|c| (acc[0][c] + acc[1][c]) + (acc[2][c] + acc[3][c]))
+}
+
+/// [`weighted_sum`] with the four components in one 256-bit register and fused
+/// multiply-adds (results differ from the portable path by rounding only, ~1e-16).
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn weighted_sum_avx2_fma(w: &[f64; NODES], nodes: &[[f64; 4]; NODES]) -> [f64; 4] {
+    weighted_sum::<true>(w, nodes)
 }
 
 impl EphemerisStepper for InterpolatedStepper<'_> {
@@ -179,6 +230,14 @@ impl EphemerisStepper for InterpolatedStepper<'_> {
         let (hi, lo) = grid_time(self.t0, self.h, self.index);
         self.ephemeris.state_split(hi, lo)
     }
+    /// At a node, the coarse stepper's; between nodes, by direct evaluation.
+    fn angles(&self) -> OrbitAngles {
+        if self.phase == 0 {
+            self.node_angles[BEHIND - 1]
+        } else {
+            (&self.orbit_state()).into()
+        }
+    }
     #[inline]
     fn advance(&mut self) {
         self.index += 1;
@@ -186,8 +245,10 @@ impl EphemerisStepper for InterpolatedStepper<'_> {
         if self.phase as i64 == self.stride {
             self.phase = 0;
             self.nodes.copy_within(1.., 0);
+            self.node_angles.copy_within(1.., 0);
             self.coarse.advance();
             self.nodes[NODES - 1] = self.coarse_value();
+            self.node_angles[NODES - 1] = self.coarse.angles();
         }
         self.interpolate();
     }
@@ -197,9 +258,11 @@ impl EphemerisStepper for InterpolatedStepper<'_> {
         self.phase = index.rem_euclid(self.stride) as usize;
         self.coarse.seek(node - (BEHIND as i64 - 1));
         self.nodes[0] = self.coarse_value();
+        self.node_angles[0] = self.coarse.angles();
         for i in 1..NODES {
             self.coarse.advance();
             self.nodes[i] = self.coarse_value();
+            self.node_angles[i] = self.coarse.angles();
         }
         self.interpolate();
     }

@@ -77,6 +77,28 @@ pub struct OrbitState {
     pub semi_major_axis_km: f64,
 }
 
+/// The three angles of the orbit that the rotation's samples need (σ = p − λ + π,
+/// ρ = r + Ω, and I), cheaper to get from a stepper than the whole [`OrbitState`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct OrbitAngles {
+    /// Mean longitude λ, rad, unreduced (as [`OrbitState::mean_longitude_rad`]).
+    pub mean_longitude_rad: f64,
+    /// Longitude of the ascending node Ω, rad.
+    pub node_longitude_rad: f64,
+    /// Inclination I, rad.
+    pub inclination_rad: f64,
+}
+
+impl From<&OrbitState> for OrbitAngles {
+    fn from(s: &OrbitState) -> Self {
+        OrbitAngles {
+            mean_longitude_rad: s.mean_longitude_rad,
+            node_longitude_rad: s.node_longitude_rad,
+            inclination_rad: s.inclination_rad,
+        }
+    }
+}
+
 /// A source of Titan's orbit.
 pub trait Ephemeris: Send + Sync {
     /// A short name for reports (`compact`, `circular`, `tass`).
@@ -117,6 +139,11 @@ pub trait EphemerisStepper: Send {
     fn distance_km(&self) -> f64;
     /// The full orbit state at the current index (angles and rates; costlier).
     fn orbit_state(&self) -> OrbitState;
+    /// λ, Ω and I at the current index, equal to those of [`EphemerisStepper::orbit_state`].
+    /// By default, taken from it.
+    fn angles(&self) -> OrbitAngles {
+        (&self.orbit_state()).into()
+    }
     /// Moves to `n + 1`.
     fn advance(&mut self);
     /// Moves to any index (re-anchors exactly).
@@ -309,6 +336,22 @@ impl<'a> GridCursor<'a> {
             self.stepper.orbit_state()
         } else {
             self.ephemeris.state(t_years)
+        }
+    }
+
+    /// λ, Ω and I at `t_years` (grid or not), for samples.
+    pub fn angles_at(&mut self, t_years: f64) -> OrbitAngles {
+        let t0 = self.stepper.start_years();
+        let x = (t_years - t0) * self.inverse_step;
+        let n = x.round();
+        if (x - n).abs() <= 1e-6 && n.abs() < 9.0e15 {
+            let n = n as i64;
+            if n != self.stepper.index() {
+                self.stepper.seek(n);
+            }
+            self.stepper.angles()
+        } else {
+            (&self.ephemeris.state(t_years)).into()
         }
     }
 

@@ -35,7 +35,7 @@ use super::precise::{grid_time, reduced_angle, wrap};
 use super::series::{Element, SeriesEphemeris, SeriesTerm};
 use super::{
     orbit_state_from_elements, saturn_vector_over_a, solve_kepler, Elements, EphemerisError,
-    EphemerisStepper, OrbitState,
+    EphemerisStepper, OrbitAngles, OrbitState,
 };
 
 /// Terms at least this fast (rad/yr) are stepped as phasors; slower ones go into the
@@ -888,6 +888,13 @@ impl<'a> SeriesStepper<'a> {
         solve_kepler(lambda, k, h, w)
     }
 
+    /// λ unreduced, as [`orbit_state`](EphemerisStepper::orbit_state) gives it.
+    fn mean_longitude_unreduced(&self) -> f64 {
+        let (hi, lo) = grid_time(self.t0, self.h, self.index);
+        let rate = self.eph.lambda_rate_rad_per_year;
+        self.eph.lambda0_rad + rate * hi + (rate * lo + self.lambda_periodic)
+    }
+
     fn push_w(&mut self) {
         self.w_history.copy_within(0..4, 1);
         self.w_history[0] = self.w;
@@ -916,6 +923,15 @@ impl EphemerisStepper for SeriesStepper<'_> {
     #[inline]
     fn distance_km(&self) -> f64 {
         self.distance_km
+    }
+
+    fn angles(&self) -> OrbitAngles {
+        // As in `orbit_state_from_elements`.
+        OrbitAngles {
+            mean_longitude_rad: self.mean_longitude_unreduced(),
+            node_longitude_rad: self.zeta.im.atan2(self.zeta.re),
+            inclination_rad: 2.0 * self.zeta.norm().asin(),
+        }
     }
 
     fn orbit_state(&self) -> OrbitState {
@@ -954,11 +970,9 @@ impl EphemerisStepper for SeriesStepper<'_> {
         for j in r[3].0..r[3].1 {
             zeta_rate += product_rate(j);
         }
-        let (hi, lo) = grid_time(self.t0, self.h, self.index);
-        let rate = self.eph.lambda_rate_rad_per_year;
         let el = Elements {
             lambda_reduced: self.lambda,
-            lambda_unreduced: self.eph.lambda0_rad + rate * hi + (rate * lo + self.lambda_periodic),
+            lambda_unreduced: self.mean_longitude_unreduced(),
             lambda_rate,
             dn: self.dn,
             z: self.z,
@@ -967,6 +981,7 @@ impl EphemerisStepper for SeriesStepper<'_> {
             zeta_rate,
         };
         let mut state = orbit_state_from_elements(&el, self.a_km, self.w);
+        debug_assert_eq!(state.mean_longitude_rad, self.mean_longitude_unreduced());
         // Keep the hot-path vector (identical up to Kepler round-off).
         state.saturn_from_satellite_km = self.saturn_km;
         state.distance_km = self.distance_km;

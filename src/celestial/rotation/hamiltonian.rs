@@ -33,7 +33,7 @@
 
 use super::scalar::Scalar;
 use crate::celestial::constants::HamiltonianCoefficients;
-use crate::celestial::ephemeris::OrbitState;
+use crate::celestial::ephemeris::{OrbitAngles, OrbitState};
 
 /// Length of the state vector `[p − n t, P, r, R, ξq, ηq]`.
 pub const STATE_DIMENSION: usize = 6;
@@ -231,7 +231,7 @@ impl RotationModel {
     }
 
     /// σ, ρ, K and J of a state vector at time t (Sect. 3.1, 4.1).
-    pub fn derived_angles(&self, t_years: f64, y: &[f64], orbit: &OrbitState) -> DerivedAngles {
+    pub fn derived_angles(&self, t_years: f64, y: &[f64], orbit: &OrbitAngles) -> DerivedAngles {
         // λ6 − n t first, so that the large parts cancel exactly as far as possible.
         let lambda_reduced = orbit.mean_longitude_rad - self.n * t_years;
         let (big_p, big_r) = (y[1], y[3]);

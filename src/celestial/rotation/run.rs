@@ -598,7 +598,7 @@ pub fn read_run_dir(dir: impl AsRef<Path>) -> Result<StoredRun, RotationError> {
 
 fn sample<O: OrbitSource>(system: &mut RotationSystem<O>, t: f64, y: &[f64]) -> Sample {
     let model = *system.model();
-    let orbit = system.orbit(t);
+    let orbit = system.angles(t);
     let derived = model.derived_angles(t, y, &orbit);
     [
         t,
@@ -628,14 +628,19 @@ struct Sampler<'a, 'p> {
 /// The steps of the run, with the samples and the progress calls. `#[inline(always)]`
 /// so that each entry point compiles it (and the integrator and the vector field, which
 /// inline into it) for its own target features.
+/// `FUSED` selects [`Abm::step_fused`] (for code compiled with FMA).
 #[inline(always)]
-fn step_loop<O: OrbitSource>(
+fn step_loop<O: OrbitSource, const FUSED: bool>(
     abm: &mut Abm<RotationSystem<O>>,
     sampler: &mut Sampler<'_, '_>,
 ) -> Result<(), RotationError> {
     let mut next_progress = sampler.progress_every_steps;
     while abm.step_count() < sampler.total {
-        abm.step();
+        if FUSED {
+            abm.step_fused();
+        } else {
+            abm.step();
+        }
         let k = abm.step_count();
         for (s, &count) in sampler.series.iter_mut().zip(sampler.wanted) {
             if k % s.decimation as u64 == 0 && s.samples.len() < count {
@@ -667,8 +672,9 @@ fn step_loop<O: OrbitSource>(
     Ok(())
 }
 
-/// [`step_loop`] compiled with AVX2 and FMA (three-operand encodings and 256-bit lanes for
-/// the integrator's sums; no fused operations are introduced, so results are the same).
+/// [`step_loop`] compiled with AVX2 and FMA: three-operand encodings, and the
+/// integrator's sums by fused multiply-adds (so results differ from the portable path by
+/// rounding, ~1e-16 per step).
 ///
 /// # Safety
 /// The CPU must support AVX2 and FMA.
@@ -678,7 +684,7 @@ unsafe fn step_loop_avx2<O: OrbitSource>(
     abm: &mut Abm<RotationSystem<O>>,
     sampler: &mut Sampler<'_, '_>,
 ) -> Result<(), RotationError> {
-    step_loop(abm, sampler)
+    step_loop::<O, true>(abm, sampler)
 }
 
 /// Integrates the rotation of `model` forced by `source` with the settings, calling
@@ -742,11 +748,11 @@ pub fn integrate<O: OrbitSource>(
             // SAFETY: the CPU supports AVX2 and FMA (checked just above).
             unsafe { step_loop_avx2(&mut abm, &mut sampler)? }
         } else {
-            step_loop(&mut abm, &mut sampler)?;
+            step_loop::<_, false>(&mut abm, &mut sampler)?;
         }
     }
     #[cfg(not(target_arch = "x86_64"))]
-    step_loop(&mut abm, &mut sampler)?;
+    step_loop::<_, false>(&mut abm, &mut sampler)?;
     Ok(RunOutput {
         settings: settings.clone(),
         coefficients: *model.coefficients(),

@@ -3,7 +3,7 @@
 
 use super::hamiltonian::{Angles, Forcing, RotationModel, STATE_DIMENSION};
 use super::scalar::Dual6;
-use crate::celestial::ephemeris::{Ephemeris, EphemerisError, GridCursor, OrbitState};
+use crate::celestial::ephemeris::{Ephemeris, EphemerisError, GridCursor, OrbitAngles, OrbitState};
 use crate::ode::OdeSystem;
 
 /// Where the rotation model gets Titan's orbit. The system calls [`OrbitSource::saturn`]
@@ -16,6 +16,10 @@ pub trait OrbitSource {
     fn saturn(&mut self, t_years: f64) -> ([f64; 3], f64);
     /// The full orbit at `t_years`.
     fn orbit(&mut self, t_years: f64) -> OrbitState;
+    /// λ, Ω and I at `t_years` (for samples). By default, from [`OrbitSource::orbit`].
+    fn angles(&mut self, t_years: f64) -> OrbitAngles {
+        (&self.orbit(t_years)).into()
+    }
 }
 
 /// An [`OrbitSource`] that evaluates an [`Ephemeris`] directly at every call.
@@ -81,6 +85,9 @@ impl OrbitSource for GridOrbit<'_> {
     }
     fn orbit(&mut self, t_years: f64) -> OrbitState {
         self.cursor.state_at(t_years)
+    }
+    fn angles(&mut self, t_years: f64) -> OrbitAngles {
+        self.cursor.angles_at(t_years)
     }
 }
 
@@ -250,9 +257,14 @@ impl<O: OrbitSource> RotationSystem<O> {
         self.orbit_calls
     }
 
-    /// The full orbit at `t_years`, from the source (not cached; for samples).
+    /// The full orbit at `t_years`, from the source (not cached).
     pub fn orbit(&mut self, t_years: f64) -> OrbitState {
         self.source.orbit(t_years)
+    }
+
+    /// λ, Ω and I at `t_years`, from the source (not cached; for samples).
+    pub fn angles(&mut self, t_years: f64) -> OrbitAngles {
+        self.source.angles(t_years)
     }
 
     #[inline(always)]
