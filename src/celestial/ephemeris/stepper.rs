@@ -312,6 +312,36 @@ fn evaluate_polynomials(
     active: &[usize; TERMS],
     tau: f64,
 ) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { evaluate_polynomials_avx2(vals, rows, active, tau) };
+    }
+    evaluate_polynomials_body(vals, rows, active, tau);
+}
+
+/// [`evaluate_polynomials`] with 256-bit lanes (same operations, same results).
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn evaluate_polynomials_avx2(
+    vals: &mut [f64; QCAP],
+    rows: &[[f64; QCAP]; TERMS],
+    active: &[usize; TERMS],
+    tau: f64,
+) {
+    evaluate_polynomials_body(vals, rows, active, tau);
+}
+
+#[inline(always)]
+fn evaluate_polynomials_body(
+    vals: &mut [f64; QCAP],
+    rows: &[[f64; QCAP]; TERMS],
+    active: &[usize; TERMS],
+    tau: f64,
+) {
     let n0 = active[0].min(QCAP);
     vals[..n0].copy_from_slice(&rows[0][..n0]);
     let mut power = tau;
@@ -332,6 +362,38 @@ fn evaluate_polynomials(
 /// |ε| ≲ 1e-6 (the next terms are below 1e-24). Separate slices, so it vectorises.
 #[inline(never)]
 fn rotate_phasors(re: &mut [f64], im: &mut [f64], rot_re: &[f64], rot_im: &[f64], eps: &[f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { rotate_phasors_avx2(re, im, rot_re, rot_im, eps) };
+    }
+    rotate_phasors_body(re, im, rot_re, rot_im, eps);
+}
+
+/// [`rotate_phasors`] with 256-bit lanes (same operations, same results).
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn rotate_phasors_avx2(
+    re: &mut [f64],
+    im: &mut [f64],
+    rot_re: &[f64],
+    rot_im: &[f64],
+    eps: &[f64],
+) {
+    rotate_phasors_body(re, im, rot_re, rot_im, eps);
+}
+
+#[inline(always)]
+fn rotate_phasors_body(
+    re: &mut [f64],
+    im: &mut [f64],
+    rot_re: &[f64],
+    rot_im: &[f64],
+    eps: &[f64],
+) {
     let n = re
         .len()
         .min(im.len())
