@@ -226,6 +226,11 @@ impl EphemerisStepper for InterpolatedStepper<'_> {
     fn distance_km(&self) -> f64 {
         self.value[3]
     }
+    #[inline]
+    fn saturn_and_distance_km(&self) -> ([f64; 3], f64) {
+        let v = self.value;
+        ([v[0], v[1], v[2]], v[3])
+    }
     fn orbit_state(&self) -> OrbitState {
         let (hi, lo) = grid_time(self.t0, self.h, self.index);
         self.ephemeris.state_split(hi, lo)

@@ -137,6 +137,10 @@ pub trait EphemerisStepper: Send {
     fn saturn_from_satellite_km(&self) -> [f64; 3];
     /// Saturn–satellite distance at the current index, km (hot path).
     fn distance_km(&self) -> f64;
+    /// Both of the above in one call (the hot path's single virtual call).
+    fn saturn_and_distance_km(&self) -> ([f64; 3], f64) {
+        (self.saturn_from_satellite_km(), self.distance_km())
+    }
     /// The full orbit state at the current index (angles and rates; costlier).
     fn orbit_state(&self) -> OrbitState;
     /// λ, Ω and I at the current index, equal to those of [`EphemerisStepper::orbit_state`].
@@ -276,7 +280,10 @@ pub(crate) fn validate_grid(t0_years: f64, step_years: f64) -> Result<(), Epheme
 pub struct GridCursor<'a> {
     ephemeris: &'a dyn Ephemeris,
     stepper: Box<dyn EphemerisStepper + 'a>,
+    t0: f64,
     inverse_step: f64,
+    /// The stepper's index (kept here so the hot path makes one virtual call).
+    index: i64,
     direct_evaluations: u64,
 }
 
@@ -290,6 +297,8 @@ impl<'a> GridCursor<'a> {
         let stepper = ephemeris.stepper(t0_years, step_years)?;
         Ok(GridCursor {
             ephemeris,
+            index: stepper.index(),
+            t0: stepper.start_years(),
             stepper,
             inverse_step: 1.0 / step_years,
             direct_evaluations: 0,
@@ -300,22 +309,19 @@ impl<'a> GridCursor<'a> {
     ///
     /// A time within 1e-6 step of a grid point counts as that grid point (the exact grid
     /// time is used); other times are evaluated directly.
+    #[inline]
     pub fn at(&mut self, t_years: f64) -> ([f64; 3], f64) {
-        let t0 = self.stepper.start_years();
-        let x = (t_years - t0) * self.inverse_step;
-        let n = x.round();
+        let x = (t_years - self.t0) * self.inverse_step;
+        let n = round_to_integer(x);
         if (x - n).abs() <= 1e-6 && n.abs() < 9.0e15 {
             let n = n as i64;
-            let current = self.stepper.index();
-            if n == current + 1 {
+            if n == self.index + 1 {
                 self.stepper.advance();
-            } else if n != current {
+            } else if n != self.index {
                 self.stepper.seek(n);
             }
-            (
-                self.stepper.saturn_from_satellite_km(),
-                self.stepper.distance_km(),
-            )
+            self.index = n;
+            self.stepper.saturn_and_distance_km()
         } else {
             self.direct_evaluations += 1;
             let s = self.ephemeris.state(t_years);
@@ -325,13 +331,13 @@ impl<'a> GridCursor<'a> {
 
     /// The full orbit state at `t_years` (grid or not), for outputs.
     pub fn state_at(&mut self, t_years: f64) -> OrbitState {
-        let t0 = self.stepper.start_years();
-        let x = (t_years - t0) * self.inverse_step;
+        let x = (t_years - self.t0) * self.inverse_step;
         let n = x.round();
         if (x - n).abs() <= 1e-6 && n.abs() < 9.0e15 {
             let n = n as i64;
-            if n != self.stepper.index() {
+            if n != self.index {
                 self.stepper.seek(n);
+                self.index = n;
             }
             self.stepper.orbit_state()
         } else {
@@ -341,13 +347,13 @@ impl<'a> GridCursor<'a> {
 
     /// λ, Ω and I at `t_years` (grid or not), for samples.
     pub fn angles_at(&mut self, t_years: f64) -> OrbitAngles {
-        let t0 = self.stepper.start_years();
-        let x = (t_years - t0) * self.inverse_step;
+        let x = (t_years - self.t0) * self.inverse_step;
         let n = x.round();
         if (x - n).abs() <= 1e-6 && n.abs() < 9.0e15 {
             let n = n as i64;
-            if n != self.stepper.index() {
+            if n != self.index {
                 self.stepper.seek(n);
+                self.index = n;
             }
             self.stepper.angles()
         } else {
@@ -363,6 +369,20 @@ impl<'a> GridCursor<'a> {
     /// How many off-grid (direct) evaluations were made.
     pub fn direct_evaluations(&self) -> u64 {
         self.direct_evaluations
+    }
+}
+
+/// The integer nearest to x for |x| < 2^51 (ties away from zero or to even, either is
+/// fine for grid indices), without the library call that `f64::round` is on the baseline
+/// x86-64 target; larger |x| are returned as they are (they are integers already or
+/// rejected by the caller).
+#[inline]
+fn round_to_integer(x: f64) -> f64 {
+    const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5·2^52
+    if x.abs() < 2_251_799_813_685_248.0 {
+        (x + SHIFT) - SHIFT
+    } else {
+        x
     }
 }
 
