@@ -1,14 +1,15 @@
 //! The cost of the rotation model: one evaluation of Hamilton's equations (direct, and
 //! through the system's fast path), and one ABM-10 PECE step (two evaluations, one
 //! ephemeris stepper advance) on the `circular`, `compact` and (when
-//! `../shared/data/tass17` exists) `tass` orbits. Run with `cargo bench --bench rotation`;
-//! criterion reports the time per iteration, i.e. ns per evaluation and ns per step.
+//! `../shared/data/tass17` exists) `tass` orbits, through the portable `Abm::step` and
+//! through the run's hot loop `run::step_n` (1024 steps per iteration; criterion's
+//! throughput line gives steps per second). Run with `cargo bench --bench rotation`.
 
-use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
+use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use naff::celestial::constants::{HamiltonianCoefficients, SatelliteParameters};
 use naff::celestial::ephemeris::tass::TassTheory;
 use naff::celestial::ephemeris::{compact, CircularEphemeris, Ephemeris};
-use naff::celestial::rotation::run::{initial_conditions, InitialConditionSettings};
+use naff::celestial::rotation::run::{initial_conditions, step_n, InitialConditionSettings};
 use naff::celestial::rotation::{
     DirectOrbit, GridOrbit, ModelVariants, OrbitSource, RotationModel, RotationSystem,
 };
@@ -16,6 +17,8 @@ use naff::ode::{Abm, AbmOptions, OdeSystem};
 
 const T0_YEARS: f64 = -4500.0;
 const STEP_YEARS: f64 = 1.6e-4;
+/// Steps per iteration of the `run_step_n` benches (criterion's time / this = ns per step).
+const STEPS_PER_ITERATION: u64 = 1024;
 
 fn bench_rotation(c: &mut Criterion) {
     let coefficients = HamiltonianCoefficients::new(&SatelliteParameters::titan_2008()).unwrap();
@@ -56,12 +59,21 @@ fn bench_rotation(c: &mut Criterion) {
         let name = source.name().to_owned();
         let system = RotationSystem::new(model, source);
         let mut abm = Abm::new(system, T0_YEARS, &y0, STEP_YEARS, AbmOptions::default()).unwrap();
-        group.bench_function(BenchmarkId::new("abm10_pece_step", name), |b| {
+        group.bench_function(BenchmarkId::new("abm10_pece_step_portable", &name), |b| {
             b.iter(|| {
                 abm.step();
                 black_box(abm.state()[0])
             })
         });
+        // The run's hot loop (AVX2/FMA copy where the CPU has them), per step.
+        group.throughput(Throughput::Elements(STEPS_PER_ITERATION));
+        group.bench_function(BenchmarkId::new("run_step_n", &name), |b| {
+            b.iter(|| {
+                step_n(&mut abm, STEPS_PER_ITERATION);
+                black_box(abm.state()[0])
+            })
+        });
+        group.throughput(Throughput::Elements(1));
     }
     group.finish();
 }

@@ -103,8 +103,9 @@ pub struct InterpolatedStepper<'a> {
     phase: usize,
     /// Saturn's vector (km) and distance (km) at the coarse nodes m − 7 … m + 8.
     nodes: [[f64; 4]; NODES],
-    /// λ, Ω and I at the same nodes (for samples, which fall on nodes).
-    node_angles: [OrbitAngles; NODES],
+    /// The coarse stepper's raw angles at the same nodes (for samples, which fall on
+    /// nodes), see [`EphemerisStepper::raw_angles`].
+    node_angles: [[f64; 3]; NODES],
     /// Weights per fraction j (entry 0 unused).
     weights: Vec<[f64; NODES]>,
     value: [f64; 4],
@@ -140,7 +141,7 @@ impl<'a> InterpolatedStepper<'a> {
             index: 0,
             phase: 0,
             nodes: [[0.0; 4]; NODES],
-            node_angles: [OrbitAngles::default(); NODES],
+            node_angles: [[0.0; 3]; NODES],
             weights,
             value: [0.0; 4],
             avx2_fma: has_avx2_fma(),
@@ -238,7 +239,7 @@ impl EphemerisStepper for InterpolatedStepper<'_> {
     /// At a node, the coarse stepper's; between nodes, by direct evaluation.
     fn angles(&self) -> OrbitAngles {
         if self.phase == 0 {
-            self.node_angles[BEHIND - 1]
+            self.coarse.angles_from_raw(self.node_angles[BEHIND - 1])
         } else {
             (&self.orbit_state()).into()
         }
@@ -253,7 +254,7 @@ impl EphemerisStepper for InterpolatedStepper<'_> {
             self.node_angles.copy_within(1.., 0);
             self.coarse.advance();
             self.nodes[NODES - 1] = self.coarse_value();
-            self.node_angles[NODES - 1] = self.coarse.angles();
+            self.node_angles[NODES - 1] = self.coarse.raw_angles();
         }
         self.interpolate();
     }
@@ -263,11 +264,11 @@ impl EphemerisStepper for InterpolatedStepper<'_> {
         self.phase = index.rem_euclid(self.stride) as usize;
         self.coarse.seek(node - (BEHIND as i64 - 1));
         self.nodes[0] = self.coarse_value();
-        self.node_angles[0] = self.coarse.angles();
+        self.node_angles[0] = self.coarse.raw_angles();
         for i in 1..NODES {
             self.coarse.advance();
             self.nodes[i] = self.coarse_value();
-            self.node_angles[i] = self.coarse.angles();
+            self.node_angles[i] = self.coarse.raw_angles();
         }
         self.interpolate();
     }

@@ -146,7 +146,27 @@ pub trait EphemerisStepper: Send {
     /// λ, Ω and I at the current index, equal to those of [`EphemerisStepper::orbit_state`].
     /// By default, taken from it.
     fn angles(&self) -> OrbitAngles {
-        (&self.orbit_state()).into()
+        self.angles_from_raw(self.raw_angles())
+    }
+    /// Three numbers from which [`EphemerisStepper::angles_from_raw`] gives the angles at
+    /// the current index: cheap to take and to store at every step, where the angles
+    /// themselves may need library calls (atan2, asin). By default, λ, Ω and I.
+    fn raw_angles(&self) -> [f64; 3] {
+        let a = OrbitAngles::from(&self.orbit_state());
+        [
+            a.mean_longitude_rad,
+            a.node_longitude_rad,
+            a.inclination_rad,
+        ]
+    }
+    /// The angles from [`EphemerisStepper::raw_angles`] (of any index). By default, the
+    /// identity.
+    fn angles_from_raw(&self, raw: [f64; 3]) -> OrbitAngles {
+        OrbitAngles {
+            mean_longitude_rad: raw[0],
+            node_longitude_rad: raw[1],
+            inclination_rad: raw[2],
+        }
     }
     /// Moves to `n + 1`.
     fn advance(&mut self);

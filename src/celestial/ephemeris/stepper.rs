@@ -987,12 +987,18 @@ impl EphemerisStepper for SeriesStepper<'_> {
         self.distance_km
     }
 
-    fn angles(&self) -> OrbitAngles {
+    /// λ unreduced and ζ.
+    fn raw_angles(&self) -> [f64; 3] {
+        [self.mean_longitude_unreduced(), self.zeta.re, self.zeta.im]
+    }
+
+    fn angles_from_raw(&self, raw: [f64; 3]) -> OrbitAngles {
         // As in `orbit_state_from_elements`.
+        let zeta = Complex64::new(raw[1], raw[2]);
         OrbitAngles {
-            mean_longitude_rad: self.mean_longitude_unreduced(),
-            node_longitude_rad: self.zeta.im.atan2(self.zeta.re),
-            inclination_rad: 2.0 * self.zeta.norm().asin(),
+            mean_longitude_rad: raw[0],
+            node_longitude_rad: zeta.im.atan2(zeta.re),
+            inclination_rad: 2.0 * zeta.norm().asin(),
         }
     }
 

@@ -616,75 +616,35 @@ fn sample<O: OrbitSource>(system: &mut RotationSystem<O>, t: f64, y: &[f64]) -> 
     ]
 }
 
-/// What the step loop needs besides the integrator.
-struct Sampler<'a, 'p> {
-    total: u64,
-    wanted: &'a [usize],
-    series: &'a mut [SampleSeries],
-    progress_every_steps: u64,
-    progress: &'p mut dyn FnMut(Progress),
-}
-
-/// The steps of the run, with the samples and the progress calls. `#[inline(always)]`
-/// so that each entry point compiles it (and the integrator and the vector field, which
-/// inline into it) for its own target features.
-/// `FUSED` selects [`Abm::step_fused`] (for code compiled with FMA).
-#[inline(always)]
-fn step_loop<O: OrbitSource, const FUSED: bool>(
-    abm: &mut Abm<RotationSystem<O>>,
-    sampler: &mut Sampler<'_, '_>,
-) -> Result<(), RotationError> {
-    let mut next_progress = sampler.progress_every_steps;
-    while abm.step_count() < sampler.total {
-        if FUSED {
-            abm.step_fused();
-        } else {
-            abm.step();
-        }
-        let k = abm.step_count();
-        for (s, &count) in sampler.series.iter_mut().zip(sampler.wanted) {
-            if k % s.decimation as u64 == 0 && s.samples.len() < count {
-                let t = abm.time();
-                let y: [f64; 6] = std::array::from_fn(|i| abm.state()[i]);
-                if let Some(component) = y.iter().position(|v| !v.is_finite()) {
-                    return Err(RotationError::NonFinite {
-                        step: k,
-                        t_years: t,
-                        component,
-                    });
-                }
-                let row = sample(abm.system_mut(), t, &y);
-                s.samples.push(row);
-            }
-        }
-        if k >= next_progress {
-            (sampler.progress)(Progress {
-                steps_done: k,
-                steps_total: sampler.total,
-            });
-            next_progress += sampler.progress_every_steps;
-        }
+/// Makes `n` PECE steps of the rotation's integrator: the hot loop of a run.
+///
+/// On x86-64 CPUs with AVX2 and FMA it runs a copy of the loop compiled with those
+/// features (three-operand encodings, and the integrator's sums as fused multiply-adds,
+/// see [`Abm::step_fused`]), chosen at run time; results then differ from the portable
+/// loop by rounding only (~1e-16 per step).
+pub fn step_n<O: OrbitSource>(abm: &mut Abm<RotationSystem<O>>, n: u64) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+        unsafe { step_n_avx2_fma(abm, n) };
+        return;
     }
-    (sampler.progress)(Progress {
-        steps_done: abm.step_count(),
-        steps_total: sampler.total,
-    });
-    Ok(())
+    for _ in 0..n {
+        abm.step();
+    }
 }
 
-/// [`step_loop`] compiled with AVX2 and FMA: three-operand encodings, and the
-/// integrator's sums by fused multiply-adds (so results differ from the portable path by
-/// rounding, ~1e-16 per step).
+/// [`step_n`]'s loop with AVX2 and FMA; the integrator step and the vector field are
+/// `#[inline(always)]`, so they are compiled into it with these features.
 ///
 /// # Safety
 /// The CPU must support AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn step_loop_avx2<O: OrbitSource>(
-    abm: &mut Abm<RotationSystem<O>>,
-    sampler: &mut Sampler<'_, '_>,
-) -> Result<(), RotationError> {
-    step_loop::<O, true>(abm, sampler)
+unsafe fn step_n_avx2_fma<O: OrbitSource>(abm: &mut Abm<RotationSystem<O>>, n: u64) {
+    for _ in 0..n {
+        abm.step_fused();
+    }
 }
 
 /// Integrates the rotation of `model` forced by `source` with the settings, calling
@@ -734,25 +694,47 @@ pub fn integrate<O: OrbitSource>(
     }
 
     let mut abm = Abm::new(system, t0, &y0, h, AbmOptions::default())?;
-    let mut sampler = Sampler {
-        total,
-        wanted: &wanted,
-        series: &mut series,
-        progress_every_steps: settings.progress_every_steps,
-        progress,
-    };
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the CPU supports AVX2 and FMA (checked just above).
-            unsafe { step_loop_avx2(&mut abm, &mut sampler)? }
-        } else {
-            step_loop::<_, false>(&mut abm, &mut sampler)?;
+    let mut next_progress = settings.progress_every_steps;
+    while abm.step_count() < total {
+        // Step in one stretch up to the next sample or progress report.
+        let k = abm.step_count();
+        let next_sample = series
+            .iter()
+            .zip(&wanted)
+            .filter(|(s, &count)| s.samples.len() < count)
+            .map(|(s, _)| (k / s.decimation as u64 + 1) * s.decimation as u64)
+            .min()
+            .unwrap_or(total);
+        let target = next_sample.min(next_progress).min(total);
+        step_n(&mut abm, target - k);
+        let k = abm.step_count();
+        for (s, &count) in series.iter_mut().zip(&wanted) {
+            if k % s.decimation as u64 == 0 && s.samples.len() < count {
+                let t = abm.time();
+                let y: [f64; 6] = std::array::from_fn(|i| abm.state()[i]);
+                if let Some(component) = y.iter().position(|v| !v.is_finite()) {
+                    return Err(RotationError::NonFinite {
+                        step: k,
+                        t_years: t,
+                        component,
+                    });
+                }
+                let row = sample(abm.system_mut(), t, &y);
+                s.samples.push(row);
+            }
+        }
+        if k >= next_progress {
+            progress(Progress {
+                steps_done: k,
+                steps_total: total,
+            });
+            next_progress += settings.progress_every_steps;
         }
     }
-    #[cfg(not(target_arch = "x86_64"))]
-    step_loop::<_, false>(&mut abm, &mut sampler)?;
+    progress(Progress {
+        steps_done: abm.step_count(),
+        steps_total: total,
+    });
     Ok(RunOutput {
         settings: settings.clone(),
         coefficients: *model.coefficients(),
