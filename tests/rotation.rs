@@ -131,6 +131,51 @@ fn equations_match_ad_gradient_of_h() {
     }
 }
 
+/// The fused form of the equations (the run's hot loop on FMA hardware) is the same
+/// function: against the AD gradient of H, as tight as the unfused form, at random states
+/// and for both free-rotation variants. `f64::mul_add` is exact-by-definition on every
+/// target, so this holds with or without FMA hardware.
+#[test]
+fn fused_equations_match_ad_gradient_of_h() {
+    let mut rng = Rng(777);
+    for free_rotation in [FreeRotation::Derived, FreeRotation::PrintedTandomod] {
+        let m = model(ModelVariants {
+            free_rotation,
+            ..Default::default()
+        });
+        let mut worst: f64 = 0.0;
+        for _ in 0..200 {
+            let (t, y) = random_state(&mut rng);
+            let forcing = random_forcing(&mut rng);
+            let seeded: [Dual6; 6] = std::array::from_fn(|j| Dual6::variable(y[j], j));
+            let h = m.hamiltonian(t, &seeded, &forcing);
+            let ad = equations_from_gradient(h.d, m.n_rad_per_year());
+            let angles = m.angles(t, &y);
+            let fused = m.vector_field_with_angles_fused(&y, &forcing, angles);
+            let plain = m.vector_field_with_angles(&y, &forcing, angles);
+            for i in 0..6 {
+                let scale = if i == 0 {
+                    144.0
+                } else {
+                    1e-2f64.max(ad[i].abs())
+                };
+                assert!(
+                    (ad[i] - fused[i]).abs() <= 1e-13 * scale,
+                    "component {i}: fused {:e}, AD {:e}",
+                    fused[i],
+                    ad[i]
+                );
+                worst = worst.max((fused[i] - plain[i]).abs() / scale);
+            }
+        }
+        println!("{free_rotation:?}: fused − plain ≤ {worst:.1e} (scaled)");
+        assert!(
+            worst > 0.0,
+            "the fused form should round differently somewhere"
+        );
+    }
+}
+
 fn r1(phi: f64) -> [[f64; 3]; 3] {
     let (s, c) = phi.sin_cos();
     [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]

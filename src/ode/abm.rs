@@ -197,7 +197,8 @@ impl<S: OdeSystem> Abm<S> {
     }
 
     /// [`Abm::step`] with the predictor and corrector sums formed by fused multiply-adds
-    /// (one rounding per term instead of two). Meant to be inlined into code compiled with
+    /// (one rounding per term instead of two), and the system evaluated through
+    /// [`OdeSystem::derivatives_fused`]. Meant to be inlined into code compiled with
     /// the `fma` target feature, where it is one instruction per term; elsewhere
     /// `f64::mul_add` is a slow library call.
     #[inline(always)]
@@ -246,8 +247,13 @@ impl<S: OdeSystem> Abm<S> {
             std::array::from_fn(|d| y[d] + (h * predicted[d] - compensation[d]));
         // E
         let mut f_predicted = [0.0; D];
-        self.system
-            .derivatives(t_new, &y_predicted, &mut f_predicted);
+        if FUSED {
+            self.system
+                .derivatives_fused(t_new, &y_predicted, &mut f_predicted);
+        } else {
+            self.system
+                .derivatives(t_new, &y_predicted, &mut f_predicted);
+        }
         // C
         for d in 0..D {
             let increment = self.corrector_new * f_predicted[d] + corrected[d];
@@ -268,7 +274,11 @@ impl<S: OdeSystem> Abm<S> {
         };
         let slot = self.newest;
         let mut f_new = [0.0; D];
-        self.system.derivatives(t_new, &y[..], &mut f_new);
+        if FUSED {
+            self.system.derivatives_fused(t_new, &y[..], &mut f_new);
+        } else {
+            self.system.derivatives(t_new, &y[..], &mut f_new);
+        }
         self.history[slot * D..(slot + 1) * D].copy_from_slice(&f_new);
         self.history[(slot + k) * D..(slot + k + 1) * D].copy_from_slice(&f_new);
         self.steps += 1;

@@ -25,6 +25,12 @@ pub trait OdeSystem {
     fn dimension(&self) -> usize;
     /// Writes `f(t, y)` into `dydt`.
     fn derivatives(&mut self, t: f64, y: &[f64], dydt: &mut [f64]);
+    /// [`OdeSystem::derivatives`], free to use fused multiply-adds (called by
+    /// [`Abm::step_fused`](crate::ode::Abm::step_fused)). By default, the same.
+    #[inline(always)]
+    fn derivatives_fused(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        self.derivatives(t, y, dydt);
+    }
 }
 
 /// Errors of the integrators (bad set-up; stepping itself cannot fail).

@@ -251,13 +251,13 @@ impl RotationModel {
     /// Kr = R3(−r) R1(−K) R3(r) (rotation by −K about (cos r, −sin r, 0)), using l = −q,
     /// h = −r, g = p + q + r. W is written in ξq, ηq (no singularity at J = 0).
     pub fn body_direction<S: Scalar>(&self, t_years: f64, y: &[S; 6], u: [f64; 3]) -> [S; 3] {
-        let frame = Frame::new(y, u, self.angles(t_years, y));
+        let frame = Frame::new::<false>(y, u, self.angles(t_years, y));
         [frame.b[0], frame.b[1], frame.b[2]]
     }
 
     /// The Hamiltonian (eq. hamilton, with the variants), rad/yr.
     pub fn hamiltonian<S: Scalar>(&self, t_years: f64, y: &[S; 6], forcing: &Forcing) -> S {
-        let frame = Frame::new(y, forcing.direction, self.angles(t_years, y));
+        let frame = Frame::new::<false>(y, forcing.direction, self.angles(t_years, y));
         let [bx, by, _] = frame.b;
         let potential =
             (bx * bx * self.c_x + by * by * self.c_y) * (self.n * forcing.distance_factor);
@@ -310,9 +310,33 @@ impl RotationModel {
         forcing: &Forcing,
         angles: Angles<S>,
     ) -> [S; 6] {
+        self.vector_field_impl::<S, false>(y, forcing, angles)
+    }
+
+    /// [`RotationModel::vector_field_with_angles`] with its sums of products as fused
+    /// multiply-adds (results differ by rounding, ~1e-16 relative). For code compiled
+    /// with the `fma` target feature (see [`crate::celestial::rotation::run::step_n`]).
+    #[inline(always)]
+    pub fn vector_field_with_angles_fused<S: Scalar>(
+        &self,
+        y: &[S; 6],
+        forcing: &Forcing,
+        angles: Angles<S>,
+    ) -> [S; 6] {
+        self.vector_field_impl::<S, true>(y, forcing, angles)
+    }
+
+    #[inline(always)]
+    fn vector_field_impl<S: Scalar, const F: bool>(
+        &self,
+        y: &[S; 6],
+        forcing: &Forcing,
+        angles: Angles<S>,
+    ) -> [S; 6] {
+        let fm = |a: S, b: S, c: S| a.mul_add_if::<F>(b, c);
         let n = self.n;
         let u = forcing.direction;
-        let frame = Frame::new(y, u, angles);
+        let frame = Frame::new::<F>(y, u, angles);
         let Frame {
             sp,
             cp,
@@ -336,11 +360,11 @@ impl RotationModel {
 
         // Rows 0 and 1 of W.
         let xi_eta_b = xi * eta * bb;
-        let w00 = S::constant(1.0) - xi * xi * bb;
+        let w00 = fm(-(xi * xi), bb, S::constant(1.0));
         let w01 = xi_eta_b;
         let w02 = -(xi * k);
         let w10 = xi_eta_b;
-        let w11 = S::constant(1.0) - eta * eta * bb;
+        let w11 = fm(-(eta * eta), bb, S::constant(1.0));
         let w12 = eta * k;
 
         // Through W: ξq, ηq and B = 1/(2P).
@@ -350,57 +374,74 @@ impl RotationModel {
         let inv_s = inv_sk * k;
         let bb2_over_k = bb * bb * inv_k;
         // ∂k/∂ξ = −ξ B²/k, ∂k/∂η = −η B²/k, ∂k/∂B = (1 − mB)/k.
-        let m = xi * xi + eta * eta;
-        let dk_db = (S::constant(1.0) - m * bb) * inv_k;
-        let dbx_dxi = xi * bb * (-2.0) * w[0] + eta * bb * w[1] + (xi * xi * bb2_over_k - k) * w[2];
-        let dby_dxi = eta * bb * w[0] - xi * eta * bb2_over_k * w[2];
-        let dbx_deta = xi * bb * w[1] + xi * eta * bb2_over_k * w[2];
-        let dby_deta = xi * bb * w[0] - eta * bb * 2.0 * w[1] + (k - eta * eta * bb2_over_k) * w[2];
-        let dbx_db = -(xi * xi) * w[0] + xi * eta * w[1] - xi * dk_db * w[2];
-        let dby_db = xi * eta * w[0] - eta * eta * w[1] + eta * dk_db * w[2];
-        let v_xi = g0 * dbx_dxi + g1 * dby_dxi;
-        let v_eta = g0 * dbx_deta + g1 * dby_deta;
-        let v_bb = g0 * dbx_db + g1 * dby_db;
+        let m = fm(xi, xi, eta * eta);
+        let dk_db = fm(-m, bb, S::constant(1.0)) * inv_k;
+        let xi_b = xi * bb;
+        let eta_b = eta * bb;
+        let xi_eta_b2k = xi * eta * bb2_over_k;
+        let dbx_dxi = fm(
+            fm(xi * xi, bb2_over_k, -k),
+            w[2],
+            fm(xi_b * (-2.0), w[0], eta_b * w[1]),
+        );
+        let dby_dxi = fm(eta_b, w[0], -(xi_eta_b2k * w[2]));
+        let dbx_deta = fm(xi_b, w[1], xi_eta_b2k * w[2]);
+        let dby_deta = fm(
+            fm(-(eta * eta), bb2_over_k, k),
+            w[2],
+            fm(xi_b, w[0], -(eta_b * 2.0 * w[1])),
+        );
+        let dbx_db = fm(-(xi * dk_db), w[2], fm(-(xi * xi), w[0], xi * eta * w[1]));
+        let dby_db = fm(eta * dk_db, w[2], fm(xi * eta, w[0], -(eta * eta * w[1])));
+        let v_xi = fm(g0, dbx_dxi, g1 * dby_dxi);
+        let v_eta = fm(g0, dbx_deta, g1 * dby_deta);
+        let v_bb = fm(g0, dbx_db, g1 * dby_db);
 
         // The gradient pulled back to w: gw = Wᵀ g.
-        let gw0 = g0 * w00 + g1 * w10;
-        let gw1 = g0 * w01 + g1 * w11;
-        let gw2 = g0 * w02 + g1 * w12;
+        let gw0 = fm(g0, w00, g1 * w10);
+        let gw1 = fm(g0, w01, g1 * w11);
+        let gw2 = fm(g0, w02, g1 * w12);
         // Through R3(−p): ∂w/∂p = (w_y, −w_x, 0).
-        let v_p = gw0 * w[1] - gw1 * w[0];
+        let v_p = fm(gw0, w[1], -(gw1 * w[0]));
 
         // Through Kr(r, K): pulled back to v, gv = R3(p) gw.
-        let gv0 = cp * gw0 - sp * gw1;
-        let gv1 = sp * gw0 + cp * gw1;
+        let gv0 = fm(cp, gw0, -(sp * gw1));
+        let gv1 = fm(sp, gw0, cp * gw1);
         let gv2 = gw2;
-        let (u0, u1, u2) = (u[0], u[1], u[2]);
+        let (u0, u1, u2) = (S::constant(u[0]), S::constant(u[1]), S::constant(u[2]));
         // ∂v/∂r = −sin K (e' × u) + A (e'·u) e + A (e·u) e', e' = ∂e/∂r = (−sin r, −cos r, 0),
         // e'·u = −(e × u)_z, e' × u = (−cos r u_z, sin r u_z, e·u).
         let a_ez = a * e_cross_u[2];
         let a_eu = a * e_dot_u;
-        let dv_dr0 = s * cr * u2 - a_ez * cr - a_eu * sr;
-        let dv_dr1 = -(s * sr * u2) + a_ez * sr - a_eu * cr;
+        let s_u2 = s * u2;
+        let dv_dr0 = fm(s_u2 - a_ez, cr, -(a_eu * sr));
+        let dv_dr1 = fm(a_ez - s_u2, sr, -(a_eu * cr));
         let dv_dr2 = -(s * e_dot_u);
-        let v_r = gv0 * dv_dr0 + gv1 * dv_dr1 + gv2 * dv_dr2;
+        let v_r = fm(gv0, dv_dr0, fm(gv1, dv_dr1, gv2 * dv_dr2));
         // ∂v/∂A = −u + (e·u) e − (d sin K/dA)(e × u), A = 1 − cos K = R/P,
         // d sin K/dA = (1 − A)/sin K.
         let ds_da = (S::constant(1.0) - a) * inv_s;
-        let dv_da0 = e_dot_u * cr - ds_da * e_cross_u[0] - u0;
-        let dv_da1 = -(e_dot_u * sr) - ds_da * e_cross_u[1] - u1;
-        let dv_da2 = -(ds_da * e_cross_u[2]) - u2;
-        let v_a = gv0 * dv_da0 + gv1 * dv_da1 + gv2 * dv_da2;
+        let dv_da0 = fm(e_dot_u, cr, fm(-ds_da, e_cross_u[0], -u0));
+        let dv_da1 = fm(-e_dot_u, sr, fm(-ds_da, e_cross_u[1], -u1));
+        let dv_da2 = fm(-ds_da, e_cross_u[2], -u2);
+        let v_a = fm(gv0, dv_da0, fm(gv1, dv_da1, gv2 * dv_da2));
 
         // Free rotation.
         let xi2 = xi * xi;
         let eta2 = eta * eta;
-        let shape = xi2 * self.alpha + eta2 * self.beta;
+        let shape = fm(xi2, S::constant(self.alpha), eta2 * self.beta);
         let (t_p, t_xi, t_eta) = match self.variants.free_rotation {
             FreeRotation::Derived => {
                 let four_p_minus_m = big_p * 4.0 - m;
                 (
-                    big_p * n + shape * (0.5 * n),
-                    (xi * shape * (-2.0) + xi * four_p_minus_m * (2.0 * self.alpha)) * (n / 8.0),
-                    (eta * shape * (-2.0) + eta * four_p_minus_m * (2.0 * self.beta)) * (n / 8.0),
+                    fm(big_p, S::constant(n), shape * (0.5 * n)),
+                    (xi * fm(
+                        shape,
+                        S::constant(-2.0),
+                        four_p_minus_m * (2.0 * self.alpha),
+                    )) * (n / 8.0),
+                    (eta * fm(shape, S::constant(-2.0), four_p_minus_m * (2.0 * self.beta)))
+                        * (n / 8.0),
                 )
             }
             FreeRotation::PrintedTandomod => {
@@ -419,7 +460,11 @@ impl RotationModel {
 
         let inv_p = bb * 2.0;
         // A = R/P: ∂A/∂R = 1/P, ∂A/∂P = −R/P²; B = 1/(2P): ∂B/∂P = −2B².
-        let h_big_p = t_p - v_a * big_r * inv_p * inv_p - v_bb * bb * bb * 2.0;
+        let h_big_p = fm(
+            -(v_a * big_r),
+            inv_p * inv_p,
+            fm(-(v_bb * bb), bb * 2.0, t_p),
+        );
         let h_big_r = v_a * inv_p;
         [
             h_big_p - n,
@@ -473,33 +518,53 @@ struct Frame<S> {
 }
 
 impl<S: Scalar> Frame<S> {
+    /// `F`: sums of products as fused multiply-adds (see [`Scalar::mul_add_if`]).
     #[inline(always)]
-    fn new(y: &[S; 6], u: [f64; 3], angles: Angles<S>) -> Self {
+    fn new<const F: bool>(y: &[S; 6], u: [f64; 3], angles: Angles<S>) -> Self {
+        let fm = |a: S, b: S, c: S| a.mul_add_if::<F>(b, c);
         let (sp, cp, sr, cr) = (angles.sin_p, angles.cos_p, angles.sin_r, angles.cos_r);
         let (big_p, big_r, xi, eta) = (y[1], y[3], y[4], y[5]);
         let inv_p = S::constant(1.0) / big_p;
         let a = big_r * inv_p;
         let s = (a * (S::constant(2.0) - a)).sqrt();
-        let (u0, u1, u2) = (u[0], u[1], u[2]);
+        let (u0, u1, u2) = (S::constant(u[0]), S::constant(u[1]), S::constant(u[2]));
         // Kr = (1 − A) I − sin K [e]× + A e eᵀ with e = (cos r, −sin r, 0) (Rodrigues).
-        let e_dot_u = cr * u0 - sr * u1;
-        let e_cross_u = [-(sr * u2), -(cr * u2), cr * u1 + sr * u0];
+        let e_dot_u = fm(cr, u0, -(sr * u1));
+        let e_cross_u = [-(sr * u2), -(cr * u2), fm(cr, u1, sr * u0)];
         let one_minus_a = S::constant(1.0) - a;
         let a_eu = a * e_dot_u;
         let v = [
-            one_minus_a * u0 - s * e_cross_u[0] + a_eu * cr,
-            one_minus_a * u1 - s * e_cross_u[1] - a_eu * sr,
-            one_minus_a * u2 - s * e_cross_u[2],
+            fm(a_eu, cr, fm(one_minus_a, u0, -(s * e_cross_u[0]))),
+            fm(-a_eu, sr, fm(one_minus_a, u1, -(s * e_cross_u[1]))),
+            fm(one_minus_a, u2, -(s * e_cross_u[2])),
         ];
-        let w = [cp * v[0] + sp * v[1], cp * v[1] - sp * v[0], v[2]];
+        let w = [fm(cp, v[0], sp * v[1]), fm(cp, v[1], -(sp * v[0])), v[2]];
         let bb = inv_p * 0.5;
-        let m = xi * xi + eta * eta;
-        let k = (bb * (S::constant(2.0) - m * bb)).sqrt();
+        let m = fm(xi, xi, eta * eta);
+        let k = (bb * fm(-m, bb, S::constant(2.0))).sqrt();
         let xi_eta_b = xi * eta * bb;
+        let xi_k = xi * k;
+        let eta_k = eta * k;
         let b = [
-            (S::constant(1.0) - xi * xi * bb) * w[0] + xi_eta_b * w[1] - xi * k * w[2],
-            xi_eta_b * w[0] + (S::constant(1.0) - eta * eta * bb) * w[1] + eta * k * w[2],
-            xi * k * w[0] - eta * k * w[1] + (S::constant(1.0) - m * bb) * w[2],
+            fm(
+                -xi_k,
+                w[2],
+                fm(xi_eta_b, w[1], fm(-(xi * xi), bb, S::constant(1.0)) * w[0]),
+            ),
+            fm(
+                eta_k,
+                w[2],
+                fm(
+                    xi_eta_b,
+                    w[0],
+                    fm(-(eta * eta), bb, S::constant(1.0)) * w[1],
+                ),
+            ),
+            fm(
+                xi_k,
+                w[0],
+                fm(-eta_k, w[1], fm(-m, bb, S::constant(1.0)) * w[2]),
+            ),
         ];
         Self {
             sp,

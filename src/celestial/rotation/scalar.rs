@@ -26,6 +26,13 @@ pub trait Scalar:
     fn sqrt(self) -> Self;
     /// (sin, cos).
     fn sin_cos(self) -> (Self, Self);
+    /// `self·a + b`; with `FUSED`, plain `f64` rounds once (a fused multiply-add, one
+    /// instruction where the `fma` target feature is enabled, a slow library call where it
+    /// is not). By default, `self * a + b`.
+    #[inline(always)]
+    fn mul_add_if<const FUSED: bool>(self, a: Self, b: Self) -> Self {
+        self * a + b
+    }
 }
 
 impl Scalar for f64 {
@@ -44,6 +51,14 @@ impl Scalar for f64 {
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
         f64::sin_cos(self)
+    }
+    #[inline(always)]
+    fn mul_add_if<const FUSED: bool>(self, a: Self, b: Self) -> Self {
+        if FUSED {
+            f64::mul_add(self, a, b)
+        } else {
+            self * a + b
+        }
     }
 }
 

@@ -303,6 +303,19 @@ impl<O: OrbitSource> OdeSystem for RotationSystem<O> {
 
     #[inline(always)]
     fn derivatives(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        self.derivatives_impl::<false>(t, y, dydt);
+    }
+
+    #[inline(always)]
+    fn derivatives_fused(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        self.derivatives_impl::<true>(t, y, dydt);
+    }
+}
+
+impl<O: OrbitSource> RotationSystem<O> {
+    /// Hamilton's equations at (t, y); `F` selects the fused vector field.
+    #[inline(always)]
+    fn derivatives_impl<const F: bool>(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
         self.refresh(t);
         let state: &[f64; STATE_DIMENSION] = y
             .try_into()
@@ -317,9 +330,13 @@ impl<O: OrbitSource> OdeSystem for RotationSystem<O> {
             sin_r,
             cos_r,
         };
-        let f = self
-            .model
-            .vector_field_with_angles(state, &self.cached_forcing, angles);
+        let f = if F {
+            self.model
+                .vector_field_with_angles_fused(state, &self.cached_forcing, angles)
+        } else {
+            self.model
+                .vector_field_with_angles(state, &self.cached_forcing, angles)
+        };
         dydt[..STATE_DIMENSION].copy_from_slice(&f);
     }
 }
