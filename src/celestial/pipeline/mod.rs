@@ -17,6 +17,7 @@
 
 pub mod figures;
 pub mod modes;
+pub mod reliability;
 pub mod report;
 pub mod variants;
 
@@ -32,7 +33,7 @@ use crate::celestial::rotation::run::{
 use crate::celestial::rotation::{GridOrbit, ModelVariants, RotationError, RotationModel};
 use crate::identify::{Identification, Identifier, ModeSet};
 use crate::series::Series;
-use crate::term::{wrap_phase, Decomposition, Term};
+use crate::term::{wrap_phase, Decomposition};
 use crate::{Complex64, Naff};
 use modes::ModeSource;
 use std::path::{Path, PathBuf};
@@ -350,8 +351,11 @@ pub struct Alternative {
 pub struct TermResult {
     /// True frequency, rad/yr (signed for ηq + iξq).
     pub frequency: f64,
-    /// Its standard error, rad/yr.
+    /// Its formal standard error, rad/yr.
     pub frequency_sigma: f64,
+    /// Its window shift (see [`reliability`]): `|ν(p = 1) − ν(p = 2)|`, rad/yr; none for a
+    /// recovered short period or a term the second window does not confirm.
+    pub window_shift_rad_per_year: Option<f64>,
     /// 2π/ν, years.
     pub period_years: f64,
     /// Amplitude (rad for K, σ, ρ).
@@ -371,6 +375,9 @@ pub struct VariableResult {
     pub variable: Variable,
     /// The two decompositions (848, 864 steps), phases at J1980.
     pub decompositions: [Decomposition; 2],
+    /// The 864-step sample with the window of order
+    /// [`reliability::ALTERNATE_WINDOW_ORDER`] (the reliability test).
+    pub alternate_window: Decomposition,
     /// The two-sample recovery.
     pub alias: AliasReport,
     /// The final terms, in the order of the second (864-step) decomposition.
@@ -422,6 +429,8 @@ pub struct PipelineOutput {
     pub run: RunOutput,
     /// Where the 13 modes came from.
     pub modes: Vec<ModeSource>,
+    /// φu, φv, φw: the reliability test behind their measurement (none: fallback).
+    pub free_modes: Vec<Option<reliability::FreeModeMeasurement>>,
     /// The six variables.
     pub variables: Vec<VariableResult>,
     /// The comparison table.
@@ -549,9 +558,21 @@ fn read_run_directory(dir: &Path, model: &RotationModel) -> Result<RunOutput, Pi
     })
 }
 
-/// Decomposes the six variables in both samples: one engine plan per length, the
-/// twelve decompositions in parallel. Phases are at J1980 (the engine's default origin).
-pub fn decompose_all(run: &RunOutput) -> Result<Vec<[Decomposition; 2]>, PipelineError> {
+/// The decompositions of one variable: the two samples with the default window, and the
+/// second (864-step) sample again with the window of order
+/// [`reliability::ALTERNATE_WINDOW_ORDER`], for the reliability test.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VariableDecompositions {
+    /// The 848- and 864-step samples, window order 1.
+    pub samples: [Decomposition; 2],
+    /// The 864-step sample, window order [`reliability::ALTERNATE_WINDOW_ORDER`].
+    pub alternate_window: Decomposition,
+}
+
+/// Decomposes the six variables in both samples, and the second sample once more with the
+/// alternate window (eighteen decompositions, in parallel). Phases are at J1980 (the
+/// engine's default origin).
+pub fn decompose_all(run: &RunOutput) -> Result<Vec<VariableDecompositions>, PipelineError> {
     use rayon::prelude::*;
     let engine_error = |stage, variable: Variable| {
         move |source| PipelineError::Engine {
@@ -560,21 +581,24 @@ pub fn decompose_all(run: &RunOutput) -> Result<Vec<[Decomposition; 2]>, Pipelin
             source,
         }
     };
-    let jobs: Vec<(Variable, usize)> = Variable::ALL
+    let alternate = reliability::ALTERNATE_WINDOW_ORDER;
+    let jobs: Vec<(Variable, usize, u32)> = Variable::ALL
         .iter()
-        .flat_map(|&v| [(v, 0), (v, 1)])
+        .flat_map(|&v| [(v, 0, 1), (v, 1, 1), (v, 1, alternate)])
         .collect();
     let results: Vec<Result<Decomposition, PipelineError>> = jobs
         .par_iter()
-        .map(|&(v, sample)| {
+        .map(|&(v, sample, window_order)| {
             let samples = &run.series[sample];
             let series = v.series(samples).map_err(engine_error("series", v))?;
-            let n_terms = v
-                .n_terms()
-                .min(crate::engine::max_supported_terms(series.len(), 1));
+            let n_terms = v.n_terms().min(crate::engine::max_supported_terms(
+                series.len(),
+                window_order,
+            ));
             // A plan per (length, term count): cheap next to the decomposition itself.
             let plan = Naff::builder()
                 .max_terms(n_terms)
+                .window_order(window_order)
                 .build(series.len())
                 .map_err(engine_error("plan", v))?;
             plan.decompose(&series)
@@ -583,10 +607,20 @@ pub fn decompose_all(run: &RunOutput) -> Result<Vec<[Decomposition; 2]>, Pipelin
         .collect();
     let mut out = Vec::new();
     let mut it = results.into_iter();
-    while let (Some(a), Some(b)) = (it.next(), it.next()) {
-        out.push([a?, b?]);
+    while let (Some(a), Some(b), Some(c)) = (it.next(), it.next(), it.next()) {
+        out.push(VariableDecompositions {
+            samples: [a?, b?],
+            alternate_window: c?,
+        });
     }
     Ok(out)
+}
+
+/// The uncertainty of a long-period term's frequency for the identification: the formal
+/// standard error and the window shift in quadrature; a term the second window does not
+/// confirm gets a quarter bin (the engine's minimum separation of two lines) instead.
+fn term_uncertainty(formal_sigma: f64, window_shift: Option<f64>, resolution: f64) -> f64 {
+    formal_sigma.hypot(window_shift.unwrap_or(0.25 * resolution))
 }
 
 fn to_deg(rad: f64) -> f64 {
@@ -638,28 +672,6 @@ fn label_of(identification: &Identification, modes: &ModeSet) -> TermLabel {
             alternatives: Vec::new(),
         },
     }
-}
-
-/// The term nearest `frequency` (|ν| for a real series) that is not a recovered short
-/// period, within 10% (the free modes are known to ~0.2% from the analytical theory).
-fn dominant_near(
-    decomposition: &Decomposition,
-    alias: &AliasReport,
-    frequency: f64,
-) -> Option<Term> {
-    decomposition
-        .terms
-        .iter()
-        .enumerate()
-        .filter(|(j, _)| {
-            !alias
-                .lines
-                .iter()
-                .any(|l| l.second_index == *j && l.aliased)
-        })
-        .filter(|(_, t)| (t.frequency.abs() - frequency).abs() < 0.1 * frequency)
-        .max_by(|a, b| a.1.amplitude.total_cmp(&b.1.amplitude))
-        .map(|(_, t)| *t)
 }
 
 /// Runs the whole pipeline. `events` hears the stages and the integration's progress.
@@ -736,10 +748,11 @@ pub fn run(
         stage: "decompose",
         seconds: timings.decompose,
         summary: format!(
-            "12 decompositions ({} terms in all)",
+            "18 decompositions: 2 samples × 6 variables, and the 864-step sample with window order {} ({} terms in all)",
+            reliability::ALTERNATE_WINDOW_ORDER,
             decompositions
                 .iter()
-                .map(|d| d[0].terms.len() + d[1].terms.len())
+                .map(|d| d.samples[0].terms.len() + d.samples[1].terms.len() + d.alternate_window.terms.len())
                 .sum::<usize>()
         ),
     });
@@ -756,13 +769,15 @@ pub fn run(
         })?;
     let mut aliases = Vec::new();
     for (v, d) in Variable::ALL.iter().zip(&decompositions) {
-        aliases.push(recover(&d[0], &d[1], &alias_options).map_err(|source| {
-            PipelineError::Engine {
-                stage: "two-sample recovery",
-                variable: v.key(),
-                source,
-            }
-        })?);
+        aliases.push(
+            recover(&d.samples[0], &d.samples[1], &alias_options).map_err(|source| {
+                PipelineError::Engine {
+                    stage: "two-sample recovery",
+                    variable: v.key(),
+                    source,
+                }
+            })?,
+        );
     }
     let n_short: usize = aliases
         .iter()
@@ -788,32 +803,81 @@ pub fn run(
         ("φv", Variable::Rho, analytic_frequencies.v),
         ("φw", Variable::EtaXi, analytic_frequencies.w),
     ];
+    // φu, φv, φw: Laskar's reliability test (see [`reliability`]): the member of the
+    // free term that is stable under a change of window order.
     let mut measured = [f64::NAN; 3];
+    let mut free_modes = Vec::new();
     for (slot, &(name, v, f_analytic)) in free.iter().enumerate() {
         let i = index(v);
-        let (frequency, sigma, source, fallback) =
-            match dominant_near(&decompositions[i][1], &aliases[i], f_analytic.abs()) {
-                Some(term) => (
-                    term.frequency.abs(),
-                    term.frequency_sigma,
+        let d = &decompositions[i];
+        let excluded: Vec<usize> = aliases[i]
+            .lines
+            .iter()
+            .filter(|l| l.aliased)
+            .map(|l| l.second_index)
+            .collect();
+        let measurement = reliability::measure_free_mode(
+            &d.samples[1],
+            &d.alternate_window,
+            &excluded,
+            f_analytic.abs(),
+            d.samples[1].resolution(),
+        );
+        let (frequency, sigma, source, fallback) = match &measurement {
+            Some(m) => {
+                let member = m.member();
+                let others: Vec<String> = m
+                    .members
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != m.chosen)
+                    .map(|(_, o)| {
+                        format!(
+                            "{} member {:.5} yr moves by {}",
+                            if o.frequency > 0.0 { "+" } else { "−" },
+                            std::f64::consts::TAU / o.frequency.abs(),
+                            o.window_shift
+                                .map_or("(no counterpart)".to_string(), |x| format!("{x:.1e}"))
+                        )
+                    })
+                    .collect();
+                (
+                    m.frequency_rad_per_year,
+                    m.uncertainty_rad_per_year,
                     format!(
-                        "measured: the dominant term of {} within 10% of the analytical {:.4} yr",
+                        "measured: the {}term of {} within 10% of the analytical {:.4} yr most stable under window order 1 → {} (shift {} rad/yr){}",
+                        if m.members.len() > 1 {
+                            if member.frequency > 0.0 { "+ " } else { "− " }
+                        } else {
+                            ""
+                        },
                         v.name(),
-                        std::f64::consts::TAU / f_analytic.abs()
+                        std::f64::consts::TAU / f_analytic.abs(),
+                        reliability::ALTERNATE_WINDOW_ORDER,
+                        member
+                            .window_shift
+                            .map_or("none: no counterpart".to_string(), |x| format!("{x:.1e}")),
+                        if others.is_empty() {
+                            String::new()
+                        } else {
+                            format!("; {}", others.join("; "))
+                        }
                     ),
                     false,
+                )
+            }
+            None => (
+                f_analytic.abs(),
+                0.0,
+                format!(
+                    "no term of {} within 10% of the analytical value (run too short?): the analytical (exact) frequency",
+                    v.name()
                 ),
-                None => (
-                    f_analytic.abs(),
-                    0.0,
-                    format!(
-                        "no term of {} within 10% of the analytical value (run too short?): the analytical (exact) frequency",
-                        v.name()
-                    ),
-                    true,
-                ),
-            };
+                true,
+            ),
+        };
         measured[slot] = if fallback { f64::NAN } else { frequency };
+        free_modes.push(measurement);
         modes.push(ModeSource {
             name: name.to_string(),
             frequency_rad_per_year: frequency,
@@ -847,7 +911,8 @@ pub fn run(
         let form = v.paper_table().form;
         let real = form != SeriesForm::Complex;
         let mut terms = Vec::new();
-        for (j, term) in d[1].terms.iter().enumerate() {
+        let resolution = d.samples[1].resolution();
+        for (j, term) in d.samples[1].terms.iter().enumerate() {
             let line = alias
                 .lines
                 .iter()
@@ -858,10 +923,11 @@ pub fn run(
                     let id = short
                         .identify_frequency(f, l.frequency_sigma, real)
                         .map_err(engine_err("identification", v))?;
-                    let h1_term = &d[0].terms[l.first_index];
+                    let h1_term = &d.samples[0].terms[l.first_index];
                     TermResult {
                         frequency: f,
                         frequency_sigma: l.frequency_sigma,
+                        window_shift_rad_per_year: None,
                         period_years: std::f64::consts::TAU / f,
                         amplitude: term.amplitude,
                         phase_deg: to_deg(table_phase(form, l.phase)),
@@ -878,12 +944,15 @@ pub fn run(
                     }
                 }
                 None => {
+                    let shift = reliability::window_shift(term, &d.alternate_window, resolution);
+                    let uncertainty = term_uncertainty(term.frequency_sigma, shift, resolution);
                     let id = long
-                        .identify_frequency(term.frequency, term.frequency_sigma, real)
+                        .identify_frequency(term.frequency, uncertainty, real)
                         .map_err(engine_err("identification", v))?;
                     TermResult {
                         frequency: term.frequency,
                         frequency_sigma: term.frequency_sigma,
+                        window_shift_rad_per_year: shift,
                         period_years: term.period(),
                         amplitude: term.amplitude,
                         phase_deg: to_deg(table_phase(form, term.phase)),
@@ -896,7 +965,8 @@ pub fn run(
         }
         variables.push(VariableResult {
             variable: v,
-            decompositions: d,
+            decompositions: d.samples,
+            alternate_window: d.alternate_window,
             alias,
             terms,
         });
@@ -946,6 +1016,7 @@ pub fn run(
         analytic,
         run,
         modes,
+        free_modes,
         variables,
         comparison,
         tables_text: String::new(),

@@ -511,6 +511,62 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
         paper_results::COMPTIT.mean_inclination_analytical_rad
     );
 
+    // The reliability test behind T_u, T_v, T_w.
+    let _ = writeln!(
+        s,
+        "## Free modes: reliability under a change of window (Laskar 1993, 2003)\n"
+    );
+    let _ = writeln!(
+        s,
+        "Each free mode is measured from the member (the strongest term of each sign near the analytical frequency) whose frequency moves least when the series is decomposed again with a window of order {} instead of 1. The shift is the measurement's uncertainty; a member blended with an unresolved neighbour moves.\n",
+        super::reliability::ALTERNATE_WINDOW_ORDER
+    );
+    let _ = writeln!(
+        s,
+        "| mode | variable | member | ν, p = 1 (rad/yr) | ν, p = {} (rad/yr) | shift (rad/yr) | T, p = 1 (yr) | T, p = {} (yr) | chosen |",
+        super::reliability::ALTERNATE_WINDOW_ORDER,
+        super::reliability::ALTERNATE_WINDOW_ORDER
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
+    let free_names = [("φu", "P"), ("φv", "ρ"), ("φw", "ηq + iξq")];
+    for (measurement, (name, variable)) in output.free_modes.iter().zip(free_names) {
+        let Some(m) = measurement else {
+            let _ = writeln!(
+                s,
+                "| {name} | {variable} | none found | - | - | - | - | - | analytical fallback |"
+            );
+            continue;
+        };
+        for (j, member) in m.members.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "| {name} | {variable} | {} | {:.10} | {} | {} | {:.5} | {} | {} |",
+                if member.frequency > 0.0 { "+" } else { "−" },
+                member.frequency,
+                member
+                    .alternate_frequency
+                    .map_or("no counterpart".into(), |f| format!("{f:.10}")),
+                member
+                    .window_shift
+                    .map_or("-".into(), |x| format!("{x:.2e}")),
+                TAU / member.frequency.abs(),
+                member
+                    .alternate_frequency
+                    .map_or("-".into(), |f| format!("{:.5}", TAU / f.abs())),
+                if j == m.chosen {
+                    format!(
+                        "**yes**: T = {:.5} yr ± {:.1e} yr",
+                        TAU / m.frequency_rad_per_year,
+                        TAU * m.uncertainty_rad_per_year / m.frequency_rad_per_year.powi(2)
+                    )
+                } else {
+                    "no".into()
+                }
+            );
+        }
+    }
+    s.push('\n');
+
     // Proper modes.
     let _ = writeln!(s, "## Proper modes\n");
     let _ = writeln!(
@@ -860,6 +916,8 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
 struct JsonTerm<'a> {
     frequency: f64,
     frequency_sigma: f64,
+    /// |ν(p = 1) − ν(p = 2)| (the reliability test); null when not confirmed.
+    window_shift_rad_per_year: Option<f64>,
     period_years: f64,
     amplitude: f64,
     phase_deg: f64,
@@ -889,6 +947,7 @@ pub fn summary_json(output: &PipelineOutput) -> String {
             .map(|t| JsonTerm {
                 frequency: t.frequency,
                 frequency_sigma: t.frequency_sigma,
+                window_shift_rad_per_year: t.window_shift_rad_per_year,
                 period_years: t.period_years,
                 amplitude: t.amplitude,
                 phase_deg: t.phase_deg,
@@ -931,6 +990,7 @@ pub fn summary_json(output: &PipelineOutput) -> String {
             "periods_exact_years": c.periods_exact_years,
         },
         "modes": output.modes,
+        "free_mode_reliability": output.free_modes,
         "timings": output.timings,
         "variables": variables,
         "files": output.files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
