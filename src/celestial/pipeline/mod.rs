@@ -31,7 +31,7 @@ use crate::celestial::rotation::run::{
     integrate, Column, Progress, RunOutput, RunSettings, SampleSeries,
 };
 use crate::celestial::rotation::{GridOrbit, ModelVariants, RotationError, RotationModel};
-use crate::identify::{Identification, Identifier, ModeSet};
+use crate::identify::{Combination, Identification, Identifier, ModeSet};
 use crate::series::Series;
 use crate::term::{wrap_phase, Decomposition};
 use crate::{Complex64, Naff};
@@ -126,9 +126,17 @@ pub struct PipelineSettings {
     pub out_dir: Option<PathBuf>,
     /// Draw the figures (needs `out_dir`). By default, true.
     pub figures: bool,
-    /// Absolute floor of the identification tolerance for long-period terms, rad/yr.
-    /// By default, 2e-5 (1/35 of the 9000-year resolution 2π/T = 7e-4 rad/yr).
+    /// Absolute floor of the σ-based identification tolerance for long-period terms,
+    /// rad/yr. A term is accepted by a combination within 3·√(σ_t² + Σ (k_i σ_i)²), where
+    /// σ_t is the term's formal standard error and window shift in quadrature and σ_i the
+    /// uncertainties of the measured modes ([`reliability`]). By default, 0.
     pub identify_tolerance_rad_per_year: f64,
+    /// Two frequencies closer than this fraction of the resolution 2π/T cannot be told
+    /// apart by the run (lines that close blend into one; e.g. k·(φ6 + Φ6), 2.6e-6 rad/yr,
+    /// is ≈ 0 over 9000 years). A lower-order combination within this distance of the
+    /// σ-based best is preferred, and a term that no combination fits within its σ is
+    /// identified within this distance. By default, 0.03 (2.1e-5 rad/yr over 9060 years).
+    pub resolution_equivalence_fraction: f64,
     /// The same for recovered short periods, rad/yr. By default, 2e-3 (the two-sample
     /// relations amplify frequency errors by h1·h2/|h2 − h1| ≈ 54 h1).
     pub short_period_tolerance_rad_per_year: f64,
@@ -144,7 +152,8 @@ impl Default for PipelineSettings {
             from_dir: None,
             out_dir: None,
             figures: true,
-            identify_tolerance_rad_per_year: 2e-5,
+            identify_tolerance_rad_per_year: 0.0,
+            resolution_equivalence_fraction: 0.03,
             short_period_tolerance_rad_per_year: 2e-3,
         }
     }
@@ -170,6 +179,15 @@ impl PipelineSettings {
                 "identify_tolerance_rad_per_year",
                 self.identify_tolerance_rad_per_year,
                 "must be finite and ≥ 0",
+            );
+        }
+        if !(self.resolution_equivalence_fraction.is_finite()
+            && (0.0..1.0).contains(&self.resolution_equivalence_fraction))
+        {
+            return bad(
+                "resolution_equivalence_fraction",
+                self.resolution_equivalence_fraction,
+                "must be in [0, 1)",
             );
         }
         if !(self.short_period_tolerance_rad_per_year.is_finite()
@@ -328,6 +346,8 @@ pub struct TermLabel {
     pub tolerance_rad_per_year: Option<f64>,
     /// The d'Alembert cause.
     pub cause: Option<String>,
+    /// Why the label is not simply the σ-based best (see [`identify_long_period`]).
+    pub note: Option<String>,
     /// The other accepted combinations: the equally good ones (`same_class`, when
     /// ambiguous), then the runners-up.
     pub alternatives: Vec<Alternative>,
@@ -344,6 +364,9 @@ pub struct Alternative {
     pub residual_rad_per_year: f64,
     /// Same order and number of modes as the best (the term is ambiguous).
     pub same_class: bool,
+    /// Accepted within 3σ; false when accepted only within the resolution floor
+    /// (see [`identify_long_period`]).
+    pub within_sigma: bool,
 }
 
 /// One term of a variable's final table.
@@ -616,6 +639,86 @@ pub fn decompose_all(run: &RunOutput) -> Result<Vec<VariableDecompositions>, Pip
     Ok(out)
 }
 
+/// Highest total order |k|₁ of a combination: 9, the highest in the paper's tables
+/// (`2φv − 7Φ6`, Table ρ).
+const MAX_ORDER: u32 = 9;
+
+/// Accepted combinations kept after the best class: enough for the report to tell
+/// whether the paper's combination was accepted at all.
+const MAX_RUNNERS_UP: usize = 20;
+
+/// Identifies a long-period term in two steps.
+///
+/// 1. `strict`: the σ-based tolerance (the term's uncertainty and the modes', no floor
+///    beyond the settings'), ranked by total order |k|₁, then number of modes, then fit.
+/// 2. `blend`: the same with the floor `equivalence` (a fraction of the resolution): two
+///    frequencies closer than that are one line for this run. Its best is kept instead
+///    when it has a lower order and lies within `equivalence` of the strict best (so
+///    `−Φ8` rather than `3φ6 + 3Φ6 − Φ8`: 3(φ6 + Φ6) = 7.9e-6 rad/yr is unresolvable),
+///    or when nothing fits within σ.
+///
+/// The note says which rule applied; the alternatives of both searches are kept.
+fn identify_long_period(
+    strict: &Identifier,
+    blend: &Identifier,
+    frequency: f64,
+    uncertainty: f64,
+    real: bool,
+    equivalence: f64,
+) -> crate::Result<(Identification, Option<String>, Vec<Combination>)> {
+    let s = strict.identify_frequency(frequency, uncertainty, real)?;
+    let within_sigma: Vec<Combination> = std::iter::once(&s.best)
+        .flatten()
+        .chain(&s.equally_good)
+        .chain(&s.runners_up)
+        .map(|c| c.combination.clone())
+        .collect();
+    let b = blend.identify_frequency(frequency, uncertainty, real)?;
+    let merge = |mut chosen: Identification, other: &Identification| {
+        let known: Vec<_> = std::iter::once(&chosen.best)
+            .flatten()
+            .chain(&chosen.equally_good)
+            .chain(&chosen.runners_up)
+            .map(|c| c.combination.clone())
+            .collect();
+        let extra: Vec<_> = std::iter::once(&other.best)
+            .flatten()
+            .chain(&other.equally_good)
+            .chain(&other.runners_up)
+            .filter(|c| !known.contains(&c.combination))
+            .cloned()
+            .collect();
+        chosen.runners_up.extend(extra);
+        chosen
+    };
+    match (&s.best, &b.best) {
+        (Some(sb), Some(bb))
+            if bb.combination.order() < sb.combination.order()
+                && (bb.frequency - sb.frequency).abs() <= equivalence =>
+        {
+            let note = format!(
+                "{} fits within σ ({:.1e} rad/yr) but is {:.1e} rad/yr from the simpler {}, closer than the run resolves ({:.1e}): the simpler is kept",
+                sb.label,
+                sb.residual,
+                (bb.frequency - sb.frequency).abs(),
+                bb.label,
+                equivalence
+            );
+            Ok((merge(b.clone(), &s), Some(note), within_sigma))
+        }
+        (None, Some(bb)) => {
+            let note = format!(
+                "no combination within 3σ ({:.1e} rad/yr); {} accepted within the resolution floor {:.1e} rad/yr",
+                3.0 * uncertainty,
+                bb.label,
+                equivalence
+            );
+            Ok((b.clone(), Some(note), within_sigma))
+        }
+        _ => Ok((merge(s, &b), None, within_sigma)),
+    }
+}
+
 /// The uncertainty of a long-period term's frequency for the identification: the formal
 /// standard error and the window shift in quadrature; a term the second window does not
 /// confirm gets a quarter bin (the engine's minimum separation of two lines) instead.
@@ -647,6 +750,7 @@ fn label_of(identification: &Identification, modes: &ModeSet) -> TermLabel {
             residual_rad_per_year: Some(best.residual),
             tolerance_rad_per_year: Some(best.tolerance),
             cause: best.cause.clone(),
+            note: None,
             alternatives: identification
                 .equally_good
                 .iter()
@@ -659,6 +763,7 @@ fn label_of(identification: &Identification, modes: &ModeSet) -> TermLabel {
                         .coefficients_by_name(modes, NameStyle::Unicode),
                     residual_rad_per_year: c.residual,
                     same_class,
+                    within_sigma: true,
                 })
                 .collect(),
         },
@@ -669,6 +774,7 @@ fn label_of(identification: &Identification, modes: &ModeSet) -> TermLabel {
             residual_rad_per_year: None,
             tolerance_rad_per_year: None,
             cause: None,
+            note: None,
             alternatives: Vec::new(),
         },
     }
@@ -899,7 +1005,17 @@ pub fn run(
         }
     };
     let long = Identifier::builder(mode_set.clone())
+        .max_order(MAX_ORDER)
+        .max_runners_up(MAX_RUNNERS_UP)
         .tolerance(settings.identify_tolerance_rad_per_year)
+        .build()
+        .map_err(engine_err("identifier", Variable::BigP))?;
+    let resolution_of_run = decompositions[0].samples[1].resolution();
+    let equivalence_rad_per_year = settings.resolution_equivalence_fraction * resolution_of_run;
+    let long_blend = Identifier::builder(mode_set.clone())
+        .max_order(MAX_ORDER)
+        .max_runners_up(MAX_RUNNERS_UP)
+        .tolerance(equivalence_rad_per_year.max(settings.identify_tolerance_rad_per_year))
         .build()
         .map_err(engine_err("identifier", Variable::BigP))?;
     let short = Identifier::builder(mode_set.clone())
@@ -946,9 +1062,15 @@ pub fn run(
                 None => {
                     let shift = reliability::window_shift(term, &d.alternate_window, resolution);
                     let uncertainty = term_uncertainty(term.frequency_sigma, shift, resolution);
-                    let id = long
-                        .identify_frequency(term.frequency, uncertainty, real)
-                        .map_err(engine_err("identification", v))?;
+                    let (id, note, within_sigma) = identify_long_period(
+                        &long,
+                        &long_blend,
+                        term.frequency,
+                        uncertainty,
+                        real,
+                        equivalence_rad_per_year,
+                    )
+                    .map_err(engine_err("identification", v))?;
                     TermResult {
                         frequency: term.frequency,
                         frequency_sigma: term.frequency_sigma,
@@ -957,7 +1079,18 @@ pub fn run(
                         amplitude: term.amplitude,
                         phase_deg: to_deg(table_phase(form, term.phase)),
                         short_period: None,
-                        identification: label_of(&id, &mode_set),
+                        identification: {
+                            let mut label = label_of(&id, &mode_set);
+                            label.note = note;
+                            for (a, c) in label
+                                .alternatives
+                                .iter_mut()
+                                .zip(id.equally_good.iter().chain(&id.runners_up))
+                            {
+                                a.within_sigma = within_sigma.contains(&c.combination);
+                            }
+                            label
+                        },
                     }
                 }
             };
@@ -1069,4 +1202,62 @@ pub fn run(
         }
     }
     Ok(output)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::identify::ProperMode;
+
+    /// φ6, Φ6, Φ8 of TASS1.7 (Table propmodes): φ6 + Φ6 = 2.6e-6 rad/yr, unresolvable over
+    /// 9000 years (resolution 6.9e-4 rad/yr).
+    fn identifiers(equivalence: f64) -> (Identifier, Identifier) {
+        let modes = ModeSet::new(vec![
+            ProperMode::new("φ6", 0.00893386),
+            ProperMode::new("Φ6", -0.00893124),
+            ProperMode::new("Φ8", -0.00192554),
+        ])
+        .unwrap();
+        let build = |floor| {
+            Identifier::builder(modes.clone())
+                .max_order(MAX_ORDER)
+                .max_runners_up(MAX_RUNNERS_UP)
+                .tolerance(floor)
+                .build()
+                .unwrap()
+        };
+        (build(0.0), build(equivalence))
+    }
+
+    /// Table R row 5 with TASS: the line at 0.00193498 rad/yr (σ 6e-7) is 9.4e-6 from −Φ8;
+    /// within σ only 3φ6 + 3Φ6 − Φ8 fits, 7.9e-6 away from −Φ8: the simpler is kept.
+    #[test]
+    fn lower_order_combination_within_the_resolution_is_preferred() {
+        let equivalence = 2.1e-5;
+        let (strict, blend) = identifiers(equivalence);
+        let sigma_only = strict.identify_frequency(0.00193498, 6e-7, true).unwrap();
+        assert_eq!(sigma_only.best.as_ref().unwrap().combination.order(), 7);
+        let (id, note, within_sigma) =
+            identify_long_period(&strict, &blend, 0.00193498, 6e-7, true, equivalence).unwrap();
+        let best = id.best.unwrap();
+        assert_eq!(best.label, "−Φ8");
+        assert!(note.unwrap().contains("3φ6 + 3Φ6 − Φ8"));
+        assert!(!within_sigma.contains(&best.combination));
+    }
+
+    /// ηq + iξq row 3 with TASS: 0.01786492 ± 3.4e-7 is φ6 − Φ6 (residual −1.9e-7), not
+    /// −2Φ6 (2.4e-6, 7σ off): same order, so the σ-based choice stands even though −2Φ6
+    /// has fewer modes and is within the resolution floor.
+    #[test]
+    fn same_order_combination_outside_sigma_does_not_replace_the_fit() {
+        let equivalence = 2.1e-5;
+        let (strict, blend) = identifiers(equivalence);
+        let (id, note, _) =
+            identify_long_period(&strict, &blend, 0.01786492, 3.4e-7, false, equivalence).unwrap();
+        assert_eq!(id.best.unwrap().label, "φ6 − Φ6");
+        assert!(note.is_none());
+        // With the old fixed floor alone, −2Φ6 (one mode) would have won.
+        let old = blend.identify_frequency(0.01786492, 3.4e-7, false).unwrap();
+        assert_eq!(old.best.unwrap().label, "−2Φ6");
+    }
 }

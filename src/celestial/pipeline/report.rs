@@ -33,6 +33,10 @@ pub enum Agreement {
     /// The paper's combination is also accepted, but ranks lower (higher order or more
     /// modes) than the run's best.
     PaperFitsLowerRank,
+    /// The paper's combination is within the run's resolution floor of the term but not
+    /// within 3σ, where the run's is: the two lines are closer than the run resolves, and
+    /// the measured frequency favours the run's.
+    PaperWithinResolutionOnly,
     /// The paper's combination is not accepted within the tolerance.
     Different,
 }
@@ -47,6 +51,9 @@ impl Agreement {
             Agreement::Same => "yes",
             Agreement::AmbiguousIncludesPaper => "yes (ambiguous)",
             Agreement::PaperFitsLowerRank => "**no** (paper's fits, ranks lower)",
+            Agreement::PaperWithinResolutionOnly => {
+                "**no** (paper's within the resolution, not 3σ)"
+            }
             Agreement::Different => "**no**",
         }
     }
@@ -130,8 +137,14 @@ pub fn match_rows<'a>(
                 .any(|a| a.same_class && same(&a.coefficients))
             {
                 Agreement::AmbiguousIncludesPaper
-            } else if run.alternatives.iter().any(|a| same(&a.coefficients)) {
+            } else if run
+                .alternatives
+                .iter()
+                .any(|a| same(&a.coefficients) && a.within_sigma)
+            {
                 Agreement::PaperFitsLowerRank
+            } else if run.alternatives.iter().any(|a| same(&a.coefficients)) {
+                Agreement::PaperWithinResolutionOnly
             } else {
                 Agreement::Different
             })
@@ -445,8 +458,8 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
     );
     let _ = writeln!(
         s,
-        "- identification tolerance floors: {:e} rad/yr (long periods), {:e} rad/yr (recovered short periods)\n",
-        st.identify_tolerance_rad_per_year, st.short_period_tolerance_rad_per_year
+        "- identification: long periods within 3σ (formal σ and window shift in quadrature, and the measured modes' uncertainties; floor {:e} rad/yr), lower-order combinations preferred within {} of the resolution; recovered short periods within {:e} rad/yr\n",
+        st.identify_tolerance_rad_per_year, st.resolution_equivalence_fraction, st.short_period_tolerance_rad_per_year
     );
 
     // Comparison table.
@@ -678,6 +691,7 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
                     t.identification.residual_rad_per_year.unwrap_or(f64::NAN),
                     match m.agreement {
                         Some(Agreement::PaperFitsLowerRank) => "the paper's combination is also within tolerance but has a higher order or more modes",
+                        Some(Agreement::PaperWithinResolutionOnly) => "the paper's combination lies within the run's resolution floor but not within 3σ of the measured frequency, where this run's does: the two lines are closer than 9000 years resolve, and the measured frequency favours this run's",
                         _ => "the paper's combination is not within tolerance",
                     },
                     if t.identification.alternatives.is_empty() {
@@ -763,6 +777,29 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
         &missing,
         "None.",
     );
+    let notes: Vec<String> = output
+        .variables
+        .iter()
+        .flat_map(|v| {
+            v.terms.iter().enumerate().filter_map(move |(j, t)| {
+                t.identification.note.as_ref().map(|n| {
+                    format!(
+                        "{} term {} (T = {:.5} y): `{}`: {n}",
+                        v.variable.name(),
+                        j + 1,
+                        t.period_years,
+                        t.identification.label
+                    )
+                })
+            })
+        })
+        .collect();
+    list(
+        &mut s,
+        "Labels chosen by the resolution rule rather than within 3σ",
+        &notes,
+        "None.",
+    );
 
     // Short periods.
     let _ = writeln!(
@@ -805,7 +842,7 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
         .collect();
     let mut notes = vec![
         "Short periods: the paper's eq. (k1) has the prefactor h2 where h1 is right; this run uses the corrected form, so its true periods (e.g. 15.946 d = λ6) differ from the printed 15.6612 / 15.6602 / 55.1128 days, which come from the typo (see src/alias.rs).".to_string(),
-        "Identification: the run identifies with its own measured φu, φv, φw and the ephemeris' own λ, φ, Φ frequencies, not the printed ones; close pairs (φ6 vs −Φ6, 703.30 vs 703.51 y) cannot be split in 9000 years (paper eq. splitNAFF), and the identifier reports them as ambiguous rather than choosing.".to_string(),
+        "Identification: the run identifies with its own measured φu, φv, φw and the ephemeris' own λ, φ, Φ frequencies, not the printed ones; close pairs (φ6 vs −Φ6, 703.30 vs 703.51 y) cannot be split as lines in 9000 years (paper eq. splitNAFF). Each term is identified within 3σ of its own uncertainty (formal σ and window shift), so the measured frequency chooses between such a pair where it is precise enough (then the paper's choice is listed as \"within the resolution, not 3σ\") and the term is ambiguous where it is not; lower-order combinations closer than the resolution floor are preferred. Where the uncertainty is large (the weak ρ lines beyond row 20, window shifts up to 4.5e-5 rad/yr), low-order combinations of fast modes (−λ9 − 2Φ5 = 0.13764 rad/yr against 2φv − 7Φ6 = 0.13766) fit too and rank first: the frequency alone cannot tell them apart, the paper chose by the physical cause.".to_string(),
         format!("The analytical column uses Appendix B as printed (the paper's numbers) and the exact Hessian route: T_u, T_v, T_w = {:.6}, {:.5}, {:.5} y (exact).", c.periods_exact_years[0], c.periods_exact_years[1], c.periods_exact_years[2]),
         "Free librations (φu, φv, φw and every combination containing them): their amplitudes and phases are set by the initial conditions (Table condini1, K0 from eq. hs with the factor I that eq. kzero lacks) and the start epoch, not by the dynamics, so they are expected to differ from the paper more than the forced terms (Φ6, Φ8, λ9 …), whose phases agree to a fraction of a degree. See the variant runs for how much each choice moves them.".to_string(),
         "Table ρ row 14 is printed as φv − 3Φ6, the same label as row 7; its period 61.714 y is 2φv − 3Φ6 (paper typo), so that row is listed as a disagreement.".to_string(),
@@ -927,6 +964,8 @@ struct JsonTerm<'a> {
     residual_rad_per_year: Option<f64>,
     cause: &'a Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    note: &'a Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     period_days: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     k1: Option<i64>,
@@ -956,6 +995,7 @@ pub fn summary_json(output: &PipelineOutput) -> String {
                 coefficients: &t.identification.coefficients,
                 residual_rad_per_year: t.identification.residual_rad_per_year,
                 cause: &t.identification.cause,
+                note: &t.identification.note,
                 period_days: t.short_period.as_ref().map(|s| s.period_days),
                 k1: t.short_period.as_ref().map(|s| s.k1),
                 k2: t.short_period.as_ref().map(|s| s.k2),

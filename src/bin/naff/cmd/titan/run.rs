@@ -41,7 +41,8 @@ pub struct Args {
     /// K0: `with-inclination` or `printed-kzero` (variant runs).
     #[arg(long, default_value = "with-inclination")]
     k0_formula: String,
-    /// Floor of the identification tolerance for long-period terms, rad/yr.
+    /// Floor of the σ-based identification tolerance for long-period terms, rad/yr (each
+    /// term is matched within 3σ of its formal error and window shift).
     #[arg(long, default_value_t = PipelineSettings::default().identify_tolerance_rad_per_year)]
     identify_tolerance: f64,
     /// Also run the variants (printed (d/d0)³, printed free-rotation term, printed K0,
