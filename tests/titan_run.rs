@@ -80,6 +80,7 @@ fn shortened_run_writes_every_output() {
     // report.md sections.
     for section in [
         "## Comparison between the analytical and numerical results",
+        "## Free modes: reliability under a change of window",
         "## Proper modes",
         "## Tables P, R, ηq + iξq, σ, ρ, K side by side",
         "## Labels this run disagrees with",
@@ -114,6 +115,21 @@ fn shortened_run_writes_every_output() {
             json["comparison"].get(key).is_some(),
             "comparison.{key} missing"
         );
+    }
+    // The reliability test behind T_u, T_v, T_w: one entry per free mode, the chosen
+    // member confirmed by the second window, its shift within its uncertainty, and the
+    // reported period the chosen member's.
+    let free = json["free_mode_reliability"].as_array().unwrap();
+    assert_eq!(free.len(), 3);
+    for (m, t) in free.iter().zip(["T_u_years", "T_v_years", "T_w_years"]) {
+        let chosen = &m["members"][m["chosen"].as_u64().unwrap() as usize];
+        let shift = chosen["window_shift"].as_f64().unwrap();
+        let u = m["uncertainty_rad_per_year"].as_f64().unwrap();
+        assert!(shift.is_finite() && u >= shift, "{m}");
+        let f = m["frequency_rad_per_year"].as_f64().unwrap();
+        assert_eq!(f, chosen["frequency"].as_f64().unwrap().abs());
+        let period = json["comparison"][t].as_f64().unwrap();
+        assert!((period - TAU / f).abs() < 1e-9 * period, "{t}");
     }
     for key in ["integrate", "decompose", "recover", "identify", "plot"] {
         assert!(json["timings"][key].is_number(), "timings.{key} missing");
@@ -351,4 +367,35 @@ fn reusing_the_shortened_run_directory_gives_the_same_tables() {
     )
     .unwrap_err();
     assert!(err.to_string().contains("another C/MR²"), "{err}");
+}
+
+/// Regression: a run too short to resolve a free mode used to report its period as NaN
+/// (T_v and T_w over 60 years). It is now an error naming the mode.
+#[test]
+fn run_too_short_for_a_free_mode_is_an_error_not_a_nan_period() {
+    use naff::celestial::pipeline::PipelineError;
+    let settings = PipelineSettings {
+        run: RunSettings {
+            span_years: 60.0,
+            max_samples: 4096,
+            ..Default::default()
+        },
+        figures: false,
+        ..Default::default()
+    };
+    let err = pipeline::run(&settings, &mut |_| {}).unwrap_err();
+    match &err {
+        PipelineError::FreeModeNotMeasured {
+            mode,
+            analytical_period_years,
+            span_years,
+            ..
+        } => {
+            // φu (2.1 y) is resolved over 60 years; φv (167 y) is the first that is not.
+            assert_eq!(*mode, "φv", "{err}");
+            assert!((analytical_period_years - 167.366).abs() < 0.01, "{err}");
+            assert!((span_years - 60.0).abs() < 1.0, "{err}");
+        }
+        other => panic!("expected FreeModeNotMeasured, got {other}"),
+    }
 }

@@ -69,6 +69,19 @@ pub enum PipelineError {
         variable: &'static str,
         source: crate::Error,
     },
+    /// A free mode has no term near its analytical frequency (the run is too short to
+    /// resolve it, or its line was taken for a recovered short period).
+    #[error("{mode} cannot be measured: no term of {variable} within 10% of the analytical period {analytical_period_years:.4} yr over {span_years:.1} years ({excluded_short_periods} terms of {variable} are recovered short periods and were skipped); the run must span several periods of the mode")]
+    FreeModeNotMeasured {
+        mode: &'static str,
+        variable: &'static str,
+        analytical_period_years: f64,
+        span_years: f64,
+        excluded_short_periods: usize,
+    },
+    /// A variable has no zero-frequency term (K* is the constant term of K).
+    #[error("no constant term in the decomposition of {variable} (no term within half a resolution bin of ν = 0)")]
+    NoConstantTerm { variable: &'static str },
     /// `--from DIR` is unusable.
     #[error("{path}: {reason}")]
     BadRunDirectory { path: String, reason: String },
@@ -452,8 +465,8 @@ pub struct PipelineOutput {
     pub run: RunOutput,
     /// Where the 13 modes came from.
     pub modes: Vec<ModeSource>,
-    /// φu, φv, φw: the reliability test behind their measurement (none: fallback).
-    pub free_modes: Vec<Option<reliability::FreeModeMeasurement>>,
+    /// φu, φv, φw: the reliability test behind their measurement.
+    pub free_modes: Vec<reliability::FreeModeMeasurement>,
     /// The six variables.
     pub variables: Vec<VariableResult>,
     /// The comparison table.
@@ -911,7 +924,7 @@ pub fn run(
     ];
     // φu, φv, φw: Laskar's reliability test (see [`reliability`]): the member of the
     // free term that is stable under a change of window order.
-    let mut measured = [f64::NAN; 3];
+    let mut measured = [0.0; 3];
     let mut free_modes = Vec::new();
     for (slot, &(name, v, f_analytic)) in free.iter().enumerate() {
         let i = index(v);
@@ -929,8 +942,16 @@ pub fn run(
             f_analytic.abs(),
             d.samples[1].resolution(),
         );
-        let (frequency, sigma, source, fallback) = match &measurement {
-            Some(m) => {
+        // No silent NaN: a run too short to resolve a free mode cannot give its period.
+        let m = measurement.ok_or_else(|| PipelineError::FreeModeNotMeasured {
+            mode: name,
+            variable: v.name(),
+            analytical_period_years: std::f64::consts::TAU / f_analytic.abs(),
+            span_years: std::f64::consts::TAU / d.samples[1].resolution(),
+            excluded_short_periods: excluded.len(),
+        })?;
+        let (frequency, sigma, source) = {
+            {
                 let member = m.member();
                 let others: Vec<String> = m
                     .members
@@ -969,27 +990,17 @@ pub fn run(
                             format!("; {}", others.join("; "))
                         }
                     ),
-                    false,
                 )
             }
-            None => (
-                f_analytic.abs(),
-                0.0,
-                format!(
-                    "no term of {} within 10% of the analytical value (run too short?): the analytical (exact) frequency",
-                    v.name()
-                ),
-                true,
-            ),
         };
-        measured[slot] = if fallback { f64::NAN } else { frequency };
-        free_modes.push(measurement);
+        measured[slot] = frequency;
+        free_modes.push(m);
         modes.push(ModeSource {
             name: name.to_string(),
             frequency_rad_per_year: frequency,
             sigma_rad_per_year: sigma,
             source,
-            fallback,
+            fallback: false,
         });
     }
     let mode_set = modes::mode_set(&modes).map_err(|source| PipelineError::Engine {
@@ -1125,12 +1136,16 @@ pub fn run(
     // 6. Comparison, tables, report, summary.
     let t = stage("tables", events);
     let k = &variables[index(Variable::K)];
+    // K*: the zero-frequency term of K (by frequency, not by label: the label depends on
+    // the identification's tolerance).
+    let k_resolution = k.decompositions[1].resolution();
     let k_star_rad = k
         .terms
         .iter()
-        .find(|t| t.identification.label == "constant")
+        .filter(|t| t.short_period.is_none() && t.frequency.abs() < 0.5 * k_resolution)
+        .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
         .map(|t| t.amplitude * t.phase_deg.to_radians().cos())
-        .unwrap_or(f64::NAN);
+        .ok_or(PipelineError::NoConstantTerm { variable: "K" })?;
     let inclination = run.series[1].column(Column::I6);
     let mean_inclination_rad = inclination.iter().sum::<f64>() / inclination.len().max(1) as f64;
     let comparison = Comparison {

@@ -542,14 +542,7 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
     );
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
     let free_names = [("φu", "P"), ("φv", "ρ"), ("φw", "ηq + iξq")];
-    for (measurement, (name, variable)) in output.free_modes.iter().zip(free_names) {
-        let Some(m) = measurement else {
-            let _ = writeln!(
-                s,
-                "| {name} | {variable} | none found | - | - | - | - | - | analytical fallback |"
-            );
-            continue;
-        };
+    for (m, (name, variable)) in output.free_modes.iter().zip(free_names) {
         for (j, member) in m.members.iter().enumerate() {
             let _ = writeln!(
                 s,
