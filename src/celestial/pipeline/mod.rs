@@ -15,6 +15,7 @@
 //! The paper's printed values ([`crate::celestial::paper_results`]) are only compared
 //! with, never used as results.
 
+pub mod constant_distance;
 pub mod figures;
 pub mod modes;
 pub mod reliability;
@@ -133,6 +134,9 @@ pub struct PipelineSettings {
     pub run: RunSettings,
     /// Model variants. By default, the corrected forms ([`ModelVariants::default`]).
     pub variants: ModelVariants,
+    /// Hold Saturn's distance at d0 (the d = d0 variant, [`constant_distance`]). By
+    /// default, false (the orbit's true distance).
+    pub constant_distance: bool,
     /// Reuse the run written in this directory instead of integrating. By default, none.
     pub from_dir: Option<PathBuf>,
     /// Write samples, tables, report, summary and figures here. By default, none.
@@ -162,6 +166,7 @@ impl Default for PipelineSettings {
             c_over_mr2: 0.31,
             run: RunSettings::default(),
             variants: ModelVariants::default(),
+            constant_distance: false,
             from_dir: None,
             out_dir: None,
             figures: true,
@@ -835,9 +840,14 @@ pub fn run(
         Some(dir) => read_run_directory(dir, &model)?,
         None => {
             let source = GridOrbit::new(&titan, settings.run.start_years, settings.run.step_years)?;
-            let output = integrate(model, source, &settings.run, &mut |p| {
-                events(PipelineEvent::Integration(p))
-            })?;
+            let mut progress = |p| events(PipelineEvent::Integration(p));
+            let output = if settings.constant_distance {
+                let d0_km = model.coefficients().d0_km;
+                let source = constant_distance::ConstantDistance::new(source, d0_km);
+                integrate(model, source, &settings.run, &mut progress)?
+            } else {
+                integrate(model, source, &settings.run, &mut progress)?
+            };
             if let Some(out) = &settings.out_dir {
                 output.write_to_dir(out.join("integration"))?;
             }

@@ -20,7 +20,8 @@ pub struct VariantResult {
     pub amplitudes: Vec<(String, u32, String, f64)>,
 }
 
-/// The variants of `base`: the printed (d/d0)³ distance factor (eq. VsnC), the printed
+/// The variants of `base`: the printed (d/d0)³ distance factor (eq. VsnC), d = d0
+/// ([`super::constant_distance`]), the printed
 /// free-rotation term (eq. Tandomod), the printed K0 (eq. kzero), initial conditions at
 /// the Cassini state's formula without the offsets (ξ0 = η0 = ΔP = 0, f_R = 1), and the
 /// other ephemeris (`compact` ↔ the full TASS1.7 in `tass_dir`, when given).
@@ -46,6 +47,17 @@ pub fn variant_settings(
             "{:?} instead of {:?}",
             s.variants.distance_factor, base.variants.distance_factor
         ),
+        s,
+    ));
+    let mut s = quiet(base.clone());
+    s.constant_distance = !base.constant_distance;
+    out.push((
+        "d = d0".into(),
+        if s.constant_distance {
+            "Saturn's distance held at d0 (factor 1 + δs) instead of the orbit's".into()
+        } else {
+            "the orbit's distance instead of d = d0".into()
+        },
         s,
     ));
     let mut s = quiet(base.clone());

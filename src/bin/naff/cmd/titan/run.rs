@@ -38,6 +38,10 @@ pub struct Args {
     /// Distance factor: `d0-over-d` or `printed-vsnc` ((d/d0)³ as printed; variant runs).
     #[arg(long, default_value = "d0-over-d")]
     distance_factor: String,
+    /// Hold Saturn's distance at d0 (the d = d0 variant: the factor (d0/d)³ becomes 1,
+    /// Saturn's direction still follows the orbit).
+    #[arg(long)]
+    constant_distance: bool,
     /// K0: `with-inclination` or `printed-kzero` (variant runs).
     #[arg(long, default_value = "with-inclination")]
     k0_formula: String,
@@ -115,6 +119,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             ..Default::default()
         },
         variants: model_variants,
+        constant_distance: args.constant_distance,
         from_dir: args.from.clone(),
         out_dir: Some(args.out.clone()),
         figures: !args.no_figures,
