@@ -75,8 +75,8 @@ mod tests {
             let f = model.forcing_from(sf, df);
             assert!((f.distance_factor - (1.0 + c.delta_s)).abs() < 1e-14, "{t}");
             let truth_dir = model.forcing_from(s, d).direction;
-            for i in 0..3 {
-                assert!((f.direction[i] - truth_dir[i]).abs() < 1e-15);
+            for (a, b) in f.direction.iter().zip(truth_dir) {
+                assert!((a - b).abs() < 1e-15);
             }
             let o = fixed.orbit(t);
             assert_eq!(o.distance_km, c.d0_km);
