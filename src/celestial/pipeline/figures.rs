@@ -5,8 +5,7 @@
 use super::{PipelineError, PipelineOutput, Variable};
 use crate::celestial::rotation::run::Column;
 use crate::plot::{
-    amplitude_spectrum, draw_spectrum, draw_time_series, render_png, LineMarker, SpectrumFigure,
-    SpectrumPanel, TracePanel, XAxis,
+    amplitude_spectrum, draw_spectrum, render_png, LineMarker, SpectrumFigure, SpectrumPanel, XAxis,
 };
 use std::path::{Path, PathBuf};
 
@@ -53,25 +52,124 @@ pub fn draw_all(output: &PipelineOutput, dir: &Path) -> Result<Vec<PathBuf>, Pip
         .collect()
 }
 
+/// Tick labels per small panel: five panels share 900 px, about 130 px each, which fits
+/// four labels of the 15-px font with room between them (plotters' default is ten, which
+/// overlapped).
+const PANEL_Y_LABELS: usize = 4;
+
+/// One panel of the obliquity figure: `values − offset`, shown in units of `10^exponent`
+/// so that the tick labels are short ("−4", "0", "4" with "σ (10⁻³ rad)").
+struct ObliquityPanel<'a> {
+    quantity: &'a str,
+    unit: &'a str,
+    offset: f64,
+    values: Vec<f64>,
+}
+
+/// The power of ten that brings `max |v|` into [1, 10), or 0 when `max |v|` is already
+/// within [0.1, 100) (labels like "0.4" or "20" need no scale).
+fn display_exponent(values: &[f64]) -> i32 {
+    let m = values.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    if m > 0.0 && m.is_finite() {
+        let e = m.log10().floor() as i32;
+        if (-1..=1).contains(&e) {
+            0
+        } else {
+            e
+        }
+    } else {
+        0
+    }
+}
+
+fn superscript(n: i32) -> String {
+    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let mut out = String::new();
+    if n < 0 {
+        out.push('⁻');
+    }
+    for c in n.unsigned_abs().to_string().chars() {
+        out.push(DIGITS[c.to_digit(10).unwrap_or(0) as usize]);
+    }
+    out
+}
+
+/// The axis caption of a panel, e.g. `σ (10⁻³ rad)` or `P − 1 (10⁻⁴)`.
+fn panel_caption(quantity: &str, offset: f64, exponent: i32, unit: &str) -> String {
+    let q = if offset != 0.0 {
+        format!("{quantity} − {offset}")
+    } else {
+        quantity.to_string()
+    };
+    let scale = if exponent == 0 {
+        String::new()
+    } else {
+        format!("10{}", superscript(exponent))
+    };
+    match (scale.is_empty(), unit.is_empty()) {
+        (true, true) => q,
+        (true, false) => format!("{q} ({unit})"),
+        (false, true) => format!("{q} ({scale})"),
+        (false, false) => format!("{q} ({scale} {unit})"),
+    }
+}
+
+/// A tick label with no more digits than the tick step needs.
+fn tick_label(v: f64, step: f64) -> String {
+    let decimals = if step > 0.0 && step < 1.0 {
+        (-step.log10()).ceil() as usize
+    } else {
+        0
+    };
+    let text = format!("{v:.decimals$}");
+    // "-0" and "-0.0" read as zero.
+    if text
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        text.trim_start_matches('-').to_string()
+    } else {
+        text.replace('-', "−")
+    }
+}
+
 /// Panels P and σ, ρ, J, K against time, from the 864-step sample.
 pub fn obliquity_figure(output: &PipelineOutput, path: &Path) -> Result<(), PipelineError> {
     let s = &output.run.series[1];
     let time = s.column(Column::T);
-    let columns = [
-        ("P", s.column(Column::BigP)),
-        ("σ (rad)", s.column(Column::Sigma)),
-        ("ρ (rad)", s.column(Column::Rho)),
-        ("J (rad)", s.column(Column::J)),
-        ("K (rad)", s.column(Column::K)),
+    let panels = [
+        ObliquityPanel {
+            quantity: "P",
+            unit: "",
+            offset: 1.0,
+            values: s.column(Column::BigP),
+        },
+        ObliquityPanel {
+            quantity: "σ",
+            unit: "rad",
+            offset: 0.0,
+            values: s.column(Column::Sigma),
+        },
+        ObliquityPanel {
+            quantity: "ρ",
+            unit: "rad",
+            offset: 0.0,
+            values: s.column(Column::Rho),
+        },
+        ObliquityPanel {
+            quantity: "J",
+            unit: "rad",
+            offset: 0.0,
+            values: s.column(Column::J),
+        },
+        ObliquityPanel {
+            quantity: "K",
+            unit: "rad",
+            offset: 0.0,
+            values: s.column(Column::K),
+        },
     ];
-    let panels: Vec<TracePanel<'_>> = columns
-        .iter()
-        .map(|(name, values)| TracePanel {
-            name,
-            time: &time,
-            values,
-        })
-        .collect();
     let title = format!(
         "Numerical simulation of Titan's obliquity over {:.0} years (C/MR² = {}, {})",
         time.last().copied().unwrap_or(0.0) - time.first().copied().unwrap_or(0.0),
@@ -79,9 +177,95 @@ pub fn obliquity_figure(output: &PipelineOutput, path: &Path) -> Result<(), Pipe
         output.run.ephemeris
     );
     render_png(path, SIZE.0, SIZE.1, |root| {
-        draw_time_series(root, &panels, &title, "time (years from J1980)")
+        draw_obliquity_panels(root, &time, &panels, &title)
     })
     .map_err(plot_error(path))
+}
+
+fn draw_obliquity_panels<DB: plotters::prelude::DrawingBackend>(
+    root: &plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
+    time: &[f64],
+    panels: &[ObliquityPanel<'_>],
+    title: &str,
+) -> Result<(), crate::plot::PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    use crate::plot::{decimate, PlotError, FONT};
+    use plotters::prelude::*;
+    crate::plot::register_fonts()?;
+    if time.len() < 2 {
+        return Err(PlotError::Empty(format!("{} samples", time.len())));
+    }
+    root.fill(&WHITE)?;
+    let (w, h) = root.dim_in_pixel();
+    let text = (w.min(h * 2) as f64 / 60.0).clamp(12.0, 40.0);
+    let root = root.titled(title, (FONT, text * 1.3))?;
+    let areas = root.split_evenly((panels.len(), 1));
+    let (t_lo, t_hi) = (time[0], time[time.len() - 1]);
+    for (i, (area, p)) in areas.iter().zip(panels).enumerate() {
+        if p.values.len() != time.len() {
+            return Err(PlotError::Empty(format!(
+                "{}: {} values for {} times",
+                p.quantity,
+                p.values.len(),
+                time.len()
+            )));
+        }
+        let shifted: Vec<f64> = p.values.iter().map(|v| v - p.offset).collect();
+        let exponent = display_exponent(&shifted);
+        let scale = 10f64.powi(-exponent);
+        let (mut lo, mut hi) = shifted
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v * scale), b.max(v * scale))
+            });
+        if !(lo.is_finite() && hi.is_finite()) {
+            return Err(PlotError::Empty(format!("{} is not finite", p.quantity)));
+        }
+        let pad = if hi > lo { 0.05 * (hi - lo) } else { 0.5 };
+        lo -= pad;
+        hi += pad;
+        let y_step = (hi - lo) / PANEL_Y_LABELS as f64;
+        let y_step = 10f64.powf(y_step.log10().floor());
+        let last = i + 1 == panels.len();
+        let mut chart = ChartBuilder::on(area)
+            .margin((text * 0.6) as u32)
+            .x_label_area_size(if last {
+                (text * 3.0) as u32
+            } else {
+                (text * 1.5) as u32
+            })
+            .y_label_area_size((text * 5.0) as u32)
+            .build_cartesian_2d(t_lo..t_hi, lo..hi)?;
+        let caption = panel_caption(p.quantity, p.offset, exponent, p.unit);
+        let y_format = |v: &f64| tick_label(*v, y_step);
+        let x_format = |v: &f64| tick_label(*v, 1.0);
+        let mut mesh = chart.configure_mesh();
+        mesh.y_desc(caption.as_str())
+            .y_labels(PANEL_Y_LABELS)
+            .y_label_formatter(&y_format)
+            .x_labels(10)
+            .x_label_formatter(&x_format)
+            .label_style((FONT, text))
+            .axis_desc_style((FONT, text * 1.1))
+            .light_line_style(RGBColor(235, 235, 235));
+        if last {
+            mesh.x_desc("time (years from J1980)");
+        }
+        mesh.draw()?;
+        let points: Vec<(f64, f64)> = time
+            .iter()
+            .copied()
+            .zip(shifted.iter().map(|v| v * scale))
+            .collect();
+        let points = decimate(&points, 2 * w as usize, |x| x);
+        chart.draw_series(LineSeries::new(
+            points,
+            RGBColor(31, 119, 180).stroke_width(1),
+        ))?;
+    }
+    Ok(())
 }
 
 /// The amplitude spectrum of one variable (864-step sample) with its extracted lines,
@@ -141,4 +325,27 @@ pub fn spectrum_figure(
         decades: 8.0,
     };
     render_png(path, SIZE.0, SIZE.1, |root| draw_spectrum(root, &figure)).map_err(plot_error(path))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn panel_labels_are_short() {
+        assert_eq!(display_exponent(&[4.7e-3, -4.9e-3]), -3);
+        assert_eq!(display_exponent(&[0.6, -0.7]), 0);
+        assert_eq!(display_exponent(&[9.9e-5, -9.8e-5]), -5);
+        assert_eq!(
+            panel_caption("σ", 0.0, -3, "rad"),
+            "σ (10⁻³ rad)".to_string()
+        );
+        assert_eq!(panel_caption("P", 1.0, -4, ""), "P − 1 (10⁻⁴)".to_string());
+        assert_eq!(panel_caption("ρ", 0.0, 0, "rad"), "ρ (rad)".to_string());
+        assert_eq!(tick_label(-4.0, 1.0), "−4");
+        assert_eq!(tick_label(-0.0001, 0.5), "0.0");
+        assert_eq!(tick_label(-0.0001, 1.0), "0");
+        assert_eq!(tick_label(2.5, 0.5), "2.5");
+        assert_eq!(tick_label(-4000.0, 1.0), "−4000");
+    }
 }
