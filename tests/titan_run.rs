@@ -196,13 +196,24 @@ fn shortened_run_measures_phi_u_and_titan_orbital_period() {
         c.t_u_years
     );
     // T_w (306 y) over 1130 years: the resolution 2π/T = 5.6e-3 rad/yr is twice the
-    // distance from φw (0.0205) to the line φ6 − Φ6 (0.0179), so the two are not resolved
-    // and φw comes out within a few per cent only (the full run gets 0.1%: see
-    // `titan_full_run_compact`). 10% still tells φw from its neighbours.
+    // distance from φw (0.0205) to the line φ6 − Φ6 (0.0179), so the two are not resolved.
+    // The +φw member is pulled by it and moves with the window order (291.8 y with p = 1,
+    // 278.0 y with p = 2); the reliability test takes the −φw member (303.1 y, shift
+    // 1.5e-4 rad/yr = 2.2 y). So T_w is within 2% here (the full run gets 0.1%: see
+    // `titan_full_run_compact`), and the reported uncertainty covers the difference from
+    // the analytical period up to the 0.15% the paper finds between the two over 9000 y.
     let t_w_exact = c.periods_exact_years[2];
     assert!(
-        ((c.t_w_years - t_w_exact) / t_w_exact).abs() < 0.1,
+        ((c.t_w_years - t_w_exact) / t_w_exact).abs() < 0.02,
         "T_w = {} vs analytical {t_w_exact}",
+        c.t_w_years
+    );
+    let w = &output.free_modes[2];
+    let f = w.frequency_rad_per_year;
+    let t_w_uncertainty = TAU * w.uncertainty_rad_per_year / (f * f);
+    assert!(
+        (c.t_w_years - t_w_exact).abs() < 3.0 * t_w_uncertainty + 1.5e-3 * t_w_exact,
+        "T_w = {} ± {t_w_uncertainty} vs analytical {t_w_exact}",
         c.t_w_years
     );
     // The φu amplitude of σ against Table sig row 1 (4.78176461e-3 rad): same initial
@@ -397,5 +408,42 @@ fn run_too_short_for_a_free_mode_is_an_error_not_a_nan_period() {
             assert!((span_years - 60.0).abs() < 1.0, "{err}");
         }
         other => panic!("expected FreeModeNotMeasured, got {other}"),
+    }
+}
+
+/// The acceptance with the full theory: T_u, T_v, T_w within 0.2% of the paper's
+/// numerical values (Table comptit) with `--ephemeris tass`. Measured: −0.103%, −0.153%,
+/// −0.125% (T_w was −0.23% before the reliability test took the stable −φw member).
+#[test]
+#[ignore = "full 9000-year run with TASS1.7, ~30 s; needs ../shared/data/tass17"]
+fn titan_full_run_tass_periods_within_0_2_percent() {
+    use naff::celestial::pipeline::EphemerisChoice;
+    let dir = std::path::PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/data/tass17"
+    ));
+    if !dir.join("tass17_terms.csv").exists() {
+        println!("note: {} not found, skipping", dir.display());
+        return;
+    }
+    let output = pipeline::run(
+        &PipelineSettings {
+            ephemeris: EphemerisChoice::Tass(dir),
+            figures: false,
+            ..Default::default()
+        },
+        &mut |_| {},
+    )
+    .unwrap();
+    let c = &output.comparison;
+    let measured = [c.t_u_years, c.t_v_years, c.t_w_years];
+    for (i, name) in ["T_u", "T_v", "T_w"].iter().enumerate() {
+        let paper = COMPTIT.periods_numerical_years[i];
+        let rel = (measured[i] - paper) / paper;
+        assert!(
+            rel.abs() < 2e-3,
+            "{name} = {} vs paper {paper} ({rel:+.2e})",
+            measured[i]
+        );
     }
 }
