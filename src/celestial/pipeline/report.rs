@@ -864,16 +864,20 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
         ));
     }
     // A free mode measured next to another line closer than two Fourier frequencies
-    // (paper eq. splitNAFF) is not reliably split from it.
-    for (name, v, period) in [
+    // (paper eq. splitNAFF) is not reliably split from it; the reliability test says
+    // how much that costs.
+    for ((name, v, period), m) in [
         ("T_u", Variable::BigP, c.t_u_years),
         ("T_v", Variable::Rho, c.t_v_years),
         ("T_w", Variable::EtaXi, c.t_w_years),
-    ] {
+    ]
+    .into_iter()
+    .zip(&output.free_modes)
+    {
         let Some(result) = output.variables.iter().find(|x| x.variable == v) else {
             continue;
         };
-        let f = TAU / period;
+        let f = m.member().frequency;
         let nu0 = result.decompositions[1].resolution();
         let neighbours: Vec<String> = result
             .terms
@@ -881,12 +885,12 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
             .filter(|t| t.short_period.is_none())
             .filter(|t| {
                 // Signed for the complex ηq + iξq (−φw is far from +φw), |ν| for the real ones.
-                let nu = if v == Variable::EtaXi {
-                    t.frequency
+                let (nu, target) = if v == Variable::EtaXi {
+                    (t.frequency, f)
                 } else {
-                    t.frequency.abs()
+                    (t.frequency.abs(), f.abs())
                 };
-                let d = (nu - f).abs();
+                let d = (nu - target).abs();
                 d > 1e-12 && d < 2.0 * nu0
             })
             .map(|t| {
@@ -896,13 +900,39 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
                 )
             })
             .collect();
+        let u_years = TAU * m.uncertainty_rad_per_year / (f * f);
+        let mut note = format!(
+            "{name} = {period:.5} ± {u_years:.1e} y (window shift under p = 1 → {}, Laskar's reliability test)",
+            super::reliability::ALTERNATE_WINDOW_ORDER
+        );
+        let strongest = m
+            .members
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.amplitude.total_cmp(&b.1.amplitude))
+            .map(|(j, _)| j);
+        if let Some(j) = strongest.filter(|&j| j != m.chosen) {
+            let o = &m.members[j];
+            let _ = write!(
+                note,
+                "; taken from the {} member: the stronger {} member ({:.5} y) moves by {} rad/yr, a blend with unresolved neighbours",
+                if f > 0.0 { "+" } else { "−" },
+                if o.frequency > 0.0 { "+" } else { "−" },
+                TAU / o.frequency.abs(),
+                o.window_shift
+                    .map_or("more than half a bin".to_string(), |x| format!("{x:.1e}"))
+            );
+        }
         if !neighbours.is_empty() {
-            notes.push(format!(
-                "{name} = {period:.5} y is measured from a line with neighbours closer than 2ν0 = {:.2e} rad/yr (paper eq. splitNAFF): {}. The engine cannot split such lines over this span, so {name} is uncertain by about the spacing.",
+            let _ = write!(
+                note,
+                "; lines closer than 2ν0 = {:.2e} rad/yr (paper eq. splitNAFF): {}",
                 2.0 * nu0,
                 neighbours.join(", ")
-            ));
+            );
         }
+        note.push('.');
+        notes.push(note);
     }
     if output.run.ephemeris == "compact" {
         notes.push("The `compact` ephemeris is a truncation of TASS1.7 (terms ≥ 1e-5): forced terms from the dropped orbital terms are missing or weaker, and the mean inclination and K* move with the orbit; run with `--ephemeris tass:DIR` for the full theory.".into());
