@@ -364,7 +364,8 @@ pub struct TermLabel {
     pub tolerance_rad_per_year: Option<f64>,
     /// The d'Alembert cause.
     pub cause: Option<String>,
-    /// Why the label is not simply the σ-based best (see [`identify_long_period`]).
+    /// Why the label is not simply the σ-based best: a lower-order combination closer
+    /// than the resolution floor, or none within 3σ.
     pub note: Option<String>,
     /// The other accepted combinations: the equally good ones (`same_class`, when
     /// ambiguous), then the runners-up.
@@ -383,7 +384,7 @@ pub struct Alternative {
     /// Same order and number of modes as the best (the term is ambiguous).
     pub same_class: bool,
     /// Accepted within 3σ; false when accepted only within the resolution floor
-    /// (see [`identify_long_period`]).
+    /// ([`PipelineSettings::resolution_equivalence_fraction`]).
     pub within_sigma: bool,
 }
 

@@ -109,7 +109,7 @@ impl FreeModeMeasurement {
 ///
 /// The candidates are the strongest term of each sign within 10 % of `|ν| =
 /// frequency_guess` (one for a real series, two for a complex one), each at least
-/// [`MIN_MEMBER_AMPLITUDE_FRACTION`] of the strongest. The chosen one has the smallest
+/// a tenth of the strongest. The chosen one has the smallest
 /// window shift; a member without counterpart counts as unstable. Returns `None` when no
 /// term is near `frequency_guess`.
 pub fn measure_free_mode(
