@@ -11,6 +11,9 @@
 use crate::celestial::ephemeris::OrbitState;
 use crate::celestial::rotation::OrbitSource;
 
+/// Appended to the inner source's name (and so recorded in the run's manifest).
+pub const NAME_SUFFIX: &str = " (d = d0)";
+
 /// An [`OrbitSource`] that reports Saturn at its true direction and at distance `d0_km`.
 pub struct ConstantDistance<O> {
     inner: O,
@@ -21,7 +24,7 @@ pub struct ConstantDistance<O> {
 impl<O: OrbitSource> ConstantDistance<O> {
     /// `inner` with Saturn's distance held at `d0_km` (the coefficients' d0, eq. d0).
     pub fn new(inner: O, d0_km: f64) -> Self {
-        let name = format!("{} (d = d0)", inner.name());
+        let name = format!("{}{NAME_SUFFIX}", inner.name());
         Self { inner, d0_km, name }
     }
 }
@@ -63,7 +66,7 @@ mod tests {
         let titan = compact::compact();
         let mut truth = DirectOrbit::new(&titan);
         let mut fixed = ConstantDistance::new(DirectOrbit::new(&titan), c.d0_km);
-        assert!(fixed.name().ends_with("(d = d0)"));
+        assert!(fixed.name().ends_with(NAME_SUFFIX));
         let (mut lo, mut hi) = (f64::INFINITY, 0.0_f64);
         for k in 0..64 {
             let t = -4500.0 + 0.7 * k as f64;

@@ -838,7 +838,23 @@ pub fn run(
     let model = RotationModel::new(coefficients, settings.variants);
     let (titan, rhea, iapetus) = load_ephemerides(&settings.ephemeris)?;
     let run = match &settings.from_dir {
-        Some(dir) => read_run_directory(dir, &model)?,
+        Some(dir) => {
+            let run = read_run_directory(dir, &model)?;
+            // The orbit source's name records d = d0 (see [`constant_distance`]).
+            let held = run.ephemeris.ends_with(constant_distance::NAME_SUFFIX);
+            if held != settings.constant_distance {
+                return Err(PipelineError::BadRunDirectory {
+                    path: dir.display().to_string(),
+                    reason: format!(
+                        "the run was integrated on `{}`, {} the distance held at d0, but this run asks {}",
+                        run.ephemeris,
+                        if held { "with" } else { "without" },
+                        if settings.constant_distance { "for d = d0" } else { "for the true distance" }
+                    ),
+                });
+            }
+            run
+        }
         None => {
             let source = GridOrbit::new(&titan, settings.run.start_years, settings.run.step_years)?;
             let mut progress = |p| events(PipelineEvent::Integration(p));
