@@ -80,6 +80,7 @@ fn shortened_run_writes_every_output() {
     // report.md sections.
     for section in [
         "## Comparison between the analytical and numerical results",
+        "## Free modes: reliability under a change of window",
         "## Proper modes",
         "## Tables P, R, ηq + iξq, σ, ρ, K side by side",
         "## Labels this run disagrees with",
@@ -114,6 +115,21 @@ fn shortened_run_writes_every_output() {
             json["comparison"].get(key).is_some(),
             "comparison.{key} missing"
         );
+    }
+    // The reliability test behind T_u, T_v, T_w: one entry per free mode, the chosen
+    // member confirmed by the second window, its shift within its uncertainty, and the
+    // reported period the chosen member's.
+    let free = json["free_mode_reliability"].as_array().unwrap();
+    assert_eq!(free.len(), 3);
+    for (m, t) in free.iter().zip(["T_u_years", "T_v_years", "T_w_years"]) {
+        let chosen = &m["members"][m["chosen"].as_u64().unwrap() as usize];
+        let shift = chosen["window_shift"].as_f64().unwrap();
+        let u = m["uncertainty_rad_per_year"].as_f64().unwrap();
+        assert!(shift.is_finite() && u >= shift, "{m}");
+        let f = m["frequency_rad_per_year"].as_f64().unwrap();
+        assert_eq!(f, chosen["frequency"].as_f64().unwrap().abs());
+        let period = json["comparison"][t].as_f64().unwrap();
+        assert!((period - TAU / f).abs() < 1e-9 * period, "{t}");
     }
     for key in ["integrate", "decompose", "recover", "identify", "plot"] {
         assert!(json["timings"][key].is_number(), "timings.{key} missing");
@@ -180,13 +196,24 @@ fn shortened_run_measures_phi_u_and_titan_orbital_period() {
         c.t_u_years
     );
     // T_w (306 y) over 1130 years: the resolution 2π/T = 5.6e-3 rad/yr is twice the
-    // distance from φw (0.0205) to the line φ6 − Φ6 (0.0179), so the two are not resolved
-    // and φw comes out within a few per cent only (the full run gets 0.1%: see
-    // `titan_full_run_compact`). 10% still tells φw from its neighbours.
+    // distance from φw (0.0205) to the line φ6 − Φ6 (0.0179), so the two are not resolved.
+    // The +φw member is pulled by it and moves with the window order (291.8 y with p = 1,
+    // 278.0 y with p = 2); the reliability test takes the −φw member (303.1 y, shift
+    // 1.5e-4 rad/yr = 2.2 y). So T_w is within 2% here (the full run gets 0.1%: see
+    // `titan_full_run_compact`), and the reported uncertainty covers the difference from
+    // the analytical period up to the 0.15% the paper finds between the two over 9000 y.
     let t_w_exact = c.periods_exact_years[2];
     assert!(
-        ((c.t_w_years - t_w_exact) / t_w_exact).abs() < 0.1,
+        ((c.t_w_years - t_w_exact) / t_w_exact).abs() < 0.02,
         "T_w = {} vs analytical {t_w_exact}",
+        c.t_w_years
+    );
+    let w = &output.free_modes[2];
+    let f = w.frequency_rad_per_year;
+    let t_w_uncertainty = TAU * w.uncertainty_rad_per_year / (f * f);
+    assert!(
+        (c.t_w_years - t_w_exact).abs() < 3.0 * t_w_uncertainty + 1.5e-3 * t_w_exact,
+        "T_w = {} ± {t_w_uncertainty} vs analytical {t_w_exact}",
         c.t_w_years
     );
     // The φu amplitude of σ against Table sig row 1 (4.78176461e-3 rad): same initial
@@ -351,4 +378,72 @@ fn reusing_the_shortened_run_directory_gives_the_same_tables() {
     )
     .unwrap_err();
     assert!(err.to_string().contains("another C/MR²"), "{err}");
+}
+
+/// Regression: a run too short to resolve a free mode used to report its period as NaN
+/// (T_v and T_w over 60 years). It is now an error naming the mode.
+#[test]
+fn run_too_short_for_a_free_mode_is_an_error_not_a_nan_period() {
+    use naff::celestial::pipeline::PipelineError;
+    let settings = PipelineSettings {
+        run: RunSettings {
+            span_years: 60.0,
+            max_samples: 4096,
+            ..Default::default()
+        },
+        figures: false,
+        ..Default::default()
+    };
+    let err = pipeline::run(&settings, &mut |_| {}).unwrap_err();
+    match &err {
+        PipelineError::FreeModeNotMeasured {
+            mode,
+            analytical_period_years,
+            span_years,
+            ..
+        } => {
+            // φu (2.1 y) is resolved over 60 years; φv (167 y) is the first that is not.
+            assert_eq!(*mode, "φv", "{err}");
+            assert!((analytical_period_years - 167.366).abs() < 0.01, "{err}");
+            assert!((span_years - 60.0).abs() < 1.0, "{err}");
+        }
+        other => panic!("expected FreeModeNotMeasured, got {other}"),
+    }
+}
+
+/// The acceptance with the full theory: T_u, T_v, T_w within 0.2% of the paper's
+/// numerical values (Table comptit) with `--ephemeris tass`. Measured: −0.103%, −0.153%,
+/// −0.125% (T_w was −0.23% before the reliability test took the stable −φw member).
+#[test]
+#[ignore = "full 9000-year run with TASS1.7, ~30 s; needs ../shared/data/tass17"]
+fn titan_full_run_tass_periods_within_0_2_percent() {
+    use naff::celestial::pipeline::EphemerisChoice;
+    let dir = std::path::PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/data/tass17"
+    ));
+    if !dir.join("tass17_terms.csv").exists() {
+        println!("note: {} not found, skipping", dir.display());
+        return;
+    }
+    let output = pipeline::run(
+        &PipelineSettings {
+            ephemeris: EphemerisChoice::Tass(dir),
+            figures: false,
+            ..Default::default()
+        },
+        &mut |_| {},
+    )
+    .unwrap();
+    let c = &output.comparison;
+    let measured = [c.t_u_years, c.t_v_years, c.t_w_years];
+    for (i, name) in ["T_u", "T_v", "T_w"].iter().enumerate() {
+        let paper = COMPTIT.periods_numerical_years[i];
+        let rel = (measured[i] - paper) / paper;
+        assert!(
+            rel.abs() < 2e-3,
+            "{name} = {} vs paper {paper} ({rel:+.2e})",
+            measured[i]
+        );
+    }
 }

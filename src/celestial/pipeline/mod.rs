@@ -15,8 +15,10 @@
 //! The paper's printed values ([`crate::celestial::paper_results`]) are only compared
 //! with, never used as results.
 
+pub mod constant_distance;
 pub mod figures;
 pub mod modes;
+pub mod reliability;
 pub mod report;
 pub mod variants;
 
@@ -30,9 +32,9 @@ use crate::celestial::rotation::run::{
     integrate, Column, Progress, RunOutput, RunSettings, SampleSeries,
 };
 use crate::celestial::rotation::{GridOrbit, ModelVariants, RotationError, RotationModel};
-use crate::identify::{Identification, Identifier, ModeSet};
+use crate::identify::{Combination, Identification, Identifier, ModeSet};
 use crate::series::Series;
-use crate::term::{wrap_phase, Decomposition, Term};
+use crate::term::{wrap_phase, Decomposition};
 use crate::{Complex64, Naff};
 use modes::ModeSource;
 use std::path::{Path, PathBuf};
@@ -68,6 +70,19 @@ pub enum PipelineError {
         variable: &'static str,
         source: crate::Error,
     },
+    /// A free mode has no term near its analytical frequency (the run is too short to
+    /// resolve it, or its line was taken for a recovered short period).
+    #[error("{mode} cannot be measured: no term of {variable} within 10% of the analytical period {analytical_period_years:.4} yr over {span_years:.1} years ({excluded_short_periods} terms of {variable} are recovered short periods and were skipped); the run must span several periods of the mode")]
+    FreeModeNotMeasured {
+        mode: &'static str,
+        variable: &'static str,
+        analytical_period_years: f64,
+        span_years: f64,
+        excluded_short_periods: usize,
+    },
+    /// A variable has no zero-frequency term (K* is the constant term of K).
+    #[error("no constant term in the decomposition of {variable} (no term within half a resolution bin of ν = 0)")]
+    NoConstantTerm { variable: &'static str },
     /// `--from DIR` is unusable.
     #[error("{path}: {reason}")]
     BadRunDirectory { path: String, reason: String },
@@ -119,15 +134,26 @@ pub struct PipelineSettings {
     pub run: RunSettings,
     /// Model variants. By default, the corrected forms ([`ModelVariants::default`]).
     pub variants: ModelVariants,
+    /// Hold Saturn's distance at d0 (the d = d0 variant, [`constant_distance`]). By
+    /// default, false (the orbit's true distance).
+    pub constant_distance: bool,
     /// Reuse the run written in this directory instead of integrating. By default, none.
     pub from_dir: Option<PathBuf>,
     /// Write samples, tables, report, summary and figures here. By default, none.
     pub out_dir: Option<PathBuf>,
     /// Draw the figures (needs `out_dir`). By default, true.
     pub figures: bool,
-    /// Absolute floor of the identification tolerance for long-period terms, rad/yr.
-    /// By default, 2e-5 (1/35 of the 9000-year resolution 2π/T = 7e-4 rad/yr).
+    /// Absolute floor of the σ-based identification tolerance for long-period terms,
+    /// rad/yr. A term is accepted by a combination within 3·√(σ_t² + Σ (k_i σ_i)²), where
+    /// σ_t is the term's formal standard error and window shift in quadrature and σ_i the
+    /// uncertainties of the measured modes ([`reliability`]). By default, 0.
     pub identify_tolerance_rad_per_year: f64,
+    /// Two frequencies closer than this fraction of the resolution 2π/T cannot be told
+    /// apart by the run (lines that close blend into one; e.g. k·(φ6 + Φ6), 2.6e-6 rad/yr,
+    /// is ≈ 0 over 9000 years). A lower-order combination within this distance of the
+    /// σ-based best is preferred, and a term that no combination fits within its σ is
+    /// identified within this distance. By default, 0.03 (2.1e-5 rad/yr over 9060 years).
+    pub resolution_equivalence_fraction: f64,
     /// The same for recovered short periods, rad/yr. By default, 2e-3 (the two-sample
     /// relations amplify frequency errors by h1·h2/|h2 − h1| ≈ 54 h1).
     pub short_period_tolerance_rad_per_year: f64,
@@ -140,10 +166,12 @@ impl Default for PipelineSettings {
             c_over_mr2: 0.31,
             run: RunSettings::default(),
             variants: ModelVariants::default(),
+            constant_distance: false,
             from_dir: None,
             out_dir: None,
             figures: true,
-            identify_tolerance_rad_per_year: 2e-5,
+            identify_tolerance_rad_per_year: 0.0,
+            resolution_equivalence_fraction: 0.03,
             short_period_tolerance_rad_per_year: 2e-3,
         }
     }
@@ -169,6 +197,15 @@ impl PipelineSettings {
                 "identify_tolerance_rad_per_year",
                 self.identify_tolerance_rad_per_year,
                 "must be finite and ≥ 0",
+            );
+        }
+        if !(self.resolution_equivalence_fraction.is_finite()
+            && (0.0..1.0).contains(&self.resolution_equivalence_fraction))
+        {
+            return bad(
+                "resolution_equivalence_fraction",
+                self.resolution_equivalence_fraction,
+                "must be in [0, 1)",
             );
         }
         if !(self.short_period_tolerance_rad_per_year.is_finite()
@@ -327,6 +364,9 @@ pub struct TermLabel {
     pub tolerance_rad_per_year: Option<f64>,
     /// The d'Alembert cause.
     pub cause: Option<String>,
+    /// Why the label is not simply the σ-based best: a lower-order combination closer
+    /// than the resolution floor, or none within 3σ.
+    pub note: Option<String>,
     /// The other accepted combinations: the equally good ones (`same_class`, when
     /// ambiguous), then the runners-up.
     pub alternatives: Vec<Alternative>,
@@ -343,6 +383,9 @@ pub struct Alternative {
     pub residual_rad_per_year: f64,
     /// Same order and number of modes as the best (the term is ambiguous).
     pub same_class: bool,
+    /// Accepted within 3σ; false when accepted only within the resolution floor
+    /// ([`PipelineSettings::resolution_equivalence_fraction`]).
+    pub within_sigma: bool,
 }
 
 /// One term of a variable's final table.
@@ -350,8 +393,11 @@ pub struct Alternative {
 pub struct TermResult {
     /// True frequency, rad/yr (signed for ηq + iξq).
     pub frequency: f64,
-    /// Its standard error, rad/yr.
+    /// Its formal standard error, rad/yr.
     pub frequency_sigma: f64,
+    /// Its window shift (see [`reliability`]): `|ν(p = 1) − ν(p = 2)|`, rad/yr; none for a
+    /// recovered short period or a term the second window does not confirm.
+    pub window_shift_rad_per_year: Option<f64>,
     /// 2π/ν, years.
     pub period_years: f64,
     /// Amplitude (rad for K, σ, ρ).
@@ -371,6 +417,9 @@ pub struct VariableResult {
     pub variable: Variable,
     /// The two decompositions (848, 864 steps), phases at J1980.
     pub decompositions: [Decomposition; 2],
+    /// The 864-step sample with the window of order
+    /// [`reliability::ALTERNATE_WINDOW_ORDER`] (the reliability test).
+    pub alternate_window: Decomposition,
     /// The two-sample recovery.
     pub alias: AliasReport,
     /// The final terms, in the order of the second (864-step) decomposition.
@@ -422,6 +471,8 @@ pub struct PipelineOutput {
     pub run: RunOutput,
     /// Where the 13 modes came from.
     pub modes: Vec<ModeSource>,
+    /// φu, φv, φw: the reliability test behind their measurement.
+    pub free_modes: Vec<reliability::FreeModeMeasurement>,
     /// The six variables.
     pub variables: Vec<VariableResult>,
     /// The comparison table.
@@ -549,9 +600,21 @@ fn read_run_directory(dir: &Path, model: &RotationModel) -> Result<RunOutput, Pi
     })
 }
 
-/// Decomposes the six variables in both samples: one engine plan per length, the
-/// twelve decompositions in parallel. Phases are at J1980 (the engine's default origin).
-pub fn decompose_all(run: &RunOutput) -> Result<Vec<[Decomposition; 2]>, PipelineError> {
+/// The decompositions of one variable: the two samples with the default window, and the
+/// second (864-step) sample again with the window of order
+/// [`reliability::ALTERNATE_WINDOW_ORDER`], for the reliability test.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VariableDecompositions {
+    /// The 848- and 864-step samples, window order 1.
+    pub samples: [Decomposition; 2],
+    /// The 864-step sample, window order [`reliability::ALTERNATE_WINDOW_ORDER`].
+    pub alternate_window: Decomposition,
+}
+
+/// Decomposes the six variables in both samples, and the second sample once more with the
+/// alternate window (eighteen decompositions, in parallel). Phases are at J1980 (the
+/// engine's default origin).
+pub fn decompose_all(run: &RunOutput) -> Result<Vec<VariableDecompositions>, PipelineError> {
     use rayon::prelude::*;
     let engine_error = |stage, variable: Variable| {
         move |source| PipelineError::Engine {
@@ -560,21 +623,24 @@ pub fn decompose_all(run: &RunOutput) -> Result<Vec<[Decomposition; 2]>, Pipelin
             source,
         }
     };
-    let jobs: Vec<(Variable, usize)> = Variable::ALL
+    let alternate = reliability::ALTERNATE_WINDOW_ORDER;
+    let jobs: Vec<(Variable, usize, u32)> = Variable::ALL
         .iter()
-        .flat_map(|&v| [(v, 0), (v, 1)])
+        .flat_map(|&v| [(v, 0, 1), (v, 1, 1), (v, 1, alternate)])
         .collect();
     let results: Vec<Result<Decomposition, PipelineError>> = jobs
         .par_iter()
-        .map(|&(v, sample)| {
+        .map(|&(v, sample, window_order)| {
             let samples = &run.series[sample];
             let series = v.series(samples).map_err(engine_error("series", v))?;
-            let n_terms = v
-                .n_terms()
-                .min(crate::engine::max_supported_terms(series.len(), 1));
+            let n_terms = v.n_terms().min(crate::engine::max_supported_terms(
+                series.len(),
+                window_order,
+            ));
             // A plan per (length, term count): cheap next to the decomposition itself.
             let plan = Naff::builder()
                 .max_terms(n_terms)
+                .window_order(window_order)
                 .build(series.len())
                 .map_err(engine_error("plan", v))?;
             plan.decompose(&series)
@@ -583,10 +649,100 @@ pub fn decompose_all(run: &RunOutput) -> Result<Vec<[Decomposition; 2]>, Pipelin
         .collect();
     let mut out = Vec::new();
     let mut it = results.into_iter();
-    while let (Some(a), Some(b)) = (it.next(), it.next()) {
-        out.push([a?, b?]);
+    while let (Some(a), Some(b), Some(c)) = (it.next(), it.next(), it.next()) {
+        out.push(VariableDecompositions {
+            samples: [a?, b?],
+            alternate_window: c?,
+        });
     }
     Ok(out)
+}
+
+/// Highest total order |k|₁ of a combination: 9, the highest in the paper's tables
+/// (`2φv − 7Φ6`, Table ρ).
+const MAX_ORDER: u32 = 9;
+
+/// Accepted combinations kept after the best class: enough for the report to tell
+/// whether the paper's combination was accepted at all.
+const MAX_RUNNERS_UP: usize = 20;
+
+/// Identifies a long-period term in two steps.
+///
+/// 1. `strict`: the σ-based tolerance (the term's uncertainty and the modes', no floor
+///    beyond the settings'), ranked by total order |k|₁, then number of modes, then fit.
+/// 2. `blend`: the same with the floor `equivalence` (a fraction of the resolution): two
+///    frequencies closer than that are one line for this run. Its best is kept instead
+///    when it has a lower order and lies within `equivalence` of the strict best (so
+///    `−Φ8` rather than `3φ6 + 3Φ6 − Φ8`: 3(φ6 + Φ6) = 7.9e-6 rad/yr is unresolvable),
+///    or when nothing fits within σ.
+///
+/// The note says which rule applied; the alternatives of both searches are kept.
+fn identify_long_period(
+    strict: &Identifier,
+    blend: &Identifier,
+    frequency: f64,
+    uncertainty: f64,
+    real: bool,
+    equivalence: f64,
+) -> crate::Result<(Identification, Option<String>, Vec<Combination>)> {
+    let s = strict.identify_frequency(frequency, uncertainty, real)?;
+    let within_sigma: Vec<Combination> = std::iter::once(&s.best)
+        .flatten()
+        .chain(&s.equally_good)
+        .chain(&s.runners_up)
+        .map(|c| c.combination.clone())
+        .collect();
+    let b = blend.identify_frequency(frequency, uncertainty, real)?;
+    let merge = |mut chosen: Identification, other: &Identification| {
+        let known: Vec<_> = std::iter::once(&chosen.best)
+            .flatten()
+            .chain(&chosen.equally_good)
+            .chain(&chosen.runners_up)
+            .map(|c| c.combination.clone())
+            .collect();
+        let extra: Vec<_> = std::iter::once(&other.best)
+            .flatten()
+            .chain(&other.equally_good)
+            .chain(&other.runners_up)
+            .filter(|c| !known.contains(&c.combination))
+            .cloned()
+            .collect();
+        chosen.runners_up.extend(extra);
+        chosen
+    };
+    match (&s.best, &b.best) {
+        (Some(sb), Some(bb))
+            if bb.combination.order() < sb.combination.order()
+                && (bb.frequency - sb.frequency).abs() <= equivalence =>
+        {
+            let note = format!(
+                "{} fits within σ ({:.1e} rad/yr) but is {:.1e} rad/yr from the simpler {}, closer than the run resolves ({:.1e}): the simpler is kept",
+                sb.label,
+                sb.residual,
+                (bb.frequency - sb.frequency).abs(),
+                bb.label,
+                equivalence
+            );
+            Ok((merge(b.clone(), &s), Some(note), within_sigma))
+        }
+        (None, Some(bb)) => {
+            let note = format!(
+                "no combination within 3σ ({:.1e} rad/yr); {} accepted within the resolution floor {:.1e} rad/yr",
+                3.0 * uncertainty,
+                bb.label,
+                equivalence
+            );
+            Ok((b.clone(), Some(note), within_sigma))
+        }
+        _ => Ok((merge(s, &b), None, within_sigma)),
+    }
+}
+
+/// The uncertainty of a long-period term's frequency for the identification: the formal
+/// standard error and the window shift in quadrature; a term the second window does not
+/// confirm gets a quarter bin (the engine's minimum separation of two lines) instead.
+fn term_uncertainty(formal_sigma: f64, window_shift: Option<f64>, resolution: f64) -> f64 {
+    formal_sigma.hypot(window_shift.unwrap_or(0.25 * resolution))
 }
 
 fn to_deg(rad: f64) -> f64 {
@@ -613,6 +769,7 @@ fn label_of(identification: &Identification, modes: &ModeSet) -> TermLabel {
             residual_rad_per_year: Some(best.residual),
             tolerance_rad_per_year: Some(best.tolerance),
             cause: best.cause.clone(),
+            note: None,
             alternatives: identification
                 .equally_good
                 .iter()
@@ -625,6 +782,7 @@ fn label_of(identification: &Identification, modes: &ModeSet) -> TermLabel {
                         .coefficients_by_name(modes, NameStyle::Unicode),
                     residual_rad_per_year: c.residual,
                     same_class,
+                    within_sigma: true,
                 })
                 .collect(),
         },
@@ -635,31 +793,10 @@ fn label_of(identification: &Identification, modes: &ModeSet) -> TermLabel {
             residual_rad_per_year: None,
             tolerance_rad_per_year: None,
             cause: None,
+            note: None,
             alternatives: Vec::new(),
         },
     }
-}
-
-/// The term nearest `frequency` (|ν| for a real series) that is not a recovered short
-/// period, within 10% (the free modes are known to ~0.2% from the analytical theory).
-fn dominant_near(
-    decomposition: &Decomposition,
-    alias: &AliasReport,
-    frequency: f64,
-) -> Option<Term> {
-    decomposition
-        .terms
-        .iter()
-        .enumerate()
-        .filter(|(j, _)| {
-            !alias
-                .lines
-                .iter()
-                .any(|l| l.second_index == *j && l.aliased)
-        })
-        .filter(|(_, t)| (t.frequency.abs() - frequency).abs() < 0.1 * frequency)
-        .max_by(|a, b| a.1.amplitude.total_cmp(&b.1.amplitude))
-        .map(|(_, t)| *t)
 }
 
 /// Runs the whole pipeline. `events` hears the stages and the integration's progress.
@@ -701,12 +838,33 @@ pub fn run(
     let model = RotationModel::new(coefficients, settings.variants);
     let (titan, rhea, iapetus) = load_ephemerides(&settings.ephemeris)?;
     let run = match &settings.from_dir {
-        Some(dir) => read_run_directory(dir, &model)?,
+        Some(dir) => {
+            let run = read_run_directory(dir, &model)?;
+            // The orbit source's name records d = d0 (see [`constant_distance`]).
+            let held = run.ephemeris.ends_with(constant_distance::NAME_SUFFIX);
+            if held != settings.constant_distance {
+                return Err(PipelineError::BadRunDirectory {
+                    path: dir.display().to_string(),
+                    reason: format!(
+                        "the run was integrated on `{}`, {} the distance held at d0, but this run asks {}",
+                        run.ephemeris,
+                        if held { "with" } else { "without" },
+                        if settings.constant_distance { "for d = d0" } else { "for the true distance" }
+                    ),
+                });
+            }
+            run
+        }
         None => {
             let source = GridOrbit::new(&titan, settings.run.start_years, settings.run.step_years)?;
-            let output = integrate(model, source, &settings.run, &mut |p| {
-                events(PipelineEvent::Integration(p))
-            })?;
+            let mut progress = |p| events(PipelineEvent::Integration(p));
+            let output = if settings.constant_distance {
+                let d0_km = model.coefficients().d0_km;
+                let source = constant_distance::ConstantDistance::new(source, d0_km);
+                integrate(model, source, &settings.run, &mut progress)?
+            } else {
+                integrate(model, source, &settings.run, &mut progress)?
+            };
             if let Some(out) = &settings.out_dir {
                 output.write_to_dir(out.join("integration"))?;
             }
@@ -736,10 +894,11 @@ pub fn run(
         stage: "decompose",
         seconds: timings.decompose,
         summary: format!(
-            "12 decompositions ({} terms in all)",
+            "18 decompositions: 2 samples × 6 variables, and the 864-step sample with window order {} ({} terms in all)",
+            reliability::ALTERNATE_WINDOW_ORDER,
             decompositions
                 .iter()
-                .map(|d| d[0].terms.len() + d[1].terms.len())
+                .map(|d| d.samples[0].terms.len() + d.samples[1].terms.len() + d.alternate_window.terms.len())
                 .sum::<usize>()
         ),
     });
@@ -756,13 +915,15 @@ pub fn run(
         })?;
     let mut aliases = Vec::new();
     for (v, d) in Variable::ALL.iter().zip(&decompositions) {
-        aliases.push(recover(&d[0], &d[1], &alias_options).map_err(|source| {
-            PipelineError::Engine {
-                stage: "two-sample recovery",
-                variable: v.key(),
-                source,
-            }
-        })?);
+        aliases.push(
+            recover(&d.samples[0], &d.samples[1], &alias_options).map_err(|source| {
+                PipelineError::Engine {
+                    stage: "two-sample recovery",
+                    variable: v.key(),
+                    source,
+                }
+            })?,
+        );
     }
     let n_short: usize = aliases
         .iter()
@@ -788,38 +949,85 @@ pub fn run(
         ("φv", Variable::Rho, analytic_frequencies.v),
         ("φw", Variable::EtaXi, analytic_frequencies.w),
     ];
-    let mut measured = [f64::NAN; 3];
+    // φu, φv, φw: Laskar's reliability test (see [`reliability`]): the member of the
+    // free term that is stable under a change of window order.
+    let mut measured = [0.0; 3];
+    let mut free_modes = Vec::new();
     for (slot, &(name, v, f_analytic)) in free.iter().enumerate() {
         let i = index(v);
-        let (frequency, sigma, source, fallback) =
-            match dominant_near(&decompositions[i][1], &aliases[i], f_analytic.abs()) {
-                Some(term) => (
-                    term.frequency.abs(),
-                    term.frequency_sigma,
+        let d = &decompositions[i];
+        let excluded: Vec<usize> = aliases[i]
+            .lines
+            .iter()
+            .filter(|l| l.aliased)
+            .map(|l| l.second_index)
+            .collect();
+        let measurement = reliability::measure_free_mode(
+            &d.samples[1],
+            &d.alternate_window,
+            &excluded,
+            f_analytic.abs(),
+            d.samples[1].resolution(),
+        );
+        // No silent NaN: a run too short to resolve a free mode cannot give its period.
+        let m = measurement.ok_or_else(|| PipelineError::FreeModeNotMeasured {
+            mode: name,
+            variable: v.name(),
+            analytical_period_years: std::f64::consts::TAU / f_analytic.abs(),
+            span_years: std::f64::consts::TAU / d.samples[1].resolution(),
+            excluded_short_periods: excluded.len(),
+        })?;
+        let (frequency, sigma, source) = {
+            {
+                let member = m.member();
+                let others: Vec<String> = m
+                    .members
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != m.chosen)
+                    .map(|(_, o)| {
+                        format!(
+                            "{} member {:.5} yr moves by {}",
+                            if o.frequency > 0.0 { "+" } else { "−" },
+                            std::f64::consts::TAU / o.frequency.abs(),
+                            o.window_shift
+                                .map_or("(no counterpart)".to_string(), |x| format!("{x:.1e}"))
+                        )
+                    })
+                    .collect();
+                (
+                    m.frequency_rad_per_year,
+                    m.uncertainty_rad_per_year,
                     format!(
-                        "measured: the dominant term of {} within 10% of the analytical {:.4} yr",
+                        "measured: the {}term of {} within 10% of the analytical {:.4} yr most stable under window order 1 → {} (shift {} rad/yr){}",
+                        if m.members.len() > 1 {
+                            if member.frequency > 0.0 { "+ " } else { "− " }
+                        } else {
+                            ""
+                        },
                         v.name(),
-                        std::f64::consts::TAU / f_analytic.abs()
+                        std::f64::consts::TAU / f_analytic.abs(),
+                        reliability::ALTERNATE_WINDOW_ORDER,
+                        member
+                            .window_shift
+                            .map_or("none: no counterpart".to_string(), |x| format!("{x:.1e}")),
+                        if others.is_empty() {
+                            String::new()
+                        } else {
+                            format!("; {}", others.join("; "))
+                        }
                     ),
-                    false,
-                ),
-                None => (
-                    f_analytic.abs(),
-                    0.0,
-                    format!(
-                        "no term of {} within 10% of the analytical value (run too short?): the analytical (exact) frequency",
-                        v.name()
-                    ),
-                    true,
-                ),
-            };
-        measured[slot] = if fallback { f64::NAN } else { frequency };
+                )
+            }
+        };
+        measured[slot] = frequency;
+        free_modes.push(m);
         modes.push(ModeSource {
             name: name.to_string(),
             frequency_rad_per_year: frequency,
             sigma_rad_per_year: sigma,
             source,
-            fallback,
+            fallback: false,
         });
     }
     let mode_set = modes::mode_set(&modes).map_err(|source| PipelineError::Engine {
@@ -835,7 +1043,17 @@ pub fn run(
         }
     };
     let long = Identifier::builder(mode_set.clone())
+        .max_order(MAX_ORDER)
+        .max_runners_up(MAX_RUNNERS_UP)
         .tolerance(settings.identify_tolerance_rad_per_year)
+        .build()
+        .map_err(engine_err("identifier", Variable::BigP))?;
+    let resolution_of_run = decompositions[0].samples[1].resolution();
+    let equivalence_rad_per_year = settings.resolution_equivalence_fraction * resolution_of_run;
+    let long_blend = Identifier::builder(mode_set.clone())
+        .max_order(MAX_ORDER)
+        .max_runners_up(MAX_RUNNERS_UP)
+        .tolerance(equivalence_rad_per_year.max(settings.identify_tolerance_rad_per_year))
         .build()
         .map_err(engine_err("identifier", Variable::BigP))?;
     let short = Identifier::builder(mode_set.clone())
@@ -847,7 +1065,8 @@ pub fn run(
         let form = v.paper_table().form;
         let real = form != SeriesForm::Complex;
         let mut terms = Vec::new();
-        for (j, term) in d[1].terms.iter().enumerate() {
+        let resolution = d.samples[1].resolution();
+        for (j, term) in d.samples[1].terms.iter().enumerate() {
             let line = alias
                 .lines
                 .iter()
@@ -858,10 +1077,11 @@ pub fn run(
                     let id = short
                         .identify_frequency(f, l.frequency_sigma, real)
                         .map_err(engine_err("identification", v))?;
-                    let h1_term = &d[0].terms[l.first_index];
+                    let h1_term = &d.samples[0].terms[l.first_index];
                     TermResult {
                         frequency: f,
                         frequency_sigma: l.frequency_sigma,
+                        window_shift_rad_per_year: None,
                         period_years: std::f64::consts::TAU / f,
                         amplitude: term.amplitude,
                         phase_deg: to_deg(table_phase(form, l.phase)),
@@ -878,17 +1098,37 @@ pub fn run(
                     }
                 }
                 None => {
-                    let id = long
-                        .identify_frequency(term.frequency, term.frequency_sigma, real)
-                        .map_err(engine_err("identification", v))?;
+                    let shift = reliability::window_shift(term, &d.alternate_window, resolution);
+                    let uncertainty = term_uncertainty(term.frequency_sigma, shift, resolution);
+                    let (id, note, within_sigma) = identify_long_period(
+                        &long,
+                        &long_blend,
+                        term.frequency,
+                        uncertainty,
+                        real,
+                        equivalence_rad_per_year,
+                    )
+                    .map_err(engine_err("identification", v))?;
                     TermResult {
                         frequency: term.frequency,
                         frequency_sigma: term.frequency_sigma,
+                        window_shift_rad_per_year: shift,
                         period_years: term.period(),
                         amplitude: term.amplitude,
                         phase_deg: to_deg(table_phase(form, term.phase)),
                         short_period: None,
-                        identification: label_of(&id, &mode_set),
+                        identification: {
+                            let mut label = label_of(&id, &mode_set);
+                            label.note = note;
+                            for (a, c) in label
+                                .alternatives
+                                .iter_mut()
+                                .zip(id.equally_good.iter().chain(&id.runners_up))
+                            {
+                                a.within_sigma = within_sigma.contains(&c.combination);
+                            }
+                            label
+                        },
                     }
                 }
             };
@@ -896,7 +1136,8 @@ pub fn run(
         }
         variables.push(VariableResult {
             variable: v,
-            decompositions: d,
+            decompositions: d.samples,
+            alternate_window: d.alternate_window,
             alias,
             terms,
         });
@@ -922,12 +1163,16 @@ pub fn run(
     // 6. Comparison, tables, report, summary.
     let t = stage("tables", events);
     let k = &variables[index(Variable::K)];
+    // K*: the zero-frequency term of K (by frequency, not by label: the label depends on
+    // the identification's tolerance).
+    let k_resolution = k.decompositions[1].resolution();
     let k_star_rad = k
         .terms
         .iter()
-        .find(|t| t.identification.label == "constant")
+        .filter(|t| t.short_period.is_none() && t.frequency.abs() < 0.5 * k_resolution)
+        .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
         .map(|t| t.amplitude * t.phase_deg.to_radians().cos())
-        .unwrap_or(f64::NAN);
+        .ok_or(PipelineError::NoConstantTerm { variable: "K" })?;
     let inclination = run.series[1].column(Column::I6);
     let mean_inclination_rad = inclination.iter().sum::<f64>() / inclination.len().max(1) as f64;
     let comparison = Comparison {
@@ -946,6 +1191,7 @@ pub fn run(
         analytic,
         run,
         modes,
+        free_modes,
         variables,
         comparison,
         tables_text: String::new(),
@@ -998,4 +1244,62 @@ pub fn run(
         }
     }
     Ok(output)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::identify::ProperMode;
+
+    /// φ6, Φ6, Φ8 of TASS1.7 (Table propmodes): φ6 + Φ6 = 2.6e-6 rad/yr, unresolvable over
+    /// 9000 years (resolution 6.9e-4 rad/yr).
+    fn identifiers(equivalence: f64) -> (Identifier, Identifier) {
+        let modes = ModeSet::new(vec![
+            ProperMode::new("φ6", 0.00893386),
+            ProperMode::new("Φ6", -0.00893124),
+            ProperMode::new("Φ8", -0.00192554),
+        ])
+        .unwrap();
+        let build = |floor| {
+            Identifier::builder(modes.clone())
+                .max_order(MAX_ORDER)
+                .max_runners_up(MAX_RUNNERS_UP)
+                .tolerance(floor)
+                .build()
+                .unwrap()
+        };
+        (build(0.0), build(equivalence))
+    }
+
+    /// Table R row 5 with TASS: the line at 0.00193498 rad/yr (σ 6e-7) is 9.4e-6 from −Φ8;
+    /// within σ only 3φ6 + 3Φ6 − Φ8 fits, 7.9e-6 away from −Φ8: the simpler is kept.
+    #[test]
+    fn lower_order_combination_within_the_resolution_is_preferred() {
+        let equivalence = 2.1e-5;
+        let (strict, blend) = identifiers(equivalence);
+        let sigma_only = strict.identify_frequency(0.00193498, 6e-7, true).unwrap();
+        assert_eq!(sigma_only.best.as_ref().unwrap().combination.order(), 7);
+        let (id, note, within_sigma) =
+            identify_long_period(&strict, &blend, 0.00193498, 6e-7, true, equivalence).unwrap();
+        let best = id.best.unwrap();
+        assert_eq!(best.label, "−Φ8");
+        assert!(note.unwrap().contains("3φ6 + 3Φ6 − Φ8"));
+        assert!(!within_sigma.contains(&best.combination));
+    }
+
+    /// ηq + iξq row 3 with TASS: 0.01786492 ± 3.4e-7 is φ6 − Φ6 (residual −1.9e-7), not
+    /// −2Φ6 (2.4e-6, 7σ off): same order, so the σ-based choice stands even though −2Φ6
+    /// has fewer modes and is within the resolution floor.
+    #[test]
+    fn same_order_combination_outside_sigma_does_not_replace_the_fit() {
+        let equivalence = 2.1e-5;
+        let (strict, blend) = identifiers(equivalence);
+        let (id, note, _) =
+            identify_long_period(&strict, &blend, 0.01786492, 3.4e-7, false, equivalence).unwrap();
+        assert_eq!(id.best.unwrap().label, "φ6 − Φ6");
+        assert!(note.is_none());
+        // With the old fixed floor alone, −2Φ6 (one mode) would have won.
+        let old = blend.identify_frequency(0.01786492, 3.4e-7, false).unwrap();
+        assert_eq!(old.best.unwrap().label, "−2Φ6");
+    }
 }

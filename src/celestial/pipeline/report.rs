@@ -33,6 +33,10 @@ pub enum Agreement {
     /// The paper's combination is also accepted, but ranks lower (higher order or more
     /// modes) than the run's best.
     PaperFitsLowerRank,
+    /// The paper's combination is within the run's resolution floor of the term but not
+    /// within 3σ, where the run's is: the two lines are closer than the run resolves, and
+    /// the measured frequency favours the run's.
+    PaperWithinResolutionOnly,
     /// The paper's combination is not accepted within the tolerance.
     Different,
 }
@@ -47,6 +51,9 @@ impl Agreement {
             Agreement::Same => "yes",
             Agreement::AmbiguousIncludesPaper => "yes (ambiguous)",
             Agreement::PaperFitsLowerRank => "**no** (paper's fits, ranks lower)",
+            Agreement::PaperWithinResolutionOnly => {
+                "**no** (paper's within the resolution, not 3σ)"
+            }
             Agreement::Different => "**no**",
         }
     }
@@ -130,8 +137,14 @@ pub fn match_rows<'a>(
                 .any(|a| a.same_class && same(&a.coefficients))
             {
                 Agreement::AmbiguousIncludesPaper
-            } else if run.alternatives.iter().any(|a| same(&a.coefficients)) {
+            } else if run
+                .alternatives
+                .iter()
+                .any(|a| same(&a.coefficients) && a.within_sigma)
+            {
                 Agreement::PaperFitsLowerRank
+            } else if run.alternatives.iter().any(|a| same(&a.coefficients)) {
+                Agreement::PaperWithinResolutionOnly
             } else {
                 Agreement::Different
             })
@@ -445,8 +458,8 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
     );
     let _ = writeln!(
         s,
-        "- identification tolerance floors: {:e} rad/yr (long periods), {:e} rad/yr (recovered short periods)\n",
-        st.identify_tolerance_rad_per_year, st.short_period_tolerance_rad_per_year
+        "- identification: long periods within 3σ (formal σ and window shift in quadrature, and the measured modes' uncertainties; floor {:e} rad/yr), lower-order combinations preferred within {} of the resolution; recovered short periods within {:e} rad/yr\n",
+        st.identify_tolerance_rad_per_year, st.resolution_equivalence_fraction, st.short_period_tolerance_rad_per_year
     );
 
     // Comparison table.
@@ -510,6 +523,55 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
             .map_or("not printed".into(), |x| format!("{x:.5e}")),
         paper_results::COMPTIT.mean_inclination_analytical_rad
     );
+
+    // The reliability test behind T_u, T_v, T_w.
+    let _ = writeln!(
+        s,
+        "## Free modes: reliability under a change of window (Laskar 1993, 2003)\n"
+    );
+    let _ = writeln!(
+        s,
+        "Each free mode is measured from the member (the strongest term of each sign near the analytical frequency) whose frequency moves least when the series is decomposed again with a window of order {} instead of 1. The shift is the measurement's uncertainty; a member blended with an unresolved neighbour moves.\n",
+        super::reliability::ALTERNATE_WINDOW_ORDER
+    );
+    let _ = writeln!(
+        s,
+        "| mode | variable | member | ν, p = 1 (rad/yr) | ν, p = {} (rad/yr) | shift (rad/yr) | T, p = 1 (yr) | T, p = {} (yr) | chosen |",
+        super::reliability::ALTERNATE_WINDOW_ORDER,
+        super::reliability::ALTERNATE_WINDOW_ORDER
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
+    let free_names = [("φu", "P"), ("φv", "ρ"), ("φw", "ηq + iξq")];
+    for (m, (name, variable)) in output.free_modes.iter().zip(free_names) {
+        for (j, member) in m.members.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "| {name} | {variable} | {} | {:.10} | {} | {} | {:.5} | {} | {} |",
+                if member.frequency > 0.0 { "+" } else { "−" },
+                member.frequency,
+                member
+                    .alternate_frequency
+                    .map_or("no counterpart".into(), |f| format!("{f:.10}")),
+                member
+                    .window_shift
+                    .map_or("-".into(), |x| format!("{x:.2e}")),
+                TAU / member.frequency.abs(),
+                member
+                    .alternate_frequency
+                    .map_or("-".into(), |f| format!("{:.5}", TAU / f.abs())),
+                if j == m.chosen {
+                    format!(
+                        "**yes**: T = {:.5} yr ± {:.1e} yr",
+                        TAU / m.frequency_rad_per_year,
+                        TAU * m.uncertainty_rad_per_year / m.frequency_rad_per_year.powi(2)
+                    )
+                } else {
+                    "no".into()
+                }
+            );
+        }
+    }
+    s.push('\n');
 
     // Proper modes.
     let _ = writeln!(s, "## Proper modes\n");
@@ -622,6 +684,7 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
                     t.identification.residual_rad_per_year.unwrap_or(f64::NAN),
                     match m.agreement {
                         Some(Agreement::PaperFitsLowerRank) => "the paper's combination is also within tolerance but has a higher order or more modes",
+                        Some(Agreement::PaperWithinResolutionOnly) => "the paper's combination lies within the run's resolution floor but not within 3σ of the measured frequency, where this run's does: the two lines are closer than 9000 years resolve, and the measured frequency favours this run's",
                         _ => "the paper's combination is not within tolerance",
                     },
                     if t.identification.alternatives.is_empty() {
@@ -707,6 +770,29 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
         &missing,
         "None.",
     );
+    let notes: Vec<String> = output
+        .variables
+        .iter()
+        .flat_map(|v| {
+            v.terms.iter().enumerate().filter_map(move |(j, t)| {
+                t.identification.note.as_ref().map(|n| {
+                    format!(
+                        "{} term {} (T = {:.5} y): `{}`: {n}",
+                        v.variable.name(),
+                        j + 1,
+                        t.period_years,
+                        t.identification.label
+                    )
+                })
+            })
+        })
+        .collect();
+    list(
+        &mut s,
+        "Labels chosen by the resolution rule rather than within 3σ",
+        &notes,
+        "None.",
+    );
 
     // Short periods.
     let _ = writeln!(
@@ -749,7 +835,7 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
         .collect();
     let mut notes = vec![
         "Short periods: the paper's eq. (k1) has the prefactor h2 where h1 is right; this run uses the corrected form, so its true periods (e.g. 15.946 d = λ6) differ from the printed 15.6612 / 15.6602 / 55.1128 days, which come from the typo (see src/alias.rs).".to_string(),
-        "Identification: the run identifies with its own measured φu, φv, φw and the ephemeris' own λ, φ, Φ frequencies, not the printed ones; close pairs (φ6 vs −Φ6, 703.30 vs 703.51 y) cannot be split in 9000 years (paper eq. splitNAFF), and the identifier reports them as ambiguous rather than choosing.".to_string(),
+        "Identification: the run identifies with its own measured φu, φv, φw and the ephemeris' own λ, φ, Φ frequencies, not the printed ones; close pairs (φ6 vs −Φ6, 703.30 vs 703.51 y) cannot be split as lines in 9000 years (paper eq. splitNAFF). Each term is identified within 3σ of its own uncertainty (formal σ and window shift), so the measured frequency chooses between such a pair where it is precise enough (then the paper's choice is listed as \"within the resolution, not 3σ\") and the term is ambiguous where it is not; lower-order combinations closer than the resolution floor are preferred. Where the uncertainty is large (the weak ρ lines beyond row 20, window shifts up to 4.5e-5 rad/yr), low-order combinations of fast modes (−λ9 − 2Φ5 = 0.13764 rad/yr against 2φv − 7Φ6 = 0.13766) fit too and rank first: the frequency alone cannot tell them apart, the paper chose by the physical cause.".to_string(),
         format!("The analytical column uses Appendix B as printed (the paper's numbers) and the exact Hessian route: T_u, T_v, T_w = {:.6}, {:.5}, {:.5} y (exact).", c.periods_exact_years[0], c.periods_exact_years[1], c.periods_exact_years[2]),
         "Free librations (φu, φv, φw and every combination containing them): their amplitudes and phases are set by the initial conditions (Table condini1, K0 from eq. hs with the factor I that eq. kzero lacks) and the start epoch, not by the dynamics, so they are expected to differ from the paper more than the forced terms (Φ6, Φ8, λ9 …), whose phases agree to a fraction of a degree. See the variant runs for how much each choice moves them.".to_string(),
         "Table ρ row 14 is printed as φv − 3Φ6, the same label as row 7; its period 61.714 y is 2φv − 3Φ6 (paper typo), so that row is listed as a disagreement.".to_string(),
@@ -778,16 +864,20 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
         ));
     }
     // A free mode measured next to another line closer than two Fourier frequencies
-    // (paper eq. splitNAFF) is not reliably split from it.
-    for (name, v, period) in [
+    // (paper eq. splitNAFF) is not reliably split from it; the reliability test says
+    // how much that costs.
+    for ((name, v, period), m) in [
         ("T_u", Variable::BigP, c.t_u_years),
         ("T_v", Variable::Rho, c.t_v_years),
         ("T_w", Variable::EtaXi, c.t_w_years),
-    ] {
+    ]
+    .into_iter()
+    .zip(&output.free_modes)
+    {
         let Some(result) = output.variables.iter().find(|x| x.variable == v) else {
             continue;
         };
-        let f = TAU / period;
+        let f = m.member().frequency;
         let nu0 = result.decompositions[1].resolution();
         let neighbours: Vec<String> = result
             .terms
@@ -795,12 +885,12 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
             .filter(|t| t.short_period.is_none())
             .filter(|t| {
                 // Signed for the complex ηq + iξq (−φw is far from +φw), |ν| for the real ones.
-                let nu = if v == Variable::EtaXi {
-                    t.frequency
+                let (nu, target) = if v == Variable::EtaXi {
+                    (t.frequency, f)
                 } else {
-                    t.frequency.abs()
+                    (t.frequency.abs(), f.abs())
                 };
-                let d = (nu - f).abs();
+                let d = (nu - target).abs();
                 d > 1e-12 && d < 2.0 * nu0
             })
             .map(|t| {
@@ -810,13 +900,39 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
                 )
             })
             .collect();
+        let u_years = TAU * m.uncertainty_rad_per_year / (f * f);
+        let mut note = format!(
+            "{name} = {period:.5} ± {u_years:.1e} y (window shift under p = 1 → {}, Laskar's reliability test)",
+            super::reliability::ALTERNATE_WINDOW_ORDER
+        );
+        let strongest = m
+            .members
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.amplitude.total_cmp(&b.1.amplitude))
+            .map(|(j, _)| j);
+        if let Some(j) = strongest.filter(|&j| j != m.chosen) {
+            let o = &m.members[j];
+            let _ = write!(
+                note,
+                "; taken from the {} member: the stronger {} member ({:.5} y) moves by {} rad/yr, a blend with unresolved neighbours",
+                if f > 0.0 { "+" } else { "−" },
+                if o.frequency > 0.0 { "+" } else { "−" },
+                TAU / o.frequency.abs(),
+                o.window_shift
+                    .map_or("more than half a bin".to_string(), |x| format!("{x:.1e}"))
+            );
+        }
         if !neighbours.is_empty() {
-            notes.push(format!(
-                "{name} = {period:.5} y is measured from a line with neighbours closer than 2ν0 = {:.2e} rad/yr (paper eq. splitNAFF): {}. The engine cannot split such lines over this span, so {name} is uncertain by about the spacing.",
+            let _ = write!(
+                note,
+                "; lines closer than 2ν0 = {:.2e} rad/yr (paper eq. splitNAFF): {}",
                 2.0 * nu0,
                 neighbours.join(", ")
-            ));
+            );
         }
+        note.push('.');
+        notes.push(note);
     }
     if output.run.ephemeris == "compact" {
         notes.push("The `compact` ephemeris is a truncation of TASS1.7 (terms ≥ 1e-5): forced terms from the dropped orbital terms are missing or weaker, and the mean inclination and K* move with the orbit; run with `--ephemeris tass:DIR` for the full theory.".into());
@@ -860,6 +976,8 @@ pub fn report_markdown(output: &PipelineOutput) -> String {
 struct JsonTerm<'a> {
     frequency: f64,
     frequency_sigma: f64,
+    /// |ν(p = 1) − ν(p = 2)| (the reliability test); null when not confirmed.
+    window_shift_rad_per_year: Option<f64>,
     period_years: f64,
     amplitude: f64,
     phase_deg: f64,
@@ -868,6 +986,8 @@ struct JsonTerm<'a> {
     coefficients: &'a BTreeMap<String, i64>,
     residual_rad_per_year: Option<f64>,
     cause: &'a Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    note: &'a Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     period_days: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -889,6 +1009,7 @@ pub fn summary_json(output: &PipelineOutput) -> String {
             .map(|t| JsonTerm {
                 frequency: t.frequency,
                 frequency_sigma: t.frequency_sigma,
+                window_shift_rad_per_year: t.window_shift_rad_per_year,
                 period_years: t.period_years,
                 amplitude: t.amplitude,
                 phase_deg: t.phase_deg,
@@ -897,6 +1018,7 @@ pub fn summary_json(output: &PipelineOutput) -> String {
                 coefficients: &t.identification.coefficients,
                 residual_rad_per_year: t.identification.residual_rad_per_year,
                 cause: &t.identification.cause,
+                note: &t.identification.note,
                 period_days: t.short_period.as_ref().map(|s| s.period_days),
                 k1: t.short_period.as_ref().map(|s| s.k1),
                 k2: t.short_period.as_ref().map(|s| s.k2),
@@ -931,6 +1053,7 @@ pub fn summary_json(output: &PipelineOutput) -> String {
             "periods_exact_years": c.periods_exact_years,
         },
         "modes": output.modes,
+        "free_mode_reliability": output.free_modes,
         "timings": output.timings,
         "variables": variables,
         "files": output.files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),

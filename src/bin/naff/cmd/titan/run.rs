@@ -38,10 +38,15 @@ pub struct Args {
     /// Distance factor: `d0-over-d` or `printed-vsnc` ((d/d0)³ as printed; variant runs).
     #[arg(long, default_value = "d0-over-d")]
     distance_factor: String,
+    /// Hold Saturn's distance at d0 (the d = d0 variant: the factor (d0/d)³ becomes 1,
+    /// Saturn's direction still follows the orbit).
+    #[arg(long)]
+    constant_distance: bool,
     /// K0: `with-inclination` or `printed-kzero` (variant runs).
     #[arg(long, default_value = "with-inclination")]
     k0_formula: String,
-    /// Floor of the identification tolerance for long-period terms, rad/yr.
+    /// Floor of the σ-based identification tolerance for long-period terms, rad/yr (each
+    /// term is matched within 3σ of its formal error and window shift).
     #[arg(long, default_value_t = PipelineSettings::default().identify_tolerance_rad_per_year)]
     identify_tolerance: f64,
     /// Also run the variants (printed (d/d0)³, printed free-rotation term, printed K0,
@@ -114,6 +119,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             ..Default::default()
         },
         variants: model_variants,
+        constant_distance: args.constant_distance,
         from_dir: args.from.clone(),
         out_dir: Some(args.out.clone()),
         figures: !args.no_figures,
