@@ -96,28 +96,47 @@ impl OrbitSource for GridOrbit<'_> {
 /// polynomials (|δ| ≤ 1e-3: truncation below 3e-25), else directly (and x0 := x).
 /// The angles φ = p − n t and r move by ~1e-6 rad per step, so libm is called about
 /// once per thousand steps instead of twice per step.
+///
+/// A call within [`NearbySinCos::SAME_STEP`] of the previous polynomial call (the
+/// corrector's evaluation after the predictor's, ~1e-14 rad apart) is a first-order
+/// update of that call's result (error below δ²/2 = 5e-19); it is never used as a base
+/// itself, so nothing accumulates.
 #[derive(Debug, Clone, Copy)]
 struct NearbySinCos {
     x0: f64,
     sin0: f64,
     cos0: f64,
+    x_last: f64,
+    sin_last: f64,
+    cos_last: f64,
 }
 
 impl NearbySinCos {
     const WINDOW: f64 = 1e-3;
+    const SAME_STEP: f64 = 1e-9;
 
     fn new() -> Self {
         Self {
             x0: 0.0,
             sin0: 0.0,
             cos0: 1.0,
+            x_last: f64::NAN,
+            sin_last: 0.0,
+            cos_last: 1.0,
         }
     }
 
     #[inline(always)]
     fn sin_cos(&mut self, x: f64) -> (f64, f64) {
+        let near = x - self.x_last;
+        if near.abs() <= Self::SAME_STEP {
+            return (
+                self.sin_last + self.cos_last * near,
+                self.cos_last - self.sin_last * near,
+            );
+        }
         let d = x - self.x0;
-        if d.abs() <= Self::WINDOW {
+        let (s, c) = if d.abs() <= Self::WINDOW {
             let d2 = d * d;
             // Multiplications by rounded reciprocals: the terms they touch are < 2e-7.
             let sin_d = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0)));
@@ -128,13 +147,11 @@ impl NearbySinCos {
             )
         } else {
             let (s, c) = x.sin_cos();
-            *self = Self {
-                x0: x,
-                sin0: s,
-                cos0: c,
-            };
+            (self.x0, self.sin0, self.cos0) = (x, s, c);
             (s, c)
-        }
+        };
+        (self.x_last, self.sin_last, self.cos_last) = (x, s, c);
+        (s, c)
     }
 }
 
