@@ -23,6 +23,12 @@
 //! agrees to ≤ 6e-15 (relative) over 10^6 steps; a step costs ~35–45× less than direct
 //! evaluation (see `benches/ephemeris.rs`).
 //!
+//! On a fine grid the series ephemerides go one step further
+//! ([`interpolated::InterpolatedStepper`]): the exact stepper runs on every `s`-th grid
+//! point only (`s` a power of two, 4 for Titan at h = 1.6e-4 yr, chosen from an error
+//! estimate of the orbit's spectrum) and fixed-weight Lagrange interpolation on 28 nodes
+//! fills the points between, within 1e-14 of direct evaluation.
+//!
 //! [`GridCursor`] wraps a stepper for use inside an [`crate::ode::OdeSystem`]: on-grid
 //! times advance the stepper (the PECE corrector's second call at the same time is a
 //! cache hit), anything else (the ABM starter's sub-steps) falls back to direct
