@@ -78,15 +78,16 @@ fn tass_reproduces_imcce_examp7_for_every_satellite() {
     assert_eq!(checked, 10);
 }
 
-/// Max over the run of |Δr|/|r| between stepper and exact-time direct evaluation.
-fn stepper_vs_direct(
+/// Max over the run of |Δr|/|r| and |Δd|/d between `stepper` (on the grid `t0 + n·h`)
+/// and exact-time direct evaluation, checking the first 64 points and then every
+/// `check_every`-th.
+fn max_error_against_direct(
     eph: &SeriesEphemeris,
-    t0: f64,
-    h: f64,
+    stepper: &mut dyn EphemerisStepper,
+    (t0, h): (f64, f64),
     steps: i64,
     check_every: i64,
 ) -> (f64, f64) {
-    let mut stepper = eph.series_stepper(t0, h).unwrap();
     let mut worst_position: f64 = 0.0;
     let mut worst_distance: f64 = 0.0;
     for n in 0..=steps {
@@ -94,7 +95,7 @@ fn stepper_vs_direct(
             stepper.advance();
         }
         assert_eq!(stepper.index(), n);
-        if n % check_every == 0 || n == steps {
+        if n < 64 || n % check_every == 0 || n == steps {
             let direct = eph.state_on_grid(t0, h, n);
             let r = direct.saturn_from_satellite_km;
             let e = diff(stepper.saturn_from_satellite_km(), r) / norm(r);
@@ -104,6 +105,18 @@ fn stepper_vs_direct(
         }
     }
     (worst_position, worst_distance)
+}
+
+/// [`max_error_against_direct`] for the exact series stepper.
+fn stepper_vs_direct(
+    eph: &SeriesEphemeris,
+    t0: f64,
+    h: f64,
+    steps: i64,
+    check_every: i64,
+) -> (f64, f64) {
+    let mut stepper = eph.series_stepper(t0, h).unwrap();
+    max_error_against_direct(eph, &mut stepper, (t0, h), steps, check_every)
 }
 
 #[test]
@@ -497,9 +510,7 @@ fn ephemerides_are_built_from_their_command_line_names() {
     }
 }
 
-/// Max over the run of |Δr|/|r| and |Δd|/d between the interpolated stepper (stride
-/// `stride`) and exact-time direct evaluation, checking every fine point of the first
-/// nodes and then every `check_every`-th.
+/// [`max_error_against_direct`] for the interpolated stepper of stride `stride`.
 fn interpolated_vs_direct(
     eph: &SeriesEphemeris,
     t0: f64,
@@ -509,23 +520,7 @@ fn interpolated_vs_direct(
     check_every: i64,
 ) -> (f64, f64) {
     let mut stepper = eph.interpolated_stepper(t0, h, stride).unwrap();
-    let mut worst_position: f64 = 0.0;
-    let mut worst_distance: f64 = 0.0;
-    for n in 0..=steps {
-        if n > 0 {
-            stepper.advance();
-        }
-        assert_eq!(stepper.index(), n);
-        if n < 64 || n % check_every == 0 || n == steps {
-            let direct = eph.state_on_grid(t0, h, n);
-            let r = direct.saturn_from_satellite_km;
-            worst_position =
-                worst_position.max(diff(stepper.saturn_from_satellite_km(), r) / norm(r));
-            worst_distance = worst_distance
-                .max((stepper.distance_km() - direct.distance_km).abs() / direct.distance_km);
-        }
-    }
-    (worst_position, worst_distance)
+    max_error_against_direct(eph, &mut stepper, (t0, h), steps, check_every)
 }
 
 /// The stride rule: the chosen stride keeps the interpolated stepper within 1e-13 of

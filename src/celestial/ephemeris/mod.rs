@@ -337,53 +337,59 @@ impl<'a> GridCursor<'a> {
     /// time is used); other times are evaluated directly.
     #[inline]
     pub fn at(&mut self, t_years: f64) -> ([f64; 3], f64) {
+        match self.grid_index(t_years) {
+            Some(n) => {
+                if n == self.index + 1 {
+                    self.stepper.advance();
+                    self.index = n;
+                } else {
+                    self.seek_to(n);
+                }
+                self.stepper.saturn_and_distance_km()
+            }
+            None => {
+                self.direct_evaluations += 1;
+                let s = self.ephemeris.state(t_years);
+                (s.saturn_from_satellite_km, s.distance_km)
+            }
+        }
+    }
+
+    /// The grid index of `t_years` when it is within 1e-6 step of a grid point.
+    #[inline]
+    fn grid_index(&self, t_years: f64) -> Option<i64> {
         let x = (t_years - self.t0) * self.inverse_step;
         let n = round_to_integer(x);
-        if (x - n).abs() <= 1e-6 && n.abs() < 9.0e15 {
-            let n = n as i64;
-            if n == self.index + 1 {
-                self.stepper.advance();
-            } else if n != self.index {
-                self.stepper.seek(n);
-            }
+        ((x - n).abs() <= 1e-6 && n.abs() < 9.0e15).then_some(n as i64)
+    }
+
+    /// Positions the stepper at grid index `n` (exactly, by a seek, unless it is there).
+    fn seek_to(&mut self, n: i64) {
+        if n != self.index {
+            self.stepper.seek(n);
             self.index = n;
-            self.stepper.saturn_and_distance_km()
-        } else {
-            self.direct_evaluations += 1;
-            let s = self.ephemeris.state(t_years);
-            (s.saturn_from_satellite_km, s.distance_km)
         }
     }
 
     /// The full orbit state at `t_years` (grid or not), for outputs.
     pub fn state_at(&mut self, t_years: f64) -> OrbitState {
-        let x = (t_years - self.t0) * self.inverse_step;
-        let n = x.round();
-        if (x - n).abs() <= 1e-6 && n.abs() < 9.0e15 {
-            let n = n as i64;
-            if n != self.index {
-                self.stepper.seek(n);
-                self.index = n;
+        match self.grid_index(t_years) {
+            Some(n) => {
+                self.seek_to(n);
+                self.stepper.orbit_state()
             }
-            self.stepper.orbit_state()
-        } else {
-            self.ephemeris.state(t_years)
+            None => self.ephemeris.state(t_years),
         }
     }
 
     /// λ, Ω and I at `t_years` (grid or not), for samples.
     pub fn angles_at(&mut self, t_years: f64) -> OrbitAngles {
-        let x = (t_years - self.t0) * self.inverse_step;
-        let n = x.round();
-        if (x - n).abs() <= 1e-6 && n.abs() < 9.0e15 {
-            let n = n as i64;
-            if n != self.index {
-                self.stepper.seek(n);
-                self.index = n;
+        match self.grid_index(t_years) {
+            Some(n) => {
+                self.seek_to(n);
+                self.stepper.angles()
             }
-            self.stepper.angles()
-        } else {
-            (&self.ephemeris.state(t_years)).into()
+            None => (&self.ephemeris.state(t_years)).into(),
         }
     }
 

@@ -176,6 +176,17 @@ mod tests {
     use crate::{Complex64, Naff};
     use std::f64::consts::TAU;
 
+    /// Three terms of `series` with the window of order `p`.
+    fn three_terms(series: &Series, n: usize, p: u32) -> Decomposition {
+        Naff::builder()
+            .max_terms(3)
+            .window_order(p)
+            .build(n)
+            .unwrap()
+            .decompose(series)
+            .unwrap()
+    }
+
     /// A free libration `a·e^{iνt} + b·e^{−iνt}` whose `+ν` member has a weak forced
     /// neighbour a fifth of a bin away, left unresolved (the decomposition stops at three
     /// terms, before reaching it, as the weak lines of ηq + iξq with TASS): the `+ν` member
@@ -200,15 +211,7 @@ mod tests {
             })
             .collect();
         let series = Series::complex(z, dt, 0.0).unwrap();
-        let decompose = |p| {
-            Naff::builder()
-                .max_terms(3)
-                .window_order(p)
-                .build(n)
-                .unwrap()
-                .decompose(&series)
-                .unwrap()
-        };
+        let decompose = |p| three_terms(&series, n, p);
         let primary = decompose(1);
         let alternate = decompose(ALTERNATE_WINDOW_ORDER);
         let m = measure_free_mode(&primary, &alternate, &[], nu, resolution).unwrap();
@@ -243,15 +246,7 @@ mod tests {
             .map(|k| 1.0 + 0.5 * (nu * k as f64 + 0.2).cos() + 0.1 * (0.71 * k as f64).cos())
             .collect();
         let series = Series::real(x, 1.0, 0.0).unwrap();
-        let d = |p| {
-            Naff::builder()
-                .max_terms(3)
-                .window_order(p)
-                .build(n)
-                .unwrap()
-                .decompose(&series)
-                .unwrap()
-        };
+        let d = |p| three_terms(&series, n, p);
         let m = measure_free_mode(&d(1), &d(2), &[], 0.29, resolution).unwrap();
         assert_eq!(m.members.len(), 1);
         assert!((m.frequency_rad_per_year - nu).abs() < 1e-9, "{m:?}");
