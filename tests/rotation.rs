@@ -373,7 +373,7 @@ fn nearest_frequency(decomposition: &naff::Decomposition, target: f64) -> f64 {
 /// 1e-12 relative, and NAFF on σ, ρ and ηq + iξq (every 864th step) finds the Floquet
 /// frequencies of the non-averaged problem to 3e-5 relative.
 #[test]
-#[ignore = "the full 9059.6-year run, 56.6 million steps (1–2 min on a shared machine)"]
+#[ignore = "the full 9059.6-year run, 56.6 million steps (~10 s here, more on a loaded machine)"]
 fn full_span_on_the_circular_orbit() {
     let m = model(ModelVariants::default());
     let eph = circular();
@@ -614,7 +614,7 @@ fn tass_dir() -> Option<std::path::PathBuf> {
 /// numerical values (which came from TASS1.6 and the printed formulas). Loose checks:
 /// periods within 0.5%, K terms within 2%.
 #[test]
-#[ignore = "two full 9059.6-year runs, compact and tass (about 10 min on a shared machine)"]
+#[ignore = "two full 9059.6-year runs, compact and tass (~25 s here, more on a loaded machine)"]
 fn full_span_against_the_paper() {
     use naff::celestial::ephemeris::{compact, tass::TassTheory};
     let paper_periods = [2.09773, 167.49723, 306.33602];

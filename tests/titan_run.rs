@@ -283,7 +283,7 @@ fn modes_come_from_the_ephemeris_not_the_printed_table() {
 }
 
 #[test]
-#[ignore = "full 9000-year run, ~1 min"]
+#[ignore = "full 9059.6-year run with compact, ~15 s"]
 fn titan_full_run_compact() {
     let output = pipeline::run(
         &PipelineSettings {
@@ -415,7 +415,7 @@ fn run_too_short_for_a_free_mode_is_an_error_not_a_nan_period() {
 /// numerical values (Table comptit) with `--ephemeris tass`. Measured: −0.103%, −0.153%,
 /// −0.125% (T_w was −0.23% before the reliability test took the stable −φw member).
 #[test]
-#[ignore = "full 9000-year run with TASS1.7, ~30 s; needs ../shared/data/tass17"]
+#[ignore = "full 9059.6-year run with TASS1.7, ~15 s; needs ../shared/data/tass17"]
 fn titan_full_run_tass_periods_within_0_2_percent() {
     use naff::celestial::pipeline::EphemerisChoice;
     let dir = std::path::PathBuf::from(concat!(
