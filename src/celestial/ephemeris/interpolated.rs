@@ -5,7 +5,7 @@
 //! The exact cursor (phasors, node polynomials, Kepler's equation) runs on the coarse
 //! grid `t0 + m·(s·h)` with a power-of-two stride `s`, so that `s·h` and every coarse time
 //! is exactly a fine grid time. Between coarse nodes m and m + 1 the fine points sit at the
-//! fixed fractions j/s, so the [`NODES`] Lagrange weights on the nodes m − 7 … m + 8 are
+//! fixed fractions j/s, so the [`NODES`] Lagrange weights on the nodes m − 13 … m + 14 are
 //! computed once per fraction, and each fine step costs [`NODES`] multiply-adds per
 //! component of Saturn's vector and distance. At j = 0 the node value is returned as is.
 //!
@@ -101,11 +101,15 @@ pub struct InterpolatedStepper<'a> {
     index: i64,
     /// Fraction index j of `index = m·stride + j`.
     phase: usize,
-    /// Saturn's vector (km) and distance (km) at the coarse nodes m − 7 … m + 8.
-    nodes: [[f64; 4]; NODES],
-    /// The coarse stepper's raw angles at the same nodes (for samples, which fall on
-    /// nodes), see [`EphemerisStepper::raw_angles`].
+    /// Saturn's vector (km) and distance (km) at the coarse nodes m − 13 … m + 14: a ring
+    /// stored twice (slot `i` at `i` and `i + NODES`), so that the window is always the
+    /// contiguous `first .. first + NODES`, oldest first, and a new node costs two writes.
+    nodes: [[f64; 4]; 2 * NODES],
+    /// The coarse stepper's raw angles at the same nodes, a ring with the same `first`
+    /// (for samples, which fall on nodes), see [`EphemerisStepper::raw_angles`].
     node_angles: [[f64; 3]; NODES],
+    /// Ring slot of the oldest node.
+    first: usize,
     /// Weights per fraction j (entry 0 unused).
     weights: Vec<[f64; NODES]>,
     value: [f64; 4],
@@ -140,8 +144,9 @@ impl<'a> InterpolatedStepper<'a> {
             stride,
             index: 0,
             phase: 0,
-            nodes: [[0.0; 4]; NODES],
+            nodes: [[0.0; 4]; 2 * NODES],
             node_angles: [[0.0; 3]; NODES],
+            first: 0,
             weights,
             value: [0.0; 4],
             avx2_fma: has_avx2_fma(),
@@ -163,17 +168,20 @@ impl<'a> InterpolatedStepper<'a> {
     #[inline]
     fn interpolate(&mut self) {
         if self.phase == 0 {
-            self.value = self.nodes[BEHIND - 1];
+            self.value = self.nodes[self.first + BEHIND - 1];
             return;
         }
         let w = &self.weights[self.phase];
+        let nodes: &[[f64; 4]; NODES] = self.nodes[self.first..self.first + NODES]
+            .try_into()
+            .expect("the window holds NODES nodes");
         #[cfg(target_arch = "x86_64")]
         if self.avx2_fma {
             // SAFETY: the CPU supports AVX2 and FMA (detected in `new`).
-            self.value = unsafe { weighted_sum_avx2_fma(w, &self.nodes) };
+            self.value = unsafe { weighted_sum_avx2_fma(w, nodes) };
             return;
         }
-        self.value = weighted_sum::<false>(w, &self.nodes);
+        self.value = weighted_sum::<false>(w, nodes);
     }
 }
 
@@ -239,7 +247,8 @@ impl EphemerisStepper for InterpolatedStepper<'_> {
     /// At a node, the coarse stepper's; between nodes, by direct evaluation.
     fn angles(&self) -> OrbitAngles {
         if self.phase == 0 {
-            self.coarse.angles_from_raw(self.node_angles[BEHIND - 1])
+            self.coarse
+                .angles_from_raw(self.node_angles[(self.first + BEHIND - 1) % NODES])
         } else {
             (&self.orbit_state()).into()
         }
@@ -250,11 +259,14 @@ impl EphemerisStepper for InterpolatedStepper<'_> {
         self.phase += 1;
         if self.phase as i64 == self.stride {
             self.phase = 0;
-            self.nodes.copy_within(1.., 0);
-            self.node_angles.copy_within(1.., 0);
+            // The oldest slot receives the newest node.
             self.coarse.advance();
-            self.nodes[NODES - 1] = self.coarse_value();
-            self.node_angles[NODES - 1] = self.coarse.raw_angles();
+            let slot = self.first;
+            let value = self.coarse_value();
+            self.nodes[slot] = value;
+            self.nodes[slot + NODES] = value;
+            self.node_angles[slot] = self.coarse.raw_angles();
+            self.first = if slot + 1 == NODES { 0 } else { slot + 1 };
         }
         self.interpolate();
     }
@@ -263,13 +275,50 @@ impl EphemerisStepper for InterpolatedStepper<'_> {
         let node = index.div_euclid(self.stride);
         self.phase = index.rem_euclid(self.stride) as usize;
         self.coarse.seek(node - (BEHIND as i64 - 1));
-        self.nodes[0] = self.coarse_value();
-        self.node_angles[0] = self.coarse.raw_angles();
-        for i in 1..NODES {
-            self.coarse.advance();
-            self.nodes[i] = self.coarse_value();
+        self.first = 0;
+        for i in 0..NODES {
+            if i > 0 {
+                self.coarse.advance();
+            }
+            let value = self.coarse_value();
+            self.nodes[i] = value;
+            self.nodes[i + NODES] = value;
             self.node_angles[i] = self.coarse.raw_angles();
         }
         self.interpolate();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The weights reproduce polynomials of degree < NODES (here x³ − 2x), and the
+    /// portable and dispatched weighted sums agree.
+    #[test]
+    fn weights_reproduce_low_degree_polynomials_on_both_paths() {
+        let f = |x: f64| x * x * x - 2.0 * x;
+        let nodes: [[f64; 4]; NODES] = std::array::from_fn(|i| {
+            let x = i as f64 - (BEHIND - 1) as f64;
+            [f(x), 2.0 * f(x), -f(x), 1.0]
+        });
+        for stride in [2, 4, 8] {
+            for j in 1..stride {
+                let x = j as f64 / stride as f64;
+                let w = lagrange_weights(x);
+                let portable = weighted_sum::<false>(&w, &nodes);
+                assert!((portable[0] - f(x)).abs() < 1e-10, "{x}: {}", portable[0]);
+                assert!((portable[3] - 1.0).abs() < 1e-12);
+                #[cfg(target_arch = "x86_64")]
+                if has_avx2_fma() {
+                    // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+                    let fused = unsafe { weighted_sum_avx2_fma(&w, &nodes) };
+                    for c in 0..4 {
+                        assert!((fused[c] - portable[c]).abs() < 1e-12, "{c}");
+                    }
+                }
+            }
+        }
+        assert_eq!(stride_for(&[(1.0, 1e4)], 1.6e-4), 1);
     }
 }

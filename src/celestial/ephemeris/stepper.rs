@@ -302,9 +302,11 @@ fn small_sin_cos(x: f64) -> (f64, f64) {
 /// Largest argument of [`small_sin_cos`], rad.
 const SMALL_ANGLE_RAD: f64 = 0.2;
 
-/// Power-major evaluation of all node polynomials at `tau`: independent multiply-adds
-/// across quantities. A separate function so that the slices are known not to alias
-/// (which lets the compiler vectorise); fixed-size rows drop the bounds checks.
+/// Evaluation of all node polynomials at `tau`, four quantities at a time (the sorted
+/// quantities come in lanes of four, padded with zero coefficients): Horner's scheme per
+/// lane group, to the group's highest degree, with the accumulators in registers. A
+/// separate function so that the slices are known not to alias (which lets the compiler
+/// vectorise); fixed-size rows drop the bounds checks.
 #[inline(never)]
 fn evaluate_polynomials(
     vals: &mut [f64; QCAP],
@@ -313,28 +315,49 @@ fn evaluate_polynomials(
     tau: f64,
 ) {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
-        return unsafe { evaluate_polynomials_avx2(vals, rows, active, tau) };
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+        return unsafe { evaluate_polynomials_avx2_fma(vals, rows, active, tau) };
     }
     evaluate_polynomials_body(vals, rows, active, tau);
 }
 
-/// [`evaluate_polynomials`] with 256-bit lanes (same operations, same results).
+/// [`evaluate_polynomials`] with the four lanes of a group in one 256-bit register and
+/// fused multiply-adds (results differ from the portable path by rounding, ~1e-16).
 ///
 /// # Safety
-/// The CPU must support AVX2.
+/// The CPU must support AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn evaluate_polynomials_avx2(
+#[target_feature(enable = "avx2,fma")]
+unsafe fn evaluate_polynomials_avx2_fma(
     vals: &mut [f64; QCAP],
     rows: &[[f64; QCAP]; TERMS],
     active: &[usize; TERMS],
     tau: f64,
 ) {
-    evaluate_polynomials_body(vals, rows, active, tau);
+    use std::arch::x86_64::{_mm256_fmadd_pd, _mm256_loadu_pd, _mm256_set1_pd, _mm256_storeu_pd};
+    const LANES: usize = 4;
+    let groups = active[0].min(QCAP) / LANES;
+    let t = _mm256_set1_pd(tau);
+    let mut degree = TERMS - 1;
+    for g in 0..groups {
+        let base = g * LANES;
+        while degree > 0 && active[degree] <= base {
+            degree -= 1;
+        }
+        // SAFETY: base + 4 ≤ groups·4 ≤ QCAP, so every load and the store stay inside
+        // their rows; AVX2 and FMA are enabled for this function.
+        unsafe {
+            let mut acc = _mm256_loadu_pd(rows[degree].as_ptr().add(base));
+            for p in (0..degree).rev() {
+                acc = _mm256_fmadd_pd(acc, t, _mm256_loadu_pd(rows[p].as_ptr().add(base)));
+            }
+            _mm256_storeu_pd(vals.as_mut_ptr().add(base), acc);
+        }
+    }
 }
 
+/// The portable form of [`evaluate_polynomials_avx2_fma`] (same scheme, unfused).
 #[inline(always)]
 fn evaluate_polynomials_body(
     vals: &mut [f64; QCAP],
@@ -342,19 +365,24 @@ fn evaluate_polynomials_body(
     active: &[usize; TERMS],
     tau: f64,
 ) {
-    let n0 = active[0].min(QCAP);
-    vals[..n0].copy_from_slice(&rows[0][..n0]);
-    let mut power = tau;
-    for p in 1..TERMS {
-        let n = active[p].min(QCAP);
-        if n == 0 {
-            break;
+    const LANES: usize = 4;
+    let groups = active[0].min(QCAP) / LANES;
+    let mut degree = TERMS - 1;
+    for g in 0..groups {
+        let base = g * LANES;
+        // Sorted by decreasing degree: the group's degree is the highest power that
+        // reaches its first lane, and it only goes down from group to group.
+        while degree > 0 && active[degree] <= base {
+            degree -= 1;
         }
-        let row = &rows[p];
-        for i in 0..n {
-            vals[i] += row[i] * power;
+        let mut acc: [f64; LANES] = std::array::from_fn(|l| rows[degree][base + l]);
+        for p in (0..degree).rev() {
+            let row = &rows[p];
+            for l in 0..LANES {
+                acc[l] = acc[l] * tau + row[base + l];
+            }
         }
-        power *= tau;
+        vals[base..base + LANES].copy_from_slice(&acc);
     }
 }
 
@@ -1072,5 +1100,42 @@ impl EphemerisStepper for SeriesStepper<'_> {
         self.exact_kepler = true;
         self.build_node(index);
         self.evaluate();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Degrees sorted downwards, padded lanes zero: both forms of the polynomial
+    /// evaluation agree with a plain Horner evaluation of each quantity.
+    #[test]
+    fn polynomial_evaluation_matches_horner_per_quantity() {
+        let degrees = [12, 12, 9, 7, 7, 5, 5, 3, 2, 1, 0];
+        let mut rows = Box::new([[0.0; QCAP]; TERMS]);
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        for (i, &d) in degrees.iter().enumerate() {
+            for row in rows.iter_mut().take(d + 1) {
+                seed ^= seed << 13;
+                seed ^= seed >> 7;
+                seed ^= seed << 17;
+                row[i] = (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            }
+        }
+        let mut active = [0usize; TERMS];
+        for (p, count) in active.iter_mut().enumerate() {
+            *count = degrees.iter().filter(|&&d| d >= p).count().div_ceil(4) * 4;
+        }
+        let tau = 0.37;
+        let mut portable = [0.0; QCAP];
+        evaluate_polynomials_body(&mut portable, &rows, &active, tau);
+        let mut dispatched = [0.0; QCAP];
+        evaluate_polynomials(&mut dispatched, &rows, &active, tau);
+        for (i, &d) in degrees.iter().enumerate() {
+            let horner = (0..=d).rev().fold(0.0, |v, p| v * tau + rows[p][i]);
+            assert!((portable[i] - horner).abs() <= 1e-15, "{i}");
+            assert!((dispatched[i] - horner).abs() <= 1e-15, "{i}");
+        }
+        assert!(portable[degrees.len()..].iter().all(|&v| v == 0.0));
     }
 }
