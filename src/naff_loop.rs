@@ -387,7 +387,6 @@ fn resolve_cluster(
     if cluster.len() < 2 {
         return false;
     }
-    let (lowest, highest) = if real { (0.0, PI) } else { (-PI, PI) };
     let mut moved = false;
     for _ in 0..CLUSTER_SWEEPS {
         let mut trial = found.to_vec();
@@ -396,39 +395,21 @@ fn resolve_cluster(
             if is_constant(real, trial[k].omega) {
                 continue;
             }
-            let others: Vec<Component> = components
-                .iter()
-                .enumerate()
-                .filter(|(j, _)| *j != k)
-                .map(|(_, c)| *c)
-                .collect();
             let w = trial[k].omega;
-            let Some((lower, upper)) = keep_apart(
-                &trial,
-                k,
-                (w - bin).max(lowest),
-                (w + bin).min(highest),
+            let Some(refined) = refine_against_others(
+                projector,
+                window,
+                real,
                 bin,
+                (&trial, components),
+                k,
+                bin,
+                FIRST_PASS_ACCEPT_BINS,
             ) else {
                 continue;
             };
-            let r = maximize(
-                projector,
-                window,
-                &others,
-                real,
-                Bracket {
-                    start: w,
-                    lower,
-                    upper,
-                    accept_bins: FIRST_PASS_ACCEPT_BINS,
-                },
-            );
-            largest = largest.max((r.omega - w).abs());
-            trial[k] = Found {
-                omega: r.omega,
-                projection: r.data_projection,
-            };
+            largest = largest.max((refined.omega - w).abs());
+            trial[k] = refined;
         }
         let Ok(basis) = Basis::rebuild(window, real, &trial) else {
             break;
@@ -441,6 +422,53 @@ fn resolve_cluster(
         }
     }
     moved
+}
+
+/// Term `k` of `found` refined against the data minus every other term of
+/// `components`, within `half_width` rad of where it is (and kept apart from its
+/// neighbours, see [`keep_apart`]). `None` when the neighbours leave it no room.
+#[allow(clippy::too_many_arguments)]
+fn refine_against_others(
+    projector: &Projector,
+    window: &HannWindow,
+    real: bool,
+    bin: f64,
+    (found, components): (&[Found], &[Component]),
+    k: usize,
+    half_width: f64,
+    accept_bins: f64,
+) -> Option<Found> {
+    let (lowest, highest) = if real { (0.0, PI) } else { (-PI, PI) };
+    let w = found[k].omega;
+    let (lower, upper) = keep_apart(
+        found,
+        k,
+        (w - half_width).max(lowest),
+        (w + half_width).min(highest),
+        bin,
+    )?;
+    let others: Vec<Component> = components
+        .iter()
+        .enumerate()
+        .filter(|(j, _)| *j != k)
+        .map(|(_, c)| *c)
+        .collect();
+    let r = maximize(
+        projector,
+        window,
+        &others,
+        real,
+        Bracket {
+            start: w,
+            lower,
+            upper,
+            accept_bins,
+        },
+    );
+    Some(Found {
+        omega: r.omega,
+        projection: r.data_projection,
+    })
 }
 
 /// Narrows the search interval of term `k` so that it stays at least
@@ -513,7 +541,6 @@ fn rerefine(
     components: &mut Vec<Component>,
 ) -> RefinementReport {
     let opts = naff.options();
-    let dt_inv = 1.0;
     if opts.max_refinement_iterations == 0 || found.is_empty() {
         return RefinementReport {
             iterations: 0,
@@ -521,7 +548,6 @@ fn rerefine(
             last_max_shift: 0.0,
         };
     }
-    let (lowest, highest) = if real { (0.0, PI) } else { (-PI, PI) };
     let mut report = RefinementReport {
         iterations: 0,
         stop: RefinementStop::IterationCap,
@@ -535,39 +561,21 @@ fn rerefine(
                 next.push(*f);
                 continue;
             }
-            let others: Vec<Component> = components
-                .iter()
-                .enumerate()
-                .filter(|(j, _)| *j != k)
-                .map(|(_, c)| *c)
-                .collect();
-            let Some((lower, upper)) = keep_apart(
-                found,
-                k,
-                (f.omega - 0.5 * bin).max(lowest),
-                (f.omega + 0.5 * bin).min(highest),
+            let Some(refined) = refine_against_others(
+                projector,
+                window,
+                real,
                 bin,
+                (found, components),
+                k,
+                0.5 * bin,
+                FINAL_ACCEPT_BINS,
             ) else {
                 next.push(*f);
                 continue;
             };
-            let r = maximize(
-                projector,
-                window,
-                &others,
-                real,
-                Bracket {
-                    start: f.omega,
-                    lower,
-                    upper,
-                    accept_bins: FINAL_ACCEPT_BINS,
-                },
-            );
-            max_shift = max_shift.max((r.omega - f.omega).abs());
-            next.push(Found {
-                omega: r.omega,
-                projection: r.data_projection,
-            });
+            max_shift = max_shift.max((refined.omega - f.omega).abs());
+            next.push(refined);
         }
         let Ok(basis) = Basis::rebuild(window, real, &next) else {
             // Two terms merged: keep the last consistent set.
@@ -577,7 +585,7 @@ fn rerefine(
         *found = next;
         *components = basis.solve(found);
         report.iterations = iteration;
-        report.last_max_shift = max_shift * dt_inv;
+        report.last_max_shift = max_shift;
         if max_shift <= opts.refinement_tolerance * bin {
             report.stop = RefinementStop::Converged;
             break;

@@ -45,18 +45,7 @@ fn printed_precision_helper() {
 #[test]
 fn table_coef_is_reproduced() {
     let c = titan(0.31).coefficients;
-    assert_reproduced(
-        &paper_tables::TABLE_COEF,
-        &[
-            c.d0_km,
-            c.n_star_rad_per_year,
-            c.gamma1,
-            c.gamma2,
-            c.delta1,
-            c.delta2,
-            c.delta_s,
-        ],
-    );
+    assert_reproduced(&paper_tables::TABLE_COEF, &c.table_coef_values());
 }
 
 #[test]

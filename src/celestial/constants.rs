@@ -316,19 +316,22 @@ impl HamiltonianCoefficients {
             delta_s,
         })
     }
-}
 
-/// The paper's printed values of Table "Values used in the Hamiltonian" (`tab:coef`),
-/// for comparison only: (name, printed value, printed significant digits).
-pub const TABLE_COEF_PRINTED: [(&str, f64, u32); 7] = [
-    ("d0 (km)", 1_222_345.284, 10),
-    ("n* (rad/yr)", 143.833_939_784_7, 13),
-    ("gamma1", 1.016_129e-4, 7),
-    ("gamma2", 7.248_387e-5, 7),
-    ("delta1", -1.522_286e-4, 7),
-    ("delta2", -1.085_897e-4, 7),
-    ("delta_s", 9.247_193e-5, 7),
-];
+    /// The rows of Table "Values used in the Hamiltonian" (`tab:coef`), in its order:
+    /// d0 (km), n* (rad/yr), γ1, γ2, δ1, δ2, δs (printed values:
+    /// [`crate::celestial::analytic::paper_tables::TABLE_COEF`]).
+    pub fn table_coef_values(&self) -> [f64; 7] {
+        [
+            self.d0_km,
+            self.n_star_rad_per_year,
+            self.gamma1,
+            self.gamma2,
+            self.delta1,
+            self.delta2,
+            self.delta_s,
+        ]
+    }
+}
 
 #[cfg(test)]
 mod tests {
@@ -343,21 +346,14 @@ mod tests {
     #[test]
     fn titan_coefficients_reproduce_table_coef() {
         let c = HamiltonianCoefficients::new(&SatelliteParameters::titan_2008()).unwrap();
-        let computed = [
-            c.d0_km,
-            c.n_star_rad_per_year,
-            c.gamma1,
-            c.gamma2,
-            c.delta1,
-            c.delta2,
-            c.delta_s,
-        ];
-        for ((name, printed, digits), value) in TABLE_COEF_PRINTED.iter().zip(computed) {
-            let half_ulp =
-                0.5 * 10f64.powi(printed.abs().log10().floor() as i32 - *digits as i32 + 1);
+        let printed = &crate::celestial::analytic::paper_tables::TABLE_COEF;
+        for (p, value) in printed.iter().zip(c.table_coef_values()) {
             assert!(
-                (value - printed).abs() <= half_ulp,
-                "{name}: computed {value:e}, paper {printed:e}, tolerance {half_ulp:e}"
+                p.is_reproduced_by(value),
+                "{}: computed {value:e}, paper {}, tolerance {:e}",
+                p.label,
+                p.text,
+                p.half_unit()
             );
         }
     }

@@ -9,3 +9,4 @@ pub mod paper_results;
 #[cfg(all(feature = "plot", feature = "parallel"))]
 pub mod pipeline;
 pub mod rotation;
+pub mod scalar;

@@ -1,6 +1,6 @@
 //! A small forward-mode automatic-differentiation type that carries the value, the
-//! gradient and the full Hessian with respect to [`NVARS`] variables, and the [`Scalar`]
-//! trait that lets the averaged Hamiltonian be written once for `f64` and for it.
+//! gradient and the full Hessian with respect to [`NVARS`] variables, so that the averaged
+//! Hamiltonian is written once over [`Scalar`] for `f64` and for it.
 //!
 //! Second-order forward mode: for y = f(u), ∇y = f'(u) ∇u and
 //! ∇²y = f'(u) ∇²u + f''(u) ∇u ∇uᵀ; for y = u v, ∇²y = u ∇²v + v ∇²u + ∇u ∇vᵀ + ∇v ∇uᵀ.
@@ -9,44 +9,10 @@
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
+pub use crate::celestial::scalar::Scalar;
+
 /// Number of independent variables: (σ, ρ, ξq, P, R, ηq).
 pub const NVARS: usize = 6;
-
-/// The arithmetic the averaged Hamiltonian needs.
-pub trait Scalar:
-    Copy
-    + Add<Output = Self>
-    + Sub<Output = Self>
-    + Mul<Output = Self>
-    + Div<Output = Self>
-    + Neg<Output = Self>
-{
-    /// A constant (zero derivatives).
-    fn constant(value: f64) -> Self;
-    fn sin(self) -> Self;
-    fn cos(self) -> Self;
-    fn sqrt(self) -> Self;
-    /// The value, without derivatives.
-    fn value(self) -> f64;
-}
-
-impl Scalar for f64 {
-    fn constant(value: f64) -> Self {
-        value
-    }
-    fn sin(self) -> Self {
-        f64::sin(self)
-    }
-    fn cos(self) -> Self {
-        f64::cos(self)
-    }
-    fn sqrt(self) -> Self {
-        f64::sqrt(self)
-    }
-    fn value(self) -> f64 {
-        self
-    }
-}
 
 /// A value with its gradient and Hessian (second-order hyper-dual number).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -158,6 +124,44 @@ impl Div for Dual2 {
     }
 }
 
+impl Add<f64> for Dual2 {
+    type Output = Self;
+    fn add(mut self, rhs: f64) -> Self {
+        self.value += rhs;
+        self
+    }
+}
+
+impl Sub<f64> for Dual2 {
+    type Output = Self;
+    fn sub(mut self, rhs: f64) -> Self {
+        self.value -= rhs;
+        self
+    }
+}
+
+impl Mul<f64> for Dual2 {
+    type Output = Self;
+    fn mul(mut self, rhs: f64) -> Self {
+        self.value *= rhs;
+        for i in 0..NVARS {
+            self.gradient[i] *= rhs;
+            for j in 0..NVARS {
+                self.hessian[i][j] *= rhs;
+            }
+        }
+        self
+    }
+}
+
+impl Div<f64> for Dual2 {
+    type Output = Self;
+    #[allow(clippy::suspicious_arithmetic_impl)] // a / b = a · (1/b)
+    fn div(self, rhs: f64) -> Self {
+        self * (1.0 / rhs)
+    }
+}
+
 impl Scalar for Dual2 {
     fn constant(value: f64) -> Self {
         Self {
@@ -165,6 +169,10 @@ impl Scalar for Dual2 {
             gradient: [0.0; NVARS],
             hessian: [[0.0; NVARS]; NVARS],
         }
+    }
+    fn sin_cos(self) -> (Self, Self) {
+        let (s, c) = self.value.sin_cos();
+        (self.chain(s, c, -s), self.chain(c, -s, -c))
     }
     fn sin(self) -> Self {
         let (s, c) = self.value.sin_cos();

@@ -459,6 +459,29 @@ pub(crate) fn saturn_vector_over_a(
     ([-big_x, -big_y, -big_z], r_over_a)
 }
 
+/// A Newton correction below this has left an error ~ (e/2)·dw² < 1e-16.
+pub(crate) const KEPLER_CONVERGED: f64 = 1e-7;
+
+/// The Newton correction dw of `w = F − λ` for Kepler's equation in the TASS form
+/// (λ = F − k sin F + h cos F), given cos F and sin F at the current w.
+#[inline(always)]
+pub(crate) fn kepler_newton_correction(w: f64, k: f64, h: f64, cos_f: f64, sin_f: f64) -> f64 {
+    let g = w - (k * sin_f - h * cos_f);
+    let slope = 1.0 - k * cos_f - h * sin_f;
+    -g / slope
+}
+
+/// (cos, sin) of F + dw to second order in dw (for a converged Newton correction, so
+/// that the last update needs no new sine and cosine).
+#[inline(always)]
+pub(crate) fn turn_by_small_angle(cos_f: f64, sin_f: f64, dw: f64) -> (f64, f64) {
+    let half_sq = 0.5 * dw * dw;
+    (
+        cos_f * (1.0 - half_sq) - sin_f * dw,
+        sin_f * (1.0 - half_sq) + cos_f * dw,
+    )
+}
+
 /// Solves Kepler's equation in the TASS form λ = F − k sin F + h cos F for `w = F − λ`
 /// by Newton's method from `w_guess`. Returns `(w, cos F, sin F)`.
 #[inline]
@@ -466,16 +489,10 @@ pub(crate) fn solve_kepler(lambda: f64, k: f64, h: f64, w_guess: f64) -> (f64, f
     let mut w = w_guess;
     for _ in 0..30 {
         let (s, c) = (lambda + w).sin_cos();
-        let g = w - (k * s - h * c);
-        let slope = 1.0 - k * c - h * s;
-        let dw = -g / slope;
+        let dw = kepler_newton_correction(w, k, h, c, s);
         w += dw;
-        // Newton's error after this update is ~ (e/2)·dw², below 1e-16 once |dw| < 1e-7;
-        // rotate (cos F, sin F) by dw to second order instead of re-evaluating.
-        if dw.abs() < 1e-7 {
-            let half_sq = 0.5 * dw * dw;
-            let cos_f = c * (1.0 - half_sq) - s * dw;
-            let sin_f = s * (1.0 - half_sq) + c * dw;
+        if dw.abs() < KEPLER_CONVERGED {
+            let (cos_f, sin_f) = turn_by_small_angle(c, s, dw);
             return (w, cos_f, sin_f);
         }
     }

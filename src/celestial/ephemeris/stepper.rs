@@ -34,8 +34,9 @@ use num_complex::Complex64;
 use super::precise::{grid_time, reduced_angle, wrap};
 use super::series::{Element, SeriesEphemeris, SeriesTerm};
 use super::{
-    orbit_state_from_elements, saturn_vector_over_a, solve_kepler, Elements, EphemerisError,
-    EphemerisStepper, OrbitAngles, OrbitState,
+    kepler_newton_correction, orbit_state_from_elements, saturn_vector_over_a, solve_kepler,
+    turn_by_small_angle, Elements, EphemerisError, EphemerisStepper, OrbitAngles, OrbitState,
+    KEPLER_CONVERGED,
 };
 
 /// Terms at least this fast (rad/yr) are stepped as phasors; slower ones go into the
@@ -151,22 +152,10 @@ fn element_weight(e: Element) -> f64 {
     }
 }
 
-/// Majorant of the Taylor coefficients of `Σ_k |m_k| Δλ_k` (p ≥ 1), composed through exp.
+/// Majorant of the Taylor coefficients of `exp(i Σ_k m_k Δλ_k)`: [`phase_majorant`]
+/// composed through the exponential's power series (`g_n = (1/n) Σ_j j·u_j·g_{n−j}`).
 fn factor_majorant(eph: &SeriesEphemeris, m: &[i8; 8]) -> Vec<f64> {
-    let mut u = vec![0.0; BOUND_DEGREE + 1];
-    for (k, terms) in eph.delta_lambda.iter().enumerate() {
-        let mk = (m[k] as f64).abs();
-        if mk == 0.0 {
-            continue;
-        }
-        for t in terms {
-            let mut c = t.amplitude.abs();
-            for (p, up) in u.iter_mut().enumerate().skip(1) {
-                c *= t.frequency_rad_per_year.abs() / p as f64;
-                *up += mk * c;
-            }
-        }
-    }
+    let u = phase_majorant(eph, m);
     let mut g = vec![0.0; BOUND_DEGREE + 1];
     g[0] = 1.0;
     for n in 1..=BOUND_DEGREE {
@@ -962,15 +951,10 @@ impl<'a> SeriesStepper<'a> {
             }
             let (sd, cd) = small_sin_cos(delta);
             (c, s) = (c * cd - s * sd, s * cd + c * sd);
-            let g = w - (k * s - h * c);
-            let slope = 1.0 - k * c - h * s;
-            let dw = -g / slope;
+            let dw = kepler_newton_correction(w, k, h, c, s);
             w += dw;
-            if dw.abs() < 1e-7 {
-                // Newton's remaining error ~ (e/2)·dw² < 1e-16; rotate by dw to 2nd order.
-                let half_sq = 0.5 * dw * dw;
-                let c2 = c * (1.0 - half_sq) - s * dw;
-                let s2 = s * (1.0 - half_sq) + c * dw;
+            if dw.abs() < KEPLER_CONVERGED {
+                let (c2, s2) = turn_by_small_angle(c, s, dw);
                 return (w, c2, s2);
             }
             delta = dw;

@@ -1,66 +1,11 @@
-//! A minimal real-number abstraction so that the vector field is written once and
-//! evaluated either in plain `f64` (the hot path) or in forward-mode dual numbers
-//! ([`Dual6`], exact Jacobians for the variational equations and an AD check of the
-//! hand-derived gradient).
+//! Forward-mode dual numbers with six partial derivatives ([`Dual6`]: exact Jacobians for
+//! the variational equations and an AD check of the hand-derived gradient), so that the
+//! vector field is written once over [`Scalar`] and evaluated in plain `f64` (the hot
+//! path) or in duals.
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-/// The operations the rotation model needs from a real number.
-pub trait Scalar:
-    Copy
-    + Add<Output = Self>
-    + Sub<Output = Self>
-    + Mul<Output = Self>
-    + Div<Output = Self>
-    + Neg<Output = Self>
-    + Add<f64, Output = Self>
-    + Sub<f64, Output = Self>
-    + Mul<f64, Output = Self>
-    + Div<f64, Output = Self>
-{
-    /// A constant.
-    fn constant(x: f64) -> Self;
-    /// The value (the real part for duals).
-    fn value(self) -> f64;
-    /// Square root.
-    fn sqrt(self) -> Self;
-    /// (sin, cos).
-    fn sin_cos(self) -> (Self, Self);
-    /// `self·a + b`; with `FUSED`, plain `f64` rounds once (a fused multiply-add, one
-    /// instruction where the `fma` target feature is enabled, a slow library call where it
-    /// is not). By default, `self * a + b`.
-    #[inline(always)]
-    fn mul_add_if<const FUSED: bool>(self, a: Self, b: Self) -> Self {
-        self * a + b
-    }
-}
-
-impl Scalar for f64 {
-    #[inline(always)]
-    fn constant(x: f64) -> Self {
-        x
-    }
-    #[inline(always)]
-    fn value(self) -> f64 {
-        self
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        f64::sqrt(self)
-    }
-    #[inline(always)]
-    fn sin_cos(self) -> (Self, Self) {
-        f64::sin_cos(self)
-    }
-    #[inline(always)]
-    fn mul_add_if<const FUSED: bool>(self, a: Self, b: Self) -> Self {
-        if FUSED {
-            f64::mul_add(self, a, b)
-        } else {
-            self * a + b
-        }
-    }
-}
+pub use crate::celestial::scalar::Scalar;
 
 /// A forward-mode dual number with six partial derivatives (one per state variable).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -233,14 +233,7 @@ pub(crate) fn read_decompositions(
     path: &Path,
 ) -> Result<Vec<(Option<String>, Decomposition)>, CliError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| CliError::data(format!("{file}: {e}")))?;
-    let value: Value = serde_json::from_str(&text).map_err(|e| {
-        CliError::data(format!(
-            "{file}: line {}, column {}: {e}",
-            e.line(),
-            e.column()
-        ))
-    })?;
+    let value = super::read_json(path)?;
     let records = match value {
         Value::Array(v) => v,
         v => vec![v],

@@ -66,14 +66,7 @@ struct Block {
 
 fn read_blocks(path: &Path) -> Result<Vec<Block>, CliError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| CliError::data(format!("{file}: {e}")))?;
-    let value: Value = serde_json::from_str(&text).map_err(|e| {
-        CliError::data(format!(
-            "{file}: line {}, column {}: {e}",
-            e.line(),
-            e.column()
-        ))
-    })?;
+    let value = super::read_json(path)?;
     // Output of `naff alias`: identify the recovered true frequencies.
     if let Some(lines) = value.get("lines").and_then(Value::as_array) {
         let real = value.get("kind").and_then(Value::as_str) != Some("complex");

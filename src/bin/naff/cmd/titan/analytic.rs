@@ -124,15 +124,7 @@ fn build_tables(t: &AnalyticTheory, case: PaperCase) -> Tables {
     use PaperCase::*;
     let c = &t.coefficients;
     let orbit_case = if case == Other { Other } else { Titan031 };
-    let coef = [
-        c.d0_km,
-        c.n_star_rad_per_year,
-        c.gamma1,
-        c.gamma2,
-        c.delta1,
-        c.delta2,
-        c.delta_s,
-    ];
+    let coef = c.table_coef_values();
     let coef_rows = coef
         .iter()
         .enumerate()
