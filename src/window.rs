@@ -136,12 +136,19 @@ impl HannWindow {
         )
     }
 
+    /// θ reduced to [−π, π], and whether D changes sign there:
+    /// D(θ + 2π) = (−1)^{N−1} D(θ).
+    #[inline]
+    fn reduce(&self, theta: f64) -> (f64, bool) {
+        let turns = (theta / TAU).round();
+        let flip = self.len % 2 == 0 && (turns as i64) % 2 != 0;
+        (theta - turns * TAU, flip)
+    }
+
     /// `D(θ)` alone (see [`Self::dirichlet`]).
     fn dirichlet_value(&self, theta: f64) -> f64 {
         let n = self.len as f64;
-        let turns = (theta / TAU).round();
-        let reduced = theta - turns * TAU;
-        let flip = self.len % 2 == 0 && (turns as i64) % 2 != 0;
+        let (reduced, flip) = self.reduce(theta);
         let d = if (0.5 * n * reduced).abs() < 1.0 {
             let x2 = reduced * reduced;
             self.taylor.iter().rev().fold(0.0, |acc, c| acc * x2 + c)
@@ -158,10 +165,7 @@ impl HannWindow {
     /// `D(θ) = (1/N) Σ e^{iθ n_c} = sin(Nθ/2)/(N sin(θ/2))` with its derivatives in θ.
     fn dirichlet(&self, theta: f64) -> Jet {
         let n = self.len as f64;
-        // D(θ + 2π) = (−1)^{N−1} D(θ): reduce θ to [−π, π].
-        let turns = (theta / TAU).round();
-        let reduced = theta - turns * TAU;
-        let flip = self.len % 2 == 0 && (turns as i64) % 2 != 0;
+        let (reduced, flip) = self.reduce(theta);
         let d = if (0.5 * n * reduced).abs() < 1.0 {
             // Taylor series about 0, where the quotient would cancel.
             let x2 = reduced * reduced;

@@ -7,7 +7,7 @@
 //! labels render on a machine without any system font.
 
 mod spectrum;
-mod timeseries;
+pub(crate) mod timeseries;
 
 pub use spectrum::{
     amplitude_spectrum, draw_spectrum, residual_series, AmplitudeSpectrum, LineMarker,

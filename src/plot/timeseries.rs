@@ -27,15 +27,11 @@ pub fn draw_time_series<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    super::register_fonts()?;
     if panels.is_empty() {
         return Err(PlotError::Empty("no series to plot".into()));
     }
-    root.fill(&WHITE)?;
-    let (w, h) = root.dim_in_pixel();
-    let text = (w.min(h * 2) as f64 / 60.0).clamp(12.0, 40.0);
-    let root = root.titled(title, (FONT, text * 1.3))?;
-    let areas = root.split_evenly((panels.len(), 1));
+    let (areas, text) = stacked_areas(root, title, panels.len())?;
+    let w = root.dim_in_pixel().0;
     for (i, (area, p)) in areas.iter().zip(panels).enumerate() {
         if p.time.len() != p.values.len() || p.time.len() < 2 {
             return Err(PlotError::Empty(format!(
@@ -63,15 +59,7 @@ where
         y_lo -= pad;
         y_hi += pad;
         let last = i + 1 == panels.len();
-        let mut chart = ChartBuilder::on(area)
-            .margin((text * 0.6) as u32)
-            .x_label_area_size(if last {
-                (text * 3.0) as u32
-            } else {
-                (text * 1.5) as u32
-            })
-            .y_label_area_size((text * 6.0) as u32)
-            .build_cartesian_2d(t_lo..t_hi, y_lo..y_hi)?;
+        let mut chart = panel_chart(area, text, last, 6.0, t_lo..t_hi, y_lo..y_hi)?;
         let mut mesh = chart.configure_mesh();
         mesh.y_desc(p.name)
             .label_style((FONT, text))
@@ -87,9 +75,71 @@ where
             .copied()
             .zip(p.values.iter().copied())
             .collect();
-        let points = decimate(&points, 2 * w as usize, |x| x);
-        chart.draw_series(LineSeries::new(points, TRACE.stroke_width(1)))?;
+        draw_trace(&mut chart, &points, w)?;
     }
+    Ok(())
+}
+
+/// The layout of a stacked-panel figure: the titled root, white, split into `count`
+/// panels top to bottom; also the text size (px) that scales with the image.
+pub(crate) fn stacked_areas<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    count: usize,
+) -> Result<(Vec<DrawingArea<DB, Shift>>, f64), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    super::register_fonts()?;
+    root.fill(&WHITE)?;
+    let (w, h) = root.dim_in_pixel();
+    let text = (w.min(h * 2) as f64 / 60.0).clamp(12.0, 40.0);
+    let root = root.titled(title, (FONT, text * 1.3))?;
+    Ok((root.split_evenly((count, 1)), text))
+}
+
+/// The chart of one stacked panel: the x labels only under the `last` panel, and room for
+/// y labels `y_label_width` text sizes wide.
+pub(crate) fn panel_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    text: f64,
+    last: bool,
+    y_label_width: f64,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+) -> Result<PanelChart<'a, DB>, PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    Ok(ChartBuilder::on(area)
+        .margin((text * 0.6) as u32)
+        .x_label_area_size(if last {
+            (text * 3.0) as u32
+        } else {
+            (text * 1.5) as u32
+        })
+        .y_label_area_size((text * y_label_width) as u32)
+        .build_cartesian_2d(x, y)?)
+}
+
+/// A stacked panel's chart (see [`panel_chart`]).
+pub(crate) type PanelChart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// Draws a trace, decimated to twice the image's width in pixels.
+pub(crate) fn draw_trace<DB: DrawingBackend>(
+    chart: &mut PanelChart<'_, DB>,
+    points: &[(f64, f64)],
+    width_px: u32,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let points = decimate(points, 2 * width_px as usize, |x| x);
+    chart.draw_series(LineSeries::new(points, TRACE.stroke_width(1)))?;
     Ok(())
 }
 

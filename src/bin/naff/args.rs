@@ -4,6 +4,7 @@
 use crate::error::CliError;
 use naff::io::{read_columns, ColumnRef, Columns, CsvOptions, Delimiter, Source};
 use naff::{Complex64, NaffBuilder, Polish, Series};
+use std::path::PathBuf;
 
 /// Where the samples come from.
 #[derive(clap::Args, Debug, Clone)]
@@ -478,5 +479,26 @@ impl Labeller {
                 })
             })
             .collect())
+    }
+}
+
+/// The PNG that `spectrum` and `plot` write.
+#[derive(clap::Args, Debug, Clone)]
+pub struct ImageArgs {
+    /// The PNG file to write.
+    #[arg(long, value_name = "FILE")]
+    pub png: PathBuf,
+    /// Image width in pixels.
+    #[arg(long, default_value_t = naff::plot::DEFAULT_SIZE.0)]
+    pub width: u32,
+    /// Image height in pixels.
+    #[arg(long, default_value_t = naff::plot::DEFAULT_SIZE.1)]
+    pub height: u32,
+}
+
+impl ImageArgs {
+    /// Rejects sizes the renderer cannot draw.
+    pub fn check(&self) -> Result<(), CliError> {
+        Ok(naff::plot::check_size(self.width, self.height)?)
     }
 }

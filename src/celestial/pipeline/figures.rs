@@ -191,17 +191,14 @@ fn draw_obliquity_panels<DB: plotters::prelude::DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    use crate::plot::{decimate, PlotError, FONT};
+    use crate::plot::timeseries::{draw_trace, panel_chart, stacked_areas};
+    use crate::plot::{PlotError, FONT};
     use plotters::prelude::*;
-    crate::plot::register_fonts()?;
     if time.len() < 2 {
         return Err(PlotError::Empty(format!("{} samples", time.len())));
     }
-    root.fill(&WHITE)?;
-    let (w, h) = root.dim_in_pixel();
-    let text = (w.min(h * 2) as f64 / 60.0).clamp(12.0, 40.0);
-    let root = root.titled(title, (FONT, text * 1.3))?;
-    let areas = root.split_evenly((panels.len(), 1));
+    let (areas, text) = stacked_areas(root, title, panels.len())?;
+    let w = root.dim_in_pixel().0;
     let (t_lo, t_hi) = (time[0], time[time.len() - 1]);
     for (i, (area, p)) in areas.iter().zip(panels).enumerate() {
         if p.values.len() != time.len() {
@@ -229,15 +226,7 @@ where
         let y_step = (hi - lo) / PANEL_Y_LABELS as f64;
         let y_step = 10f64.powf(y_step.log10().floor());
         let last = i + 1 == panels.len();
-        let mut chart = ChartBuilder::on(area)
-            .margin((text * 0.6) as u32)
-            .x_label_area_size(if last {
-                (text * 3.0) as u32
-            } else {
-                (text * 1.5) as u32
-            })
-            .y_label_area_size((text * 5.0) as u32)
-            .build_cartesian_2d(t_lo..t_hi, lo..hi)?;
+        let mut chart = panel_chart(area, text, last, 5.0, t_lo..t_hi, lo..hi)?;
         let caption = panel_caption(p.quantity, p.offset, exponent, p.unit);
         let y_format = |v: &f64| tick_label(*v, y_step);
         let x_format = |v: &f64| tick_label(*v, 1.0);
@@ -259,11 +248,7 @@ where
             .copied()
             .zip(shifted.iter().map(|v| v * scale))
             .collect();
-        let points = decimate(&points, 2 * w as usize, |x| x);
-        chart.draw_series(LineSeries::new(
-            points,
-            RGBColor(31, 119, 180).stroke_width(1),
-        ))?;
+        draw_trace(&mut chart, &points, w)?;
     }
     Ok(())
 }

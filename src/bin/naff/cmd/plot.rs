@@ -1,9 +1,8 @@
 //! `naff plot`: the selected series against time, stacked, to PNG.
 
-use crate::args::InputArgs;
+use crate::args::{ImageArgs, InputArgs};
 use crate::error::CliError;
 use naff::plot::{draw_time_series, render_png, TracePanel};
-use std::path::PathBuf;
 
 const EXAMPLES: &str = "\
 Examples:
@@ -17,22 +16,15 @@ Examples:
 pub struct Args {
     #[command(flatten)]
     pub input: InputArgs,
-    /// The PNG file to write.
-    #[arg(long, value_name = "FILE")]
-    pub png: PathBuf,
-    /// Image width in pixels.
-    #[arg(long, default_value_t = naff::plot::DEFAULT_SIZE.0)]
-    pub width: u32,
-    /// Image height in pixels.
-    #[arg(long, default_value_t = naff::plot::DEFAULT_SIZE.1)]
-    pub height: u32,
+    #[command(flatten)]
+    pub image: ImageArgs,
     /// Title above the panels. By default, the file name.
     #[arg(long)]
     pub title: Option<String>,
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    naff::plot::check_size(args.width, args.height)?;
+    args.image.check()?;
     // A quick look: the time column need not be uniform.
     let loaded = args.input.load(false)?;
     let columns = &loaded.columns;
@@ -60,8 +52,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
         (None, None) => "time".to_string(),
     };
     let title = args.title.clone().unwrap_or_else(|| loaded.file.clone());
-    render_png(&args.png, args.width, args.height, |root| {
-        draw_time_series(root, &panels, &title, &time_label)
-    })?;
+    render_png(
+        &args.image.png,
+        args.image.width,
+        args.image.height,
+        |root| draw_time_series(root, &panels, &title, &time_label),
+    )?;
     Ok(())
 }

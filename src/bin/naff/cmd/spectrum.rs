@@ -1,13 +1,12 @@
 //! `naff spectrum`: the windowed FFT amplitude spectrum of a series, with its extracted
 //! lines marked, to PNG.
 
-use crate::args::{show_progress, with_spinner, AnalysisArgs, InputArgs, ModesArgs};
+use crate::args::{show_progress, with_spinner, AnalysisArgs, ImageArgs, InputArgs, ModesArgs};
 use crate::error::CliError;
 use naff::plot::{
     amplitude_spectrum, draw_spectrum, render_png, residual_series, LineMarker, SpectrumFigure,
     SpectrumPanel, XAxis,
 };
-use std::path::PathBuf;
 
 const EXAMPLES: &str = "\
 Examples:
@@ -33,15 +32,8 @@ pub struct Args {
     pub input: InputArgs,
     #[command(flatten)]
     pub analysis: AnalysisArgs,
-    /// The PNG file to write.
-    #[arg(long, value_name = "FILE")]
-    pub png: PathBuf,
-    /// Image width in pixels.
-    #[arg(long, default_value_t = naff::plot::DEFAULT_SIZE.0)]
-    pub width: u32,
-    /// Image height in pixels.
-    #[arg(long, default_value_t = naff::plot::DEFAULT_SIZE.1)]
-    pub height: u32,
+    #[command(flatten)]
+    pub image: ImageArgs,
     /// Frequency or period on the horizontal axis.
     #[arg(long, value_enum, default_value_t = AxisArg::Frequency)]
     pub x_axis: AxisArg,
@@ -66,7 +58,7 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<(), CliError> {
     let builder = args.analysis.builder()?;
-    naff::plot::check_size(args.width, args.height)?;
+    args.image.check()?;
     let labeller = args.modes.labeller(args.input.time_unit.as_deref())?;
     if labeller.is_some() && args.no_lines {
         return Err(CliError::usage(
@@ -162,8 +154,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
             .unwrap_or_else(|| "time unit".into()),
         decades: args.decades,
     };
-    render_png(&args.png, args.width, args.height, |root| {
-        draw_spectrum(root, &figure)
-    })?;
+    render_png(
+        &args.image.png,
+        args.image.width,
+        args.image.height,
+        |root| draw_spectrum(root, &figure),
+    )?;
     Ok(())
 }
