@@ -514,35 +514,29 @@ fn data_errors_name_file_line_column_and_text() {
         e.contains("nonuniform.csv: line 9, column t: time 7.5 is not uniformly spaced"),
         "{e}"
     );
-    naff.write("inf.csv", "t;x\n0;1\n1;-inf\n2;3\n");
-    let e = naff
-        .run(&["decompose", "inf.csv", "--time", "t", "-c", "x"])
-        .failure(1);
+    // A file written here, decomposed as (t, x): its one-line data error.
+    let written = |file: &str, contents: &str| {
+        naff.write(file, contents);
+        naff.run(&["decompose", file, "--time", "t", "-c", "x"])
+            .failure(1)
+    };
+    let e = written("inf.csv", "t;x\n0;1\n1;-inf\n2;3\n");
     assert!(
         e.ends_with("inf.csv: line 3, column x: value is not finite: \"-inf\""),
         "{e}"
     );
-    naff.write("short_row.csv", "t,x\n0,1\n1\n2,3\n");
-    let e = naff
-        .run(&["decompose", "short_row.csv", "--time", "t", "-c", "x"])
-        .failure(1);
+    let e = written("short_row.csv", "t,x\n0,1\n1\n2,3\n");
     assert!(
         e.contains("short_row.csv: line 3: 1 fields, but column x needs at least 2"),
         "{e}"
     );
-    naff.write("backwards.csv", "t,x\n0,1\n1,2\n0.5,3\n");
-    let e = naff
-        .run(&["decompose", "backwards.csv", "--time", "t", "-c", "x"])
-        .failure(1);
+    let e = written("backwards.csv", "t,x\n0,1\n1,2\n0.5,3\n");
     assert!(
         e.contains("backwards.csv: line 4, column t: time does not increase"),
         "{e}"
     );
     // Fewer samples than the engine's minimum of 16: a data error.
-    naff.write("short.csv", "t,x\n0,1\n1,2\n2,3\n");
-    let e = naff
-        .run(&["decompose", "short.csv", "--time", "t", "-c", "x"])
-        .failure(1);
+    let e = written("short.csv", "t,x\n0,1\n1,2\n2,3\n");
     assert!(e.contains("short.csv: series too short: 3 samples"), "{e}");
     let e = naff
         .run(&["decompose", "missing.csv", "-c", "x"])

@@ -404,20 +404,13 @@ fn full_span_on_the_circular_orbit() {
         floquet.v_rad_per_year,
         floquet.w_rad_per_year,
     ];
-    let (dt, t_first) = (s.dt_years, s.samples[0][0]);
     let engine = naff::Naff::builder()
         .max_terms(10)
         .build(s.samples.len())
         .unwrap();
-    let sigma = naff::Series::real(s.column(Column::Sigma), dt, t_first).unwrap();
-    let rho = naff::Series::real(s.column(Column::Rho), dt, t_first).unwrap();
-    let wobble: Vec<naff::Complex64> = s
-        .column(Column::EtaQ)
-        .iter()
-        .zip(s.column(Column::XiQ))
-        .map(|(&eta, xi)| naff::Complex64::new(eta, xi))
-        .collect();
-    let wobble = naff::Series::complex(wobble, dt, t_first).unwrap();
+    let sigma = s.real_series(Column::Sigma).unwrap();
+    let rho = s.real_series(Column::Rho).unwrap();
+    let wobble = s.wobble_series().unwrap();
     let found = [
         nearest_frequency(&engine.decompose(&sigma).unwrap(), linear[0]),
         nearest_frequency(&engine.decompose(&rho).unwrap(), linear[1]),
@@ -631,19 +624,12 @@ fn full_span_against_the_paper() {
             GridOrbit::new(eph.as_ref(), settings.start_years, settings.step_years).unwrap();
         let out = run::integrate(m, source, &settings, &mut |_| {}).unwrap();
         let s = out.series(864).unwrap();
-        let (dt, t_first) = (s.dt_years, s.samples[0][0]);
         let engine = naff::Naff::builder()
             .max_terms(20)
             .build(s.samples.len())
             .unwrap();
-        let real = |c| naff::Series::real(s.column(c), dt, t_first).unwrap();
-        let wobble: Vec<naff::Complex64> = s
-            .column(Column::EtaQ)
-            .iter()
-            .zip(s.column(Column::XiQ))
-            .map(|(&eta, xi)| naff::Complex64::new(eta, xi))
-            .collect();
-        let wobble = naff::Series::complex(wobble, dt, t_first).unwrap();
+        let real = |c| s.real_series(c).unwrap();
+        let wobble = s.wobble_series().unwrap();
         let targets = paper_periods.map(|p| 2.0 * PI / p);
         let found = [
             nearest_frequency(&engine.decompose(&real(Column::Sigma)).unwrap(), targets[0]),

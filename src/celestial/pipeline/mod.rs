@@ -35,7 +35,7 @@ use crate::celestial::rotation::{GridOrbit, ModelVariants, RotationError, Rotati
 use crate::identify::{Combination, Identification, Identifier, ModeSet};
 use crate::series::Series;
 use crate::term::{wrap_phase, Decomposition};
-use crate::{Complex64, Naff};
+use crate::Naff;
 use modes::ModeSource;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -305,20 +305,8 @@ impl Variable {
     }
     /// The series of this variable from one sample set (t0 = the first sample).
     pub fn series(self, samples: &SampleSeries) -> crate::Result<Series> {
-        let t0 = samples.samples.first().map_or(0.0, |s| s[0]);
-        let dt = samples.dt_years;
-        let column = |c| samples.column(c);
         match self {
-            Variable::EtaXi => {
-                let eta = column(Column::EtaQ);
-                let xi = column(Column::XiQ);
-                let z = eta
-                    .iter()
-                    .zip(&xi)
-                    .map(|(&e, &x)| Complex64::new(e, x))
-                    .collect();
-                Series::complex(z, dt, t0)
-            }
+            Variable::EtaXi => samples.wobble_series(),
             other => {
                 let c = match other {
                     Variable::BigP => Column::BigP,
@@ -327,7 +315,7 @@ impl Variable {
                     Variable::Rho => Column::Rho,
                     _ => Column::K,
                 };
-                Series::real(column(c), dt, t0)
+                samples.real_series(c)
             }
         }
     }

@@ -335,6 +335,26 @@ impl SampleSeries {
         self.samples.iter().map(|s| s[index]).collect()
     }
 
+    /// One column as a real series, with t0 the first sample's time.
+    pub fn real_series(&self, column: Column) -> crate::Result<crate::Series> {
+        crate::Series::real(self.column(column), self.dt_years, self.first_time())
+    }
+
+    /// ηq + iξq as a complex series, with t0 the first sample's time.
+    pub fn wobble_series(&self) -> crate::Result<crate::Series> {
+        let z = self
+            .column(Column::EtaQ)
+            .iter()
+            .zip(self.column(Column::XiQ))
+            .map(|(&eta, xi)| crate::Complex64::new(eta, xi))
+            .collect();
+        crate::Series::complex(z, self.dt_years, self.first_time())
+    }
+
+    fn first_time(&self) -> f64 {
+        self.samples.first().map_or(0.0, |s| s[0])
+    }
+
     /// The file name in an output directory, `samples_<D>.csv`.
     pub fn file_name(decimation: usize) -> String {
         format!("samples_{decimation}.csv")
