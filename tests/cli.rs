@@ -1,7 +1,7 @@
 //! The `naff` binary on the committed fixtures (see `fixtures/README.md` for the analytic
 //! signal in each), run in temporary directories.
 
-use crate::util::{assert_close, fixture, Naff};
+use crate::util::{assert_close, fixture, png_stats, Naff};
 use naff::io::{read_columns, read_decompositions_json, ColumnRef, CsvOptions, Source};
 use std::f64::consts::PI;
 
@@ -663,26 +663,6 @@ fn broken_pipe_is_not_an_error() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-}
-
-/// Width, height and the fraction of pixels that are not the white background.
-fn png_stats(path: &std::path::Path) -> (u32, u32, f64, usize) {
-    let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
-    let mut reader = decoder.read_info().unwrap();
-    let mut buffer = vec![0; reader.output_buffer_size()];
-    let info = reader.next_frame(&mut buffer).unwrap();
-    let channels = info.color_type.samples();
-    let pixels = &buffer[..info.buffer_size()];
-    let n = pixels.len() / channels;
-    let non_white = pixels
-        .chunks(channels)
-        .filter(|p| p[..3].iter().any(|&c| c < 250))
-        .count();
-    let dark = pixels
-        .chunks(channels)
-        .filter(|p| p[..3].iter().all(|&c| c < 90))
-        .count();
-    (info.width, info.height, non_white as f64 / n as f64, dark)
 }
 
 #[test]

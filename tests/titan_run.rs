@@ -6,7 +6,6 @@ use naff::celestial::paper_results::{COMPTIT, TABLE_SIGMA};
 use naff::celestial::pipeline::{self, PipelineOutput, PipelineSettings, Variable};
 use naff::celestial::rotation::run::RunSettings;
 use std::f64::consts::TAU;
-use std::path::Path;
 use std::sync::OnceLock;
 
 /// 1200 years, ≤ 8192 samples per decimation (≈ 1130 years analysed, an eighth of the
@@ -34,22 +33,6 @@ fn shortened() -> &'static (PipelineOutput, tempfile::TempDir) {
 
 fn variable(output: &PipelineOutput, v: Variable) -> &pipeline::VariableResult {
     output.variables.iter().find(|x| x.variable == v).unwrap()
-}
-
-/// Fraction of pixels that are not white.
-fn ink_fraction(path: &Path) -> (u32, u32, f64) {
-    let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
-    let mut reader = decoder.read_info().unwrap();
-    let mut buffer = vec![0; reader.output_buffer_size()];
-    let info = reader.next_frame(&mut buffer).unwrap();
-    let channels = info.color_type.samples();
-    let pixels = &buffer[..info.buffer_size()];
-    let n = pixels.len() / channels;
-    let ink = pixels
-        .chunks(channels)
-        .filter(|p| p[..3].iter().any(|&c| c < 250))
-        .count();
-    (info.width, info.height, ink as f64 / n as f64)
 }
 
 #[test]
@@ -172,7 +155,7 @@ fn shortened_run_writes_every_output() {
         .collect();
     assert_eq!(pngs.len(), 7, "{pngs:?}");
     for p in pngs {
-        let (w, h, ink) = ink_fraction(p);
+        let (w, h, ink, _) = crate::util::png_stats(p);
         assert_eq!((w, h), (1400, 900), "{}", p.display());
         assert!(
             ink > 0.02 && ink < 0.9,

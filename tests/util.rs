@@ -127,3 +127,24 @@ pub fn assert_close(what: &str, actual: f64, expected: f64, tolerance: f64) {
         (actual - expected).abs()
     );
 }
+
+/// Width, height, the fraction of pixels that are not the white background, and the
+/// number of dark pixels (text, traces) of a PNG.
+pub fn png_stats(path: &Path) -> (u32, u32, f64, usize) {
+    let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
+    let mut reader = decoder.read_info().unwrap();
+    let mut buffer = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buffer).unwrap();
+    let channels = info.color_type.samples();
+    let pixels = &buffer[..info.buffer_size()];
+    let n = pixels.len() / channels;
+    let non_white = pixels
+        .chunks(channels)
+        .filter(|p| p[..3].iter().any(|&c| c < 250))
+        .count();
+    let dark = pixels
+        .chunks(channels)
+        .filter(|p| p[..3].iter().all(|&c| c < 90))
+        .count();
+    (info.width, info.height, non_white as f64 / n as f64, dark)
+}
