@@ -37,6 +37,7 @@
 pub mod circular;
 pub mod compact;
 pub mod interpolated;
+mod phasors;
 mod precise;
 mod series;
 mod stepper;

@@ -31,6 +31,7 @@
 
 use num_complex::Complex64;
 
+use super::phasors::{PhasorBank, LANES};
 use super::precise::{grid_time, reduced_angle, wrap};
 use super::series::{Element, SeriesEphemeris, SeriesTerm};
 use super::{
@@ -98,31 +99,29 @@ pub struct SeriesStepper<'a> {
     order: Vec<usize>,
     /// Sorted position of each quantity.
     slot_of: Vec<usize>,
-    /// Per power, the number of sorted quantities that reach it, rounded up to 4.
-    active: [usize; TERMS],
+    /// The degree of each group of four sorted quantities (its first, highest).
+    group_degrees: Vec<usize>,
     coeffs_by_power: Box<[[f64; QCAP]; TERMS]>,
     sorted_values: [f64; QCAP],
-    /// Sorted slot of the phase increment ε of each fast term's multiplier set.
-    fast_slots: Vec<usize>,
     /// Degree of u_s = Σ_k m_k Δλ_k per fast set, and its Taylor coefficients at the
     /// node centre.
     u_degrees: Vec<usize>,
     u_coeffs: Vec<[f64; TERMS]>,
+    /// `increment_weights[q][p]` = C(p, q)·(−h)^(p−q) for p > q (else 0): the weight of
+    /// u_p in the τ^q coefficient of u(τ − h).
+    increment_weights: [[f64; TERMS]; TERMS],
     /// Sorted slots of λ, dn, z re/im, ζ re/im.
     element_slots: [usize; 6],
-    /// Fast terms, sorted by element: dn, λ, z, ζ.
+    /// Fast terms, sorted by element (dn, λ, z, ζ), each element padded with zero terms
+    /// to whole groups of [`LANES`]; the same layout as `phasors`.
     fast_terms: Vec<SeriesTerm>,
     fast_value_index: Vec<usize>,
-    fast_ranges: [(usize, usize); 4],
+    /// Number of fast terms without the padding.
+    fast_count: usize,
+    phasors: PhasorBank,
     /// Whether `evaluate` advances the phasors by one step first (false right after an
     /// exact anchoring).
     rotate_next: bool,
-    fast_re: Vec<f64>,
-    /// Per-step scratch: each fast term's phase increment ε.
-    fast_eps: Vec<f64>,
-    fast_im: Vec<f64>,
-    rot_re: Vec<f64>,
-    rot_im: Vec<f64>,
     lambda_linear_center: f64,
     axis_series: [f64; 9],
     w_history: [f64; 5],
@@ -223,6 +222,22 @@ fn convolve(a: &[f64], b: &[f64]) -> Vec<f64> {
     c
 }
 
+/// C(p, q)·(−h)^(p−q) for p > q, by C(p, q) = C(p − 1, q)·p/(p − q) (see
+/// [`SeriesStepper::build_node`]).
+fn increment_weights(h: f64) -> [[f64; TERMS]; TERMS] {
+    let mut w = [[0.0; TERMS]; TERMS];
+    for (q, row) in w.iter_mut().enumerate() {
+        let mut binom = 1.0;
+        let mut hp = 1.0;
+        for p in q + 1..TERMS {
+            binom *= p as f64 / (p - q) as f64;
+            hp *= -h;
+            row[p] = binom * hp;
+        }
+    }
+    w
+}
+
 /// Smallest degree whose tail is below the tolerance, or `None`.
 fn degree_for(weight: f64, majorant: &[f64], tau: f64, tolerance: f64) -> Option<usize> {
     let mut tail = 0.0;
@@ -291,24 +306,31 @@ fn small_sin_cos(x: f64) -> (f64, f64) {
 /// Largest argument of [`small_sin_cos`], rad.
 const SMALL_ANGLE_RAD: f64 = 0.2;
 
+/// The degree of each group of four quantities sorted by decreasing degree: that of
+/// its first member (the group is padded with zero coefficients above each member's own
+/// degree).
+fn group_degrees(sorted_degrees: &[usize]) -> Vec<usize> {
+    sorted_degrees.chunks(4).map(|g| g[0]).collect()
+}
+
 /// Evaluation of all node polynomials at `tau`, four quantities at a time (the sorted
 /// quantities come in lanes of four, padded with zero coefficients): Horner's scheme per
-/// lane group, to the group's highest degree, with the accumulators in registers. A
-/// separate function so that the slices are known not to alias (which lets the compiler
+/// lane group, to the group's degree, with the accumulators in registers. A separate
+/// function so that the slices are known not to alias (which lets the compiler
 /// vectorise); fixed-size rows drop the bounds checks.
 #[inline(never)]
 fn evaluate_polynomials(
     vals: &mut [f64; QCAP],
     rows: &[[f64; QCAP]; TERMS],
-    active: &[usize; TERMS],
+    group_degrees: &[usize],
     tau: f64,
 ) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
         // SAFETY: the CPU supports AVX2 and FMA (checked just above).
-        return unsafe { evaluate_polynomials_avx2_fma(vals, rows, active, tau) };
+        return unsafe { evaluate_polynomials_avx2_fma(vals, rows, group_degrees, tau) };
     }
-    evaluate_polynomials_body(vals, rows, active, tau);
+    evaluate_polynomials_body(vals, rows, group_degrees, tau);
 }
 
 /// [`evaluate_polynomials`] with the four lanes of a group in one 256-bit register and
@@ -321,21 +343,17 @@ fn evaluate_polynomials(
 unsafe fn evaluate_polynomials_avx2_fma(
     vals: &mut [f64; QCAP],
     rows: &[[f64; QCAP]; TERMS],
-    active: &[usize; TERMS],
+    group_degrees: &[usize],
     tau: f64,
 ) {
     use std::arch::x86_64::{_mm256_fmadd_pd, _mm256_loadu_pd, _mm256_set1_pd, _mm256_storeu_pd};
     const LANES: usize = 4;
-    let groups = active[0].min(QCAP) / LANES;
     let t = _mm256_set1_pd(tau);
-    let mut degree = TERMS - 1;
-    for g in 0..groups {
+    for (g, &degree) in group_degrees.iter().take(QCAP / LANES).enumerate() {
         let base = g * LANES;
-        while degree > 0 && active[degree] <= base {
-            degree -= 1;
-        }
-        // SAFETY: base + 4 ≤ groups·4 ≤ QCAP, so every load and the store stay inside
-        // their rows; AVX2 and FMA are enabled for this function.
+        let degree = degree.min(TERMS - 1);
+        // SAFETY: base + 4 ≤ QCAP and degree < TERMS, so every load and the store stay
+        // inside their rows; AVX2 and FMA are enabled for this function.
         unsafe {
             let mut acc = _mm256_loadu_pd(rows[degree].as_ptr().add(base));
             for p in (0..degree).rev() {
@@ -351,19 +369,13 @@ unsafe fn evaluate_polynomials_avx2_fma(
 fn evaluate_polynomials_body(
     vals: &mut [f64; QCAP],
     rows: &[[f64; QCAP]; TERMS],
-    active: &[usize; TERMS],
+    group_degrees: &[usize],
     tau: f64,
 ) {
     const LANES: usize = 4;
-    let groups = active[0].min(QCAP) / LANES;
-    let mut degree = TERMS - 1;
-    for g in 0..groups {
+    for (g, &degree) in group_degrees.iter().take(QCAP / LANES).enumerate() {
         let base = g * LANES;
-        // Sorted by decreasing degree: the group's degree is the highest power that
-        // reaches its first lane, and it only goes down from group to group.
-        while degree > 0 && active[degree] <= base {
-            degree -= 1;
-        }
+        let degree = degree.min(TERMS - 1);
         let mut acc: [f64; LANES] = std::array::from_fn(|l| rows[degree][base + l]);
         for p in (0..degree).rev() {
             let row = &rows[p];
@@ -372,62 +384,6 @@ fn evaluate_polynomials_body(
             }
         }
         vals[base..base + LANES].copy_from_slice(&acc);
-    }
-}
-
-/// P ← P·exp(iνh)·exp(iε) for every fast term; exp(iε) = 1 − ε²/2 + i(ε − ε³/6) for
-/// |ε| ≲ 1e-6 (the next terms are below 1e-24). Separate slices, so it vectorises.
-#[inline(never)]
-fn rotate_phasors(re: &mut [f64], im: &mut [f64], rot_re: &[f64], rot_im: &[f64], eps: &[f64]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
-        return unsafe { rotate_phasors_avx2(re, im, rot_re, rot_im, eps) };
-    }
-    rotate_phasors_body(re, im, rot_re, rot_im, eps);
-}
-
-/// [`rotate_phasors`] with 256-bit lanes (same operations, same results).
-///
-/// # Safety
-/// The CPU must support AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn rotate_phasors_avx2(
-    re: &mut [f64],
-    im: &mut [f64],
-    rot_re: &[f64],
-    rot_im: &[f64],
-    eps: &[f64],
-) {
-    rotate_phasors_body(re, im, rot_re, rot_im, eps);
-}
-
-#[inline(always)]
-fn rotate_phasors_body(
-    re: &mut [f64],
-    im: &mut [f64],
-    rot_re: &[f64],
-    rot_im: &[f64],
-    eps: &[f64],
-) {
-    let n = re
-        .len()
-        .min(im.len())
-        .min(rot_re.len())
-        .min(rot_im.len())
-        .min(eps.len());
-    let (re, im) = (&mut re[..n], &mut im[..n]);
-    let (rot_re, rot_im, eps) = (&rot_re[..n], &rot_im[..n], &eps[..n]);
-    for i in 0..n {
-        let e = eps[i];
-        let e2 = e * e;
-        let (er, ei) = (1.0 - 0.5 * e2, e * (1.0 - e2 * (1.0 / 6.0)));
-        let (c, s) = (rot_re[i], rot_im[i]);
-        let (cr, ci) = (c * er - s * ei, c * ei + s * er);
-        let (x, y) = (re[i], im[i]);
-        re[i] = x * cr - y * ci;
-        im[i] = x * ci + y * cr;
     }
 }
 
@@ -506,6 +462,11 @@ impl<'a> SeriesStepper<'a> {
                     fast_terms.push(*t);
                     fast_value_index.push(*set);
                 }
+            }
+            // Padding: zero terms without multipliers (set 0).
+            while (fast_terms.len() - start) % LANES != 0 {
+                fast_terms.push(SeriesTerm::plain(0.0, 0.0, 0.0));
+                fast_value_index.push(0);
             }
             fast_ranges[slot] = (start, fast_terms.len());
         }
@@ -587,26 +548,23 @@ impl<'a> SeriesStepper<'a> {
         for (i, &q) in order.iter().enumerate() {
             slot_of[q] = i;
         }
-        let mut active = [0usize; TERMS];
-        for (p, count) in active.iter_mut().enumerate() {
-            let n = order.iter().filter(|&&q| degrees[q] >= p).count();
-            *count = n.div_ceil(4) * 4;
-        }
-        let fast_slots = fast_value_index
-            .iter()
-            .map(|&set| slot_of[6 + set])
-            .collect();
+        let sorted_degrees: Vec<usize> = order.iter().map(|&q| degrees[q]).collect();
+        let group_degrees = group_degrees(&sorted_degrees);
         let element_slots = [
             slot_of[0], slot_of[1], slot_of[2], slot_of[3], slot_of[4], slot_of[5],
         ];
-        let nf = fast_terms.len();
-        let mut rot_re = vec![0.0; nf];
-        let mut rot_im = vec![0.0; nf];
-        for (i, t) in fast_terms.iter().enumerate() {
-            let (s, c) = reduced_angle(0.0, t.frequency_rad_per_year, step_years, 0.0).sin_cos();
-            rot_re[i] = c;
-            rot_im[i] = s;
-        }
+        let per_element: [Vec<((f64, f64), usize)>; 4] = std::array::from_fn(|e| {
+            let (start, end) = fast_ranges[e];
+            (start..end)
+                .map(|i| {
+                    let nu = fast_terms[i].frequency_rad_per_year;
+                    let (s, c) = reduced_angle(0.0, nu, step_years, 0.0).sin_cos();
+                    ((c, s), slot_of[6 + fast_value_index[i]])
+                })
+                .collect()
+        });
+        let phasors = PhasorBank::new(per_element, QCAP);
+        debug_assert_eq!(phasors.ranges(), fast_ranges);
         // (1 + dn)^(−2/3) = Σ binom(−2/3, k) dn^k, binom by the recurrence
         // c_k = c_{k−1}·(−2/3 − k + 1)/k.
         let mut axis_series = [0.0; 9];
@@ -630,22 +588,18 @@ impl<'a> SeriesStepper<'a> {
             values: vec![0.0; nq],
             order,
             slot_of,
-            active,
+            group_degrees,
             coeffs_by_power: Box::new([[0.0; QCAP]; TERMS]),
             sorted_values: [0.0; QCAP],
-            fast_slots,
             u_coeffs: vec![[0.0; TERMS]; u_degrees.len()],
+            increment_weights: increment_weights(step_years),
             u_degrees,
             element_slots,
+            fast_count: fast.len(),
             fast_terms,
             fast_value_index,
-            fast_ranges,
+            phasors,
             rotate_next: false,
-            fast_re: vec![0.0; nf],
-            fast_eps: vec![0.0; nf],
-            fast_im: vec![0.0; nf],
-            rot_re,
-            rot_im,
             lambda_linear_center: 0.0,
             axis_series,
             w_history: [0.0; 5],
@@ -680,7 +634,7 @@ impl<'a> SeriesStepper<'a> {
 
     /// Number of phasor-stepped terms.
     pub fn fast_term_count(&self) -> usize {
-        self.fast_terms.len()
+        self.fast_count
     }
 
     /// Exact recomputation for the node interval containing `index`, and exact phasors
@@ -736,28 +690,33 @@ impl<'a> SeriesStepper<'a> {
             .map(|(i, m)| if i == 0 { one } else { factor(m) })
             .collect();
 
-        let mut sums = [[ZERO; TERMS]; 4];
+        // The carriers A·exp(i(φ + ν(t_c + τ))) summed per element and multiplier set
+        // first: the set's factor multiplies their sum (one series product per set and
+        // element, not per term).
+        let mut carrier_sums = vec![[[ZERO; TERMS]; 4]; self.slow_sets.len()];
         for (element, t, set) in &self.slow_terms {
             let theta = reduced_angle(t.phase_rad, t.frequency_rad_per_year, hi, lo);
-            let mut carrier = [ZERO; TERMS];
-            carrier[0] = Complex64::from_polar(t.amplitude, theta);
-            for p in 1..TERMS {
-                carrier[p] =
-                    carrier[p - 1] * Complex64::new(0.0, t.frequency_rad_per_year / p as f64);
-            }
-            let series = if *set == 0 {
-                carrier
-            } else {
-                multiply(&carrier, &slow_factors[*set], nt)
-            };
             let slot = match element {
                 Element::Dn => 0,
                 Element::Lambda => 1,
                 Element::Z => 2,
                 Element::Zeta => 3,
             };
-            for p in 0..TERMS {
-                sums[slot][p] += series[p];
+            let sum = &mut carrier_sums[*set][slot];
+            let mut carrier = Complex64::from_polar(t.amplitude, theta);
+            sum[0] += carrier;
+            for (p, c) in sum.iter_mut().enumerate().take(nt).skip(1) {
+                carrier *= Complex64::new(0.0, t.frequency_rad_per_year / p as f64);
+                *c += carrier;
+            }
+        }
+        let mut sums = carrier_sums[0];
+        for (set_sums, factor) in carrier_sums.iter().zip(&slow_factors).skip(1) {
+            for (sum, carriers) in sums.iter_mut().zip(set_sums) {
+                let series = multiply(carriers, factor, nt);
+                for (s, v) in sum.iter_mut().zip(&series) {
+                    *s += *v;
+                }
             }
         }
         let mut put = |q: usize, f: &dyn Fn(usize) -> f64| {
@@ -773,7 +732,6 @@ impl<'a> SeriesStepper<'a> {
         put(5, &|p| sums[3][p].im);
         // Fast sets: u_s's Taylor coefficients (to its degree) and those of the per-step
         // increment ε_s(τ) = u_s(τ) − u_s(τ − h) = Σ_q τ^q Σ_{p>q} u_p C(p,q) (−1)^(p−q+1) h^(p−q).
-        let h = self.h;
         for s in 0..self.sets.len() {
             let mut u = [0.0; TERMS];
             if s > 0 {
@@ -788,15 +746,9 @@ impl<'a> SeriesStepper<'a> {
             self.u_coeffs[s] = u;
             let q_index = 6 + s;
             for q in 0..TERMS {
-                let mut d = 0.0;
-                let mut binom = 1.0;
-                let mut hp = 1.0;
-                for p in q + 1..=self.u_degrees[s] {
-                    binom *= p as f64 / (p - q) as f64;
-                    hp *= -h;
-                    d -= u[p] * binom * hp;
-                }
-                self.coeffs[q_index * TERMS + q] = d;
+                let weights = &self.increment_weights[q];
+                let d: f64 = (q + 1..=self.u_degrees[s]).map(|p| u[p] * weights[p]).sum();
+                self.coeffs[q_index * TERMS + q] = -d;
             }
         }
         for (i, &q) in self.order.iter().enumerate() {
@@ -831,8 +783,8 @@ impl<'a> SeriesStepper<'a> {
             let theta = reduced_angle(t.phase_rad, t.frequency_rad_per_year, hi, lo)
                 + u_at[self.fast_value_index[i]];
             let (s, c) = theta.sin_cos();
-            self.fast_re[i] = t.amplitude * c;
-            self.fast_im[i] = t.amplitude * s;
+            self.phasors
+                .set_phasor(i, Complex64::new(t.amplitude * c, t.amplitude * s));
         }
     }
 
@@ -848,7 +800,7 @@ impl<'a> SeriesStepper<'a> {
         evaluate_polynomials(
             &mut self.sorted_values,
             &self.coeffs_by_power,
-            &self.active,
+            &self.group_degrees,
             tau,
         );
         let sv = &self.sorted_values;
@@ -857,42 +809,10 @@ impl<'a> SeriesStepper<'a> {
         let mut dn = sv[es[1]];
         let mut z = Complex64::new(sv[es[2]], sv[es[3]]);
         let mut zeta = Complex64::new(sv[es[4]], sv[es[5]]);
-        // Each fast term: advance its phasor (unless just anchored), times its multiplier
-        // factor F, summed per element. One fused loop over zipped slices; slots and
-        // element codes are masked so there is no bounds check.
+        // Each fast term: advance its phasor (unless just anchored) by exp(iνh)·exp(iε_s),
+        // summed per element.
         let rotate = std::mem::replace(&mut self.rotate_next, true);
-        if rotate {
-            // Gather each term's ε, then rotate by exp(iνh)·exp(iε) over contiguous arrays.
-            for (e, &q) in self.fast_eps.iter_mut().zip(&self.fast_slots) {
-                *e = sv[q & (QCAP - 1)];
-            }
-            rotate_phasors(
-                &mut self.fast_re,
-                &mut self.fast_im,
-                &self.rot_re,
-                &self.rot_im,
-                &self.fast_eps,
-            );
-        }
-        // Sums per element (terms are sorted by element), in two interleaved partial sums
-        // to halve the addition latency chain.
-        let sum = |range: (usize, usize)| -> Complex64 {
-            let re = &self.fast_re[range.0..range.1];
-            let im = &self.fast_im[range.0..range.1];
-            let (mut a, mut b) = (ZERO, ZERO);
-            let mut i = 0;
-            while i + 1 < re.len() {
-                a += Complex64::new(re[i], im[i]);
-                b += Complex64::new(re[i + 1], im[i + 1]);
-                i += 2;
-            }
-            if i < re.len() {
-                a += Complex64::new(re[i], im[i]);
-            }
-            a + b
-        };
-        let r = self.fast_ranges;
-        let acc = [sum(r[0]), sum(r[1]), sum(r[2]), sum(r[3])];
+        let acc = self.phasors.advance_and_sum(sv, rotate);
         dn += acc[0].re;
         lambda_p += acc[1].im;
         z += acc[2];
@@ -1036,11 +956,11 @@ impl EphemerisStepper for SeriesStepper<'_> {
         let product_rate = |j: usize| -> Complex64 {
             let set = self.fast_value_index[j];
             let du = horner_derivative(&self.u_coeffs[set], self.u_degrees[set], tau);
-            let p = Complex64::new(self.fast_re[j], self.fast_im[j]);
+            let p = self.phasors.phasor(j);
             let nu = self.fast_terms[j].frequency_rad_per_year;
             p * Complex64::new(0.0, nu + du)
         };
-        let r = self.fast_ranges;
+        let r = self.phasors.ranges();
         for j in r[1].0..r[1].1 {
             lambda_rate += product_rate(j).im;
         }
@@ -1106,15 +1026,13 @@ mod tests {
                 row[i] = (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
             }
         }
-        let mut active = [0usize; TERMS];
-        for (p, count) in active.iter_mut().enumerate() {
-            *count = degrees.iter().filter(|&&d| d >= p).count().div_ceil(4) * 4;
-        }
+        let groups = group_degrees(&degrees);
+        assert_eq!(groups, [12, 7, 2]);
         let tau = 0.37;
         let mut portable = [0.0; QCAP];
-        evaluate_polynomials_body(&mut portable, &rows, &active, tau);
+        evaluate_polynomials_body(&mut portable, &rows, &groups, tau);
         let mut dispatched = [0.0; QCAP];
-        evaluate_polynomials(&mut dispatched, &rows, &active, tau);
+        evaluate_polynomials(&mut dispatched, &rows, &groups, tau);
         for (i, &d) in degrees.iter().enumerate() {
             let horner = (0..=d).rev().fold(0.0, |v, p| v * tau + rows[p][i]);
             assert!((portable[i] - horner).abs() <= 1e-15, "{i}");
