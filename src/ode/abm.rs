@@ -58,6 +58,56 @@ fn combine(acc: &mut [f64], coefficients: &[f64], window: &[f64]) {
     }
 }
 
+/// The predictor's sum Σ_i p_i f_i and the history part of the corrector's Σ_i c_i f_i
+/// over a window of K derivatives of dimension D (`window[i·D + d]`, oldest first), both
+/// known at compile time (fully unrolled); `FUSED` forms them with fused multiply-adds.
+#[inline(always)]
+fn window_sums<const D: usize, const K: usize, const FUSED: bool>(
+    window: &[f64],
+    predictor: &[f64; K],
+    corrector: &[f64; K],
+) -> ([f64; D], [f64; D]) {
+    assert_eq!(window.len(), K * D, "a window of K derivatives");
+    let mut predicted = [0.0; D];
+    let mut corrected = [0.0; D];
+    for i in 0..K {
+        for d in 0..D {
+            let f = window[i * D + d];
+            if FUSED {
+                predicted[d] = predictor[i].mul_add(f, predicted[d]);
+                corrected[d] = corrector[i].mul_add(f, corrected[d]);
+            } else {
+                predicted[d] += predictor[i] * f;
+                corrected[d] += corrector[i] * f;
+            }
+        }
+    }
+    (predicted, corrected)
+}
+
+/// [`window_sums`] for an order known at run time only.
+#[inline(always)]
+fn window_sums_any<const D: usize, const FUSED: bool>(
+    window: &[f64],
+    predictor: &[f64],
+    corrector: &[f64],
+) -> ([f64; D], [f64; D]) {
+    let mut predicted = [0.0; D];
+    let mut corrected = [0.0; D];
+    for ((&cp, &cc), f) in predictor.iter().zip(corrector).zip(window.chunks_exact(D)) {
+        for d in 0..D {
+            if FUSED {
+                predicted[d] = cp.mul_add(f[d], predicted[d]);
+                corrected[d] = cc.mul_add(f[d], corrected[d]);
+            } else {
+                predicted[d] += cp * f[d];
+                corrected[d] += cc * f[d];
+            }
+        }
+    }
+    (predicted, corrected)
+}
+
 /// A constant-step Adams–Bashforth–Moulton integrator bound to one system.
 ///
 /// Time after `n` steps is `t0 + n·h` (computed from the step count, so it does not
@@ -221,30 +271,35 @@ impl<S: OdeSystem> Abm<S> {
         let h = self.h;
         let first = (self.newest + 1) * D;
         let window = &self.history[first..first + k * D];
-        let mut predicted = [0.0; D];
-        let mut corrected = [0.0; D];
-        for ((&cp, &cc), f) in self
-            .predictor
-            .iter()
-            .zip(&self.corrector)
-            .zip(window.chunks_exact(D))
-        {
-            for d in 0..D {
-                if FUSED {
-                    predicted[d] = cp.mul_add(f[d], predicted[d]);
-                    corrected[d] = cc.mul_add(f[d], corrected[d]);
-                } else {
-                    predicted[d] += cp * f[d];
-                    corrected[d] += cc * f[d];
-                }
-            }
-        }
+        let (predicted, corrected) = if k == 10 {
+            // The default order, with the sums unrolled.
+            window_sums::<D, 10, FUSED>(
+                window,
+                (&self.predictor[..]).try_into().expect("order 10"),
+                (&self.corrector[..]).try_into().expect("order 10"),
+            )
+        } else {
+            window_sums_any::<D, FUSED>(window, &self.predictor, &self.corrector)
+        };
         let y: &mut [f64; D] = (&mut self.y[..]).try_into().expect("dimension D");
         let compensation: &mut [f64; D] = (&mut self.compensation[..])
             .try_into()
             .expect("dimension D");
-        let y_predicted: [f64; D] =
-            std::array::from_fn(|d| y[d] + (h * predicted[d] - compensation[d]));
+        // Fused: the newest derivative reaches y_p through two fused multiply-adds (the
+        // last of the window sum, then this one), and y_c below through one FMA and one
+        // addition: the parts without it are formed first, off the step's critical path
+        // (f_n → y_p → f_p → y_c → f_{n+1}).
+        let y_predicted: [f64; D] = if FUSED {
+            std::array::from_fn(|d| h.mul_add(predicted[d], y[d] - compensation[d]))
+        } else {
+            std::array::from_fn(|d| y[d] + (h * predicted[d] - compensation[d]))
+        };
+        let h_beta0 = h * self.corrector_new;
+        let corrected_part: [f64; D] = if FUSED {
+            std::array::from_fn(|d| h.mul_add(corrected[d], -compensation[d]))
+        } else {
+            [0.0; D]
+        };
         // E
         let mut f_predicted = [0.0; D];
         if FUSED {
@@ -256,6 +311,13 @@ impl<S: OdeSystem> Abm<S> {
         }
         // C
         for d in 0..D {
+            if FUSED && self.compensated {
+                let add = h_beta0.mul_add(f_predicted[d], corrected_part[d]);
+                let sum = y[d] + add;
+                compensation[d] = (sum - y[d]) - add;
+                y[d] = sum;
+                continue;
+            }
             let increment = self.corrector_new * f_predicted[d] + corrected[d];
             if self.compensated {
                 let add = h * increment - compensation[d];

@@ -349,6 +349,7 @@ impl RotationModel {
             w,
             half_inv_p,
             k,
+            inv_sk,
             b,
         } = frame;
         let (big_p, big_r, xi, eta) = (y[1], y[3], y[4], y[5]);
@@ -368,8 +369,7 @@ impl RotationModel {
         let w12 = eta * k;
 
         // Through W: ξq, ηq and B = 1/(2P).
-        // One division for both 1/k and 1/sin K.
-        let inv_sk = S::constant(1.0) / (s * k);
+        // One division for both 1/k and 1/sin K (in the frame).
         let inv_k = inv_sk * s;
         let inv_s = inv_sk * k;
         let bb2_over_k = bb * bb * inv_k;
@@ -513,6 +513,8 @@ struct Frame<S> {
     half_inv_p: S,
     /// k = sin J / sqrt(2Q/(nC)) = sqrt(B (2 − (ξq² + ηq²) B)).
     k: S,
+    /// 1/(sin K · k).
+    inv_sk: S,
     /// b = W w, Saturn's direction in the body frame.
     b: [S; 3],
 }
@@ -526,22 +528,30 @@ impl<S: Scalar> Frame<S> {
         let (big_p, big_r, xi, eta) = (y[1], y[3], y[4], y[5]);
         let inv_p = S::constant(1.0) / big_p;
         let a = big_r * inv_p;
-        let s = (a * (S::constant(2.0) - a)).sqrt();
+        // sin K = sqrt(A(2 − A)) = sqrt(R(2P − R))/P and k = sqrt(B(2 − mB)) =
+        // sqrt(4P − m)·B (below): the roots are taken from the state in parallel with
+        // the division, which shortens the dependency chain of the vector field.
+        let root_s = (big_r * fm(big_p, S::constant(2.0), -big_r)).sqrt();
+        let s = root_s * inv_p;
         let (u0, u1, u2) = (S::constant(u[0]), S::constant(u[1]), S::constant(u[2]));
         // Kr = (1 − A) I − sin K [e]× + A e eᵀ with e = (cos r, −sin r, 0) (Rodrigues).
         let e_dot_u = fm(cr, u0, -(sr * u1));
         let e_cross_u = [-(sr * u2), -(cr * u2), fm(cr, u1, sr * u0)];
         let one_minus_a = S::constant(1.0) - a;
         let a_eu = a * e_dot_u;
+        // sin K enters last (it is the latest input).
         let v = [
-            fm(a_eu, cr, fm(one_minus_a, u0, -(s * e_cross_u[0]))),
-            fm(-a_eu, sr, fm(one_minus_a, u1, -(s * e_cross_u[1]))),
-            fm(one_minus_a, u2, -(s * e_cross_u[2])),
+            fm(-s, e_cross_u[0], fm(a_eu, cr, one_minus_a * u0)),
+            fm(-s, e_cross_u[1], fm(-a_eu, sr, one_minus_a * u1)),
+            fm(-s, e_cross_u[2], one_minus_a * u2),
         ];
         let w = [fm(cp, v[0], sp * v[1]), fm(cp, v[1], -(sp * v[0])), v[2]];
         let bb = inv_p * 0.5;
         let m = fm(xi, xi, eta * eta);
-        let k = (bb * fm(-m, bb, S::constant(2.0))).sqrt();
+        let root_k = fm(big_p, S::constant(4.0), -m).sqrt();
+        let k = root_k * bb;
+        // 1/(sin K · k) = 2P²/(root_s·root_k), also in parallel with 1/P.
+        let inv_sk = (big_p * big_p * 2.0) / (root_s * root_k);
         let xi_eta_b = xi * eta * bb;
         let xi_k = xi * k;
         let eta_k = eta * k;
@@ -578,6 +588,7 @@ impl<S: Scalar> Frame<S> {
             w,
             half_inv_p: bb,
             k,
+            inv_sk,
             b,
         }
     }
