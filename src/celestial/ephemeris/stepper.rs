@@ -346,19 +346,52 @@ unsafe fn evaluate_polynomials_avx2_fma(
     group_degrees: &[usize],
     tau: f64,
 ) {
-    use std::arch::x86_64::{_mm256_fmadd_pd, _mm256_loadu_pd, _mm256_set1_pd, _mm256_storeu_pd};
+    use std::arch::x86_64::{
+        __m256d, _mm256_fmadd_pd, _mm256_loadu_pd, _mm256_set1_pd, _mm256_storeu_pd,
+    };
     const LANES: usize = 4;
+    /// Horner's scheme to degree D on the lanes `base .. base + 4`, unrolled.
+    ///
+    /// # Safety
+    /// `base + 4 ≤ QCAP`, `D < TERMS`; AVX2 and FMA available.
+    #[inline(always)]
+    unsafe fn horner<const D: usize>(
+        rows: &[[f64; QCAP]; TERMS],
+        base: usize,
+        t: __m256d,
+    ) -> __m256d {
+        // SAFETY: the loads stay inside rows 0..=D (< TERMS), lanes base..base + 4
+        // (≤ QCAP), as the caller guarantees.
+        unsafe {
+            let mut acc = _mm256_loadu_pd(rows[D].as_ptr().add(base));
+            for p in (0..D).rev() {
+                acc = _mm256_fmadd_pd(acc, t, _mm256_loadu_pd(rows[p].as_ptr().add(base)));
+            }
+            acc
+        }
+    }
     let t = _mm256_set1_pd(tau);
     for (g, &degree) in group_degrees.iter().take(QCAP / LANES).enumerate() {
         let base = g * LANES;
-        let degree = degree.min(TERMS - 1);
-        // SAFETY: base + 4 ≤ QCAP and degree < TERMS, so every load and the store stay
-        // inside their rows; AVX2 and FMA are enabled for this function.
+        // SAFETY: base + 4 ≤ QCAP (at most QCAP/4 groups) and every degree below is
+        // < TERMS, so every load and the store stay inside their rows; AVX2 and FMA are
+        // enabled for this function.
         unsafe {
-            let mut acc = _mm256_loadu_pd(rows[degree].as_ptr().add(base));
-            for p in (0..degree).rev() {
-                acc = _mm256_fmadd_pd(acc, t, _mm256_loadu_pd(rows[p].as_ptr().add(base)));
-            }
+            let acc = match degree {
+                0 => horner::<0>(rows, base, t),
+                1 => horner::<1>(rows, base, t),
+                2 => horner::<2>(rows, base, t),
+                3 => horner::<3>(rows, base, t),
+                4 => horner::<4>(rows, base, t),
+                5 => horner::<5>(rows, base, t),
+                6 => horner::<6>(rows, base, t),
+                7 => horner::<7>(rows, base, t),
+                8 => horner::<8>(rows, base, t),
+                9 => horner::<9>(rows, base, t),
+                10 => horner::<10>(rows, base, t),
+                11 => horner::<11>(rows, base, t),
+                _ => horner::<MAX_DEGREE>(rows, base, t),
+            };
             _mm256_storeu_pd(vals.as_mut_ptr().add(base), acc);
         }
     }
