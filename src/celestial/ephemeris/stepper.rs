@@ -222,6 +222,24 @@ fn convolve(a: &[f64], b: &[f64]) -> Vec<f64> {
     c
 }
 
+/// 1/p for p < TERMS (entry 0 unused): the Taylor recurrences multiply by ν/p.
+const INVERSE_INTEGERS: [f64; TERMS] = {
+    let mut inverse = [0.0; TERMS];
+    let mut p = 1;
+    while p < TERMS {
+        inverse[p] = 1.0 / p as f64;
+        p += 1;
+    }
+    inverse
+};
+
+/// c·(i x), with two multiplications (the Taylor coefficients of A·exp(iνt) are
+/// c_p = c_{p−1}·iν/p).
+#[inline]
+fn times_i(c: Complex64, x: f64) -> Complex64 {
+    Complex64::new(-c.im * x, c.re * x)
+}
+
 /// C(p, q)·(−h)^(p−q) for p > q, by C(p, q) = C(p − 1, q)·p/(p − q) (see
 /// [`SeriesStepper::build_node`]).
 fn increment_weights(h: f64) -> [[f64; TERMS]; TERMS] {
@@ -697,7 +715,7 @@ impl<'a> SeriesStepper<'a> {
                 let mut c = Complex64::from_polar(t.amplitude, theta);
                 for (p, d) in dl[kk].iter_mut().enumerate().take(nt) {
                     if p > 0 {
-                        c *= Complex64::new(0.0, t.frequency_rad_per_year / p as f64);
+                        c = times_i(c, t.frequency_rad_per_year * INVERSE_INTEGERS[p]);
                     }
                     *d += c.im;
                 }
@@ -739,7 +757,7 @@ impl<'a> SeriesStepper<'a> {
             let mut carrier = Complex64::from_polar(t.amplitude, theta);
             sum[0] += carrier;
             for (p, c) in sum.iter_mut().enumerate().take(nt).skip(1) {
-                carrier *= Complex64::new(0.0, t.frequency_rad_per_year / p as f64);
+                carrier = times_i(carrier, t.frequency_rad_per_year * INVERSE_INTEGERS[p]);
                 *c += carrier;
             }
         }
