@@ -310,23 +310,18 @@ impl<S: OdeSystem> Abm<S> {
                 .derivatives(t_new, &y_predicted, &mut f_predicted);
         }
         // C
+        // Without compensation the compensation stays 0, and `y + (x − 0)` is `y + x`.
         for d in 0..D {
-            if FUSED && self.compensated {
-                let add = h_beta0.mul_add(f_predicted[d], corrected_part[d]);
-                let sum = y[d] + add;
-                compensation[d] = (sum - y[d]) - add;
-                y[d] = sum;
-                continue;
-            }
-            let increment = self.corrector_new * f_predicted[d] + corrected[d];
-            if self.compensated {
-                let add = h * increment - compensation[d];
-                let sum = y[d] + add;
-                compensation[d] = (sum - y[d]) - add;
-                y[d] = sum;
+            let add = if FUSED {
+                h_beta0.mul_add(f_predicted[d], corrected_part[d])
             } else {
-                y[d] += h * increment;
+                h * (self.corrector_new * f_predicted[d] + corrected[d]) - compensation[d]
+            };
+            let sum = y[d] + add;
+            if self.compensated {
+                compensation[d] = (sum - y[d]) - add;
             }
+            y[d] = sum;
         }
         // E: the oldest slot (and its copy) receives f_{n+1}.
         self.newest = if self.newest + 1 == k {

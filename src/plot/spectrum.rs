@@ -384,6 +384,17 @@ where
 mod tests {
     use super::*;
 
+    /// Index and height of the highest bin.
+    fn peak(s: &AmplitudeSpectrum) -> (usize, f64) {
+        let (i, &a) = s
+            .amplitude
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .unwrap();
+        (i, a)
+    }
+
     #[test]
     fn spectrum_peaks_at_the_line_with_its_amplitude() {
         // x = 0.7·cos(0.9 t + 0.3) with dt = 0.5: the one-sided peak sits at 0.9 rad/unit,
@@ -393,12 +404,7 @@ mod tests {
             .map(|k| 0.7 * (0.9 * 0.5 * k as f64 + 0.3).cos())
             .collect();
         let s = amplitude_spectrum(&Series::real(x, 0.5, 0.0).unwrap(), 1, 8);
-        let (i, &a) = s
-            .amplitude
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.total_cmp(b.1))
-            .unwrap();
+        let (i, a) = peak(&s);
         let grid = s.frequency[1] - s.frequency[0];
         assert!((s.frequency[i] - 0.9).abs() <= grid, "{}", s.frequency[i]);
         assert!((a - 0.7).abs() < 7e-3, "{a}");
@@ -414,12 +420,7 @@ mod tests {
             .collect();
         let s = amplitude_spectrum(&Series::complex(z, 1.0, 0.0).unwrap(), 2, 4);
         assert!(s.frequency.windows(2).all(|w| w[0] < w[1]));
-        let (i, &a) = s
-            .amplitude
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.total_cmp(b.1))
-            .unwrap();
+        let (i, a) = peak(&s);
         assert!((s.frequency[i] + 1.3).abs() < s.frequency[1] - s.frequency[0]);
         assert!((a - 2.0).abs() < 0.05, "{a}");
     }

@@ -366,6 +366,24 @@ pub fn with_spinner<T>(show: bool, message: String, f: impl FnOnce() -> T) -> T 
     out
 }
 
+/// The integration's progress bar on stderr (steps done of `total_steps`), hidden
+/// unless `show` (see [`show_progress`]).
+pub fn step_progress_bar(show: bool, total_steps: u64) -> indicatif::ProgressBar {
+    use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+    if !show {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(total_steps), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} integrating [{bar:40}] {percent:>3}% {human_pos}/{human_len} steps, {elapsed} (eta {eta})",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    bar
+}
+
 /// Identification of the terms against proper modes (the identifier of issue 3).
 #[derive(clap::Args, Debug, Clone)]
 pub struct ModesArgs {

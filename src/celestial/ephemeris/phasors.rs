@@ -9,6 +9,21 @@ use num_complex::Complex64;
 /// Lanes per group.
 pub(super) const LANES: usize = 4;
 
+/// Lays out per-element lists (dn, λ, z, ζ) one after another, each padded with `pad`
+/// to whole groups of [`LANES`]; returns the lanes and each element's `(start, end)`.
+/// The bank and its owner's per-term data share this layout.
+pub(super) fn lay_out<T: Copy>(per_element: &[Vec<T>; 4], pad: T) -> (Vec<T>, [(usize, usize); 4]) {
+    let mut lanes = Vec::new();
+    let mut ranges = [(0, 0); 4];
+    for (range, terms) in ranges.iter_mut().zip(per_element) {
+        let start = lanes.len();
+        lanes.extend_from_slice(terms);
+        lanes.resize(start + terms.len().div_ceil(LANES) * LANES, pad);
+        *range = (start, lanes.len());
+    }
+    (lanes, ranges)
+}
+
 /// The phasors `A·exp(iθ)` of the fast terms, sorted by element (dn, λ, z, ζ) and
 /// padded with zero terms (amplitude 0, rotation 1), which stay 0.
 #[derive(Debug, Clone)]
@@ -32,30 +47,19 @@ impl PhasorBank {
     /// slots, per element; padding is added here. Panics if a slot is not below
     /// `values_len` (an internal invariant of the stepper).
     pub(super) fn new(per_element: [Vec<((f64, f64), usize)>; 4], values_len: usize) -> Self {
-        let mut bank = PhasorBank {
-            re: Vec::new(),
-            im: Vec::new(),
-            rot_re: Vec::new(),
-            rot_im: Vec::new(),
-            eps_slot: Vec::new(),
-            ranges: [(0, 0); 4],
-            values_len,
-        };
-        for (element, terms) in per_element.iter().enumerate() {
-            let start = bank.rot_re.len();
-            let padded = terms.len().div_ceil(LANES) * LANES;
-            for i in 0..padded {
-                let ((c, s), slot) = terms.get(i).copied().unwrap_or(((1.0, 0.0), 0));
-                assert!(slot < values_len, "ε slot {slot} out of {values_len}");
-                bank.rot_re.push(c);
-                bank.rot_im.push(s);
-                bank.eps_slot.push(slot);
-            }
-            bank.ranges[element] = (start, bank.rot_re.len());
+        let (lanes, ranges) = lay_out(&per_element, ((1.0, 0.0), 0));
+        for &(_, slot) in &lanes {
+            assert!(slot < values_len, "ε slot {slot} out of {values_len}");
         }
-        bank.re = vec![0.0; bank.rot_re.len()];
-        bank.im = vec![0.0; bank.rot_re.len()];
-        bank
+        PhasorBank {
+            re: vec![0.0; lanes.len()],
+            im: vec![0.0; lanes.len()],
+            rot_re: lanes.iter().map(|&((c, _), _)| c).collect(),
+            rot_im: lanes.iter().map(|&((_, s), _)| s).collect(),
+            eps_slot: lanes.iter().map(|&(_, slot)| slot).collect(),
+            ranges,
+            values_len,
+        }
     }
 
     /// Lane ranges per element (dn, λ, z, ζ), padding included.

@@ -31,7 +31,7 @@
 
 use num_complex::Complex64;
 
-use super::phasors::{PhasorBank, LANES};
+use super::phasors::{lay_out, PhasorBank};
 use super::precise::{grid_time, reduced_angle, wrap};
 use super::series::{Element, SeriesEphemeris, SeriesTerm};
 use super::{
@@ -113,7 +113,7 @@ pub struct SeriesStepper<'a> {
     /// Sorted slots of λ, dn, z re/im, ζ re/im.
     element_slots: [usize; 6],
     /// Fast terms, sorted by element (dn, λ, z, ζ), each element padded with zero terms
-    /// to whole groups of [`LANES`]; the same layout as `phasors`.
+    /// to whole groups of four lanes; the layout of `phasors` (`phasors::lay_out`).
     fast_terms: Vec<SeriesTerm>,
     fast_value_index: Vec<usize>,
     /// Number of fast terms without the padding.
@@ -500,27 +500,18 @@ impl<'a> SeriesStepper<'a> {
         // Quantities: 0 λ, 1 dn, 2/3 z, 4/5 ζ, then 6+s: the per-step phase increment
         // ε_s = u_s(τ) − u_s(τ − h) of fast multiplier set s (u_s = Σ_k m_k Δλ_k).
         let nq = 6 + sets.len();
-        let mut fast_ranges = [(0, 0); 4];
-        let mut fast_terms = Vec::new();
-        let mut fast_value_index = Vec::new();
-        for (slot, element) in [Element::Dn, Element::Lambda, Element::Z, Element::Zeta]
-            .into_iter()
-            .enumerate()
-        {
-            let start = fast_terms.len();
-            for (e, t, set) in &fast {
-                if *e == element {
-                    fast_terms.push(*t);
-                    fast_value_index.push(*set);
-                }
-            }
-            // Padding: zero terms without multipliers (set 0).
-            while (fast_terms.len() - start) % LANES != 0 {
-                fast_terms.push(SeriesTerm::plain(0.0, 0.0, 0.0));
-                fast_value_index.push(0);
-            }
-            fast_ranges[slot] = (start, fast_terms.len());
-        }
+        let fast_per_element: [Vec<(SeriesTerm, usize)>; 4] = std::array::from_fn(|slot| {
+            let element = [Element::Dn, Element::Lambda, Element::Z, Element::Zeta][slot];
+            fast.iter()
+                .filter(|(e, _, _)| *e == element)
+                .map(|&(_, t, set)| (t, set))
+                .collect()
+        });
+        // The phasor bank's lane layout; the padding is zero terms without multipliers.
+        let (fast_lanes, fast_ranges) =
+            lay_out(&fast_per_element, (SeriesTerm::plain(0.0, 0.0, 0.0), 0));
+        let (fast_terms, fast_value_index): (Vec<SeriesTerm>, Vec<usize>) =
+            fast_lanes.into_iter().unzip();
 
         // Majorants of every polynomial quantity.
         let mut majorants = vec![vec![0.0; BOUND_DEGREE + 1]; nq];
@@ -605,12 +596,12 @@ impl<'a> SeriesStepper<'a> {
             slot_of[0], slot_of[1], slot_of[2], slot_of[3], slot_of[4], slot_of[5],
         ];
         let per_element: [Vec<((f64, f64), usize)>; 4] = std::array::from_fn(|e| {
-            let (start, end) = fast_ranges[e];
-            (start..end)
-                .map(|i| {
-                    let nu = fast_terms[i].frequency_rad_per_year;
+            fast_per_element[e]
+                .iter()
+                .map(|(t, set)| {
+                    let nu = t.frequency_rad_per_year;
                     let (s, c) = reduced_angle(0.0, nu, step_years, 0.0).sin_cos();
-                    ((c, s), slot_of[6 + fast_value_index[i]])
+                    ((c, s), slot_of[6 + set])
                 })
                 .collect()
         });

@@ -178,6 +178,21 @@ fn period_text(t: &TermResult) -> String {
     }
 }
 
+/// One "paper" row under a decomposition table: number, amplitude (scaled as printed),
+/// phase, period, label, then `tail` (the cause, or why the row is unmatched).
+fn paper_row(s: &mut String, p: &PaperTerm, printed_scale: f64, tail: &str) {
+    let _ = writeln!(
+        s,
+        "    paper {:>2} {:>14.8} {:>10.2} {:>18} {:<28} {}",
+        p.number,
+        p.amplitude * printed_scale,
+        p.phase_deg,
+        paper_period_text(p),
+        p.label,
+        tail
+    );
+}
+
 fn paper_period_text(p: &PaperTerm) -> String {
     if p.period_in_days {
         format!("{} days", p.period)
@@ -329,27 +344,15 @@ pub fn tables_text(output: &PipelineOutput) -> String {
                 t.identification.cause.clone().unwrap_or_default()
             );
             for m in matches.iter().filter(|m| m.run_index == Some(i)) {
-                let _ = writeln!(
-                    s,
-                    "    paper {:>2} {:>14.8} {:>10.2} {:>18} {:<28} {}",
-                    m.paper.number,
-                    m.paper.amplitude * table.printed_scale,
-                    m.paper.phase_deg,
-                    paper_period_text(m.paper),
-                    m.paper.label,
-                    m.paper.cause
-                );
+                paper_row(&mut s, m.paper, table.printed_scale, m.paper.cause);
             }
         }
         for m in matches.iter().filter(|m| m.run_index.is_none()) {
-            let _ = writeln!(
-                s,
-                "    paper {:>2} {:>14.8} {:>10.2} {:>18} {:<28} (not found in this run)",
-                m.paper.number,
-                m.paper.amplitude * table.printed_scale,
-                m.paper.phase_deg,
-                paper_period_text(m.paper),
-                m.paper.label
+            paper_row(
+                &mut s,
+                m.paper,
+                table.printed_scale,
+                "(not found in this run)",
             );
         }
         s.push('\n');

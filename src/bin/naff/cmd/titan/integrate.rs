@@ -2,8 +2,8 @@
 //! Vienne (2008). Writes `samples_<D>.csv` per decimation and `manifest.json` into the
 //! output directory.
 
+use crate::args::{show_progress, step_progress_bar};
 use crate::error::CliError;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use naff::celestial::constants::{HamiltonianCoefficients, SatelliteParameters};
 use naff::celestial::ephemeris::tass::TassTheory;
 use naff::celestial::ephemeris::{compact, CircularEphemeris, Ephemeris};
@@ -13,7 +13,6 @@ use naff::celestial::rotation::run::{
 use naff::celestial::rotation::{
     DistanceFactor, FreeRotation, GridOrbit, ModelVariants, RotationModel,
 };
-use std::io::IsTerminal;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -134,26 +133,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let source = GridOrbit::new(eph.as_ref(), settings.start_years, settings.step_years)
         .map_err(|e| CliError::usage(e.to_string()))?;
 
-    let bar = if args.quiet {
-        ProgressBar::hidden()
-    } else {
-        let bar = ProgressBar::with_draw_target(
-            Some(settings.total_steps()),
-            if std::io::stderr().is_terminal() {
-                ProgressDrawTarget::stderr()
-            } else {
-                ProgressDrawTarget::hidden()
-            },
-        );
-        bar.set_style(
-            ProgressStyle::with_template(
-                "{spinner} integrating [{bar:40}] {percent:>3}% {human_pos}/{human_len} steps, {elapsed} (eta {eta})",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-        );
-        bar
-    };
+    let bar = step_progress_bar(show_progress(args.quiet), settings.total_steps());
     let output = integrate(model, source, &settings, &mut |p: Progress| {
         bar.set_position(p.steps_done)
     })

@@ -2,12 +2,11 @@
 //! (integration, decompositions, short periods, identification, tables, figures, report)
 //! through [`naff::celestial::pipeline`].
 
+use crate::args::{show_progress, step_progress_bar};
 use crate::error::CliError;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use naff::celestial::pipeline::{self, EphemerisChoice, PipelineEvent, PipelineSettings};
 use naff::celestial::rotation::run::{InitialConditionSettings, ObliquityFormula, RunSettings};
 use naff::celestial::rotation::{DistanceFactor, FreeRotation, ModelVariants};
-use std::io::IsTerminal;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -130,22 +129,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .validate()
         .map_err(|e| CliError::usage(e.to_string()))?;
 
-    let bar = if args.quiet || !std::io::stderr().is_terminal() {
-        ProgressBar::hidden()
-    } else {
-        let bar = ProgressBar::with_draw_target(
-            Some(settings.run.total_steps()),
-            ProgressDrawTarget::stderr(),
-        );
-        bar.set_style(
-            ProgressStyle::with_template(
-                "{spinner} integrating [{bar:40}] {percent:>3}% {human_pos}/{human_len} steps, {elapsed} (eta {eta})",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-        );
-        bar
-    };
+    let bar = step_progress_bar(show_progress(args.quiet), settings.run.total_steps());
     let quiet = args.quiet;
     let output = pipeline::run(&settings, &mut |event| match event {
         PipelineEvent::Integration(p) => bar.set_position(p.steps_done),
