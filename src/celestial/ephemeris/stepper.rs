@@ -43,13 +43,15 @@ use super::{
 /// Terms at least this fast (rad/yr) are stepped as phasors; slower ones go into the
 /// node polynomials.
 pub const FAST_CUTOFF_RAD_PER_YEAR: f64 = 20.0;
-/// Highest Taylor degree of a node polynomial.
-pub const MAX_DEGREE: usize = 12;
+/// Highest Taylor degree of a node polynomial. 16 (rather than 12) lets the interpolated
+/// stepper's coarse grid (4h apart) keep node intervals of 512 of its steps instead of
+/// 256, which halves the node rebuilds (measured: ~2 % of a full TASS run).
+pub const MAX_DEGREE: usize = 16;
 /// Options of [`SeriesStepper`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepperOptions {
     /// Longest node interval (re-anchoring period), steps; halved until every degree fits
-    /// the highest Taylor degree (12). By default, 512.
+    /// the highest Taylor degree ([`MAX_DEGREE`]). By default, 512.
     pub max_node_steps: i64,
     /// Truncation target of each node polynomial, in units of `a` (rad for λ).
     /// By default, 1e-16.
@@ -408,6 +410,10 @@ unsafe fn evaluate_polynomials_avx2_fma(
                 9 => horner::<9>(rows, base, t),
                 10 => horner::<10>(rows, base, t),
                 11 => horner::<11>(rows, base, t),
+                12 => horner::<12>(rows, base, t),
+                13 => horner::<13>(rows, base, t),
+                14 => horner::<14>(rows, base, t),
+                15 => horner::<15>(rows, base, t),
                 _ => horner::<MAX_DEGREE>(rows, base, t),
             };
             _mm256_storeu_pd(vals.as_mut_ptr().add(base), acc);
