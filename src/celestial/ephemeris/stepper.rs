@@ -11,7 +11,9 @@
 //!   polynomials about the interval's centre. Their coefficients are exact derivatives
 //!   (term by term; a long-period term that carries multipliers through the power-series
 //!   exponential `g_n = (1/n) Σ_j j·u_j·g_{n−j}`; ε_s by the binomial expansion of
-//!   u_s(τ) − u_s(τ − h)).
+//!   u_s(τ) − u_s(τ − h)). The long-period terms' phasors at the centre are rotated
+//!   from the previous node's by exp(iνKh), and recomputed exactly every 16th node and
+//!   after any jump (`CentrePhasors`).
 //!
 //! The polynomial degrees are chosen once from rigorous majorants of the Taylor
 //! coefficients (Σ|A||ν|^p/p!, composed through the exponential), weighted by how much
@@ -121,6 +123,8 @@ pub struct SeriesStepper<'a> {
     /// Number of fast terms without the padding.
     fast_count: usize,
     phasors: PhasorBank,
+    /// The Δλ and slow terms' phasors at the node centre (see [`CentrePhasors`]).
+    centre_phasors: CentrePhasors,
     /// Whether `evaluate` advances the phasors by one step first (false right after an
     /// exact anchoring).
     rotate_next: bool,
@@ -240,6 +244,76 @@ const INVERSE_INTEGERS: [f64; TERMS] = {
 #[inline]
 fn times_i(c: Complex64, x: f64) -> Complex64 {
     Complex64::new(-c.im * x, c.re * x)
+}
+
+/// The phasors A·exp(i(φ + ν t_c)) of a list of terms at the node centre t_c. Consecutive
+/// centres are K steps apart, so the next node's phasors are these times exp(iνKh), one
+/// complex multiplication per term instead of an exact angle reduction and a sine and a
+/// cosine; every [`CentrePhasors::EXACT_EVERY`] nodes, and after any other move, they are
+/// recomputed exactly (the rotations' rounding, ~1e-16 rad each, stays below 2e-15 rad).
+struct CentrePhasors {
+    /// (amplitude, phase, frequency) of each term.
+    terms: Vec<(f64, f64, f64)>,
+    values: Vec<Complex64>,
+    /// exp(iνKh) of each term.
+    rotations: Vec<Complex64>,
+    /// The grid index of the centre of `values`.
+    centre: Option<i64>,
+    node_steps: i64,
+    t0: f64,
+    h: f64,
+    rotated: u32,
+}
+
+impl CentrePhasors {
+    const EXACT_EVERY: u32 = 16;
+
+    fn new<'t>(
+        terms: impl Iterator<Item = &'t SeriesTerm>,
+        t0_years: f64,
+        step_years: f64,
+        node_steps: i64,
+    ) -> Self {
+        let terms: Vec<(f64, f64, f64)> = terms
+            .map(|t| (t.amplitude, t.phase_rad, t.frequency_rad_per_year))
+            .collect();
+        // K·h is exact (K is a power of two).
+        let span = node_steps as f64 * step_years;
+        let rotations = terms
+            .iter()
+            .map(|&(_, _, nu)| Complex64::from_polar(1.0, reduced_angle(0.0, nu, span, 0.0)))
+            .collect();
+        CentrePhasors {
+            values: vec![ZERO; terms.len()],
+            terms,
+            rotations,
+            centre: None,
+            node_steps,
+            t0: t0_years,
+            h: step_years,
+            rotated: 0,
+        }
+    }
+
+    /// The phasors at grid index `centre` (time `t_hi + t_lo`).
+    fn at(&mut self, centre: i64, node_steps: i64, (t_hi, t_lo): (f64, f64)) -> &[Complex64] {
+        debug_assert_eq!(node_steps, self.node_steps);
+        debug_assert_eq!((t_hi, t_lo), grid_time(self.t0, self.h, centre));
+        let next = self.centre.is_some_and(|c| c + self.node_steps == centre);
+        if next && self.rotated + 1 < Self::EXACT_EVERY {
+            for (v, r) in self.values.iter_mut().zip(&self.rotations) {
+                *v *= r;
+            }
+            self.rotated += 1;
+        } else if self.centre != Some(centre) {
+            for (v, &(a, phase, nu)) in self.values.iter_mut().zip(&self.terms) {
+                *v = Complex64::from_polar(a, reduced_angle(phase, nu, t_hi, t_lo));
+            }
+            self.rotated = 0;
+        }
+        self.centre = Some(centre);
+        &self.values
+    }
 }
 
 /// C(p, q)·(−h)^(p−q) for p > q, by C(p, q) = C(p − 1, q)·p/(p − q) (see
@@ -620,6 +694,16 @@ impl<'a> SeriesStepper<'a> {
         for k in 1..9 {
             axis_series[k] = axis_series[k - 1] * (-2.0 / 3.0 - (k as f64 - 1.0)) / k as f64;
         }
+        // In `build_node`'s order: the Δλ terms, then the slow terms.
+        let centre_phasors = CentrePhasors::new(
+            eph.delta_lambda
+                .iter()
+                .flatten()
+                .chain(slow_terms.iter().map(|(_, t, _)| t)),
+            t0_years,
+            step_years,
+            node_steps,
+        );
         let mut s = SeriesStepper {
             eph,
             t0: t0_years,
@@ -643,6 +727,7 @@ impl<'a> SeriesStepper<'a> {
             increment_weights: increment_weights(step_years),
             u_degrees,
             element_slots,
+            centre_phasors,
             fast_count: fast.len(),
             fast_terms,
             fast_value_index,
@@ -704,12 +789,16 @@ impl<'a> SeriesStepper<'a> {
             + 2)
         .min(TERMS);
 
+        // The phasors of the Δλ terms (in order), then of the slow terms, at the centre.
+        let mut centre_phasors = self
+            .centre_phasors
+            .at(self.node_center, self.node_steps, (hi, lo))
+            .iter();
         // Δλ_k Taylor coefficients at the centre.
         let mut dl = [[0.0; TERMS]; 8];
         for (kk, terms) in eph.delta_lambda.iter().enumerate() {
             for t in terms {
-                let theta = reduced_angle(t.phase_rad, t.frequency_rad_per_year, hi, lo);
-                let mut c = Complex64::from_polar(t.amplitude, theta);
+                let mut c = *centre_phasors.next().expect("one phasor per Δλ term");
                 for (p, d) in dl[kk].iter_mut().enumerate().take(nt) {
                     if p > 0 {
                         c = times_i(c, t.frequency_rad_per_year * INVERSE_INTEGERS[p]);
@@ -743,7 +832,6 @@ impl<'a> SeriesStepper<'a> {
         // element, not per term).
         let mut carrier_sums = vec![[[ZERO; TERMS]; 4]; self.slow_sets.len()];
         for (element, t, set) in &self.slow_terms {
-            let theta = reduced_angle(t.phase_rad, t.frequency_rad_per_year, hi, lo);
             let slot = match element {
                 Element::Dn => 0,
                 Element::Lambda => 1,
@@ -751,7 +839,7 @@ impl<'a> SeriesStepper<'a> {
                 Element::Zeta => 3,
             };
             let sum = &mut carrier_sums[*set][slot];
-            let mut carrier = Complex64::from_polar(t.amplitude, theta);
+            let mut carrier = *centre_phasors.next().expect("one phasor per slow term");
             sum[0] += carrier;
             for (p, c) in sum.iter_mut().enumerate().take(nt).skip(1) {
                 carrier = times_i(carrier, t.frequency_rad_per_year * INVERSE_INTEGERS[p]);
@@ -1058,6 +1146,45 @@ impl EphemerisStepper for SeriesStepper<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Node after node, the rotated centre phasors stay within 2e-15 (relative) of the
+    /// exact ones, and a jump or the periodic re-anchoring gives the exact ones.
+    #[test]
+    fn centre_phasors_follow_the_exact_ones() {
+        let terms = [
+            SeriesTerm::plain(5.6e-3, 3.2, 0.0),
+            SeriesTerm::plain(2.8e-3, 6.2, -0.0089),
+            SeriesTerm::plain(1.2e-5, 1.28, 364.085),
+            SeriesTerm::plain(1.5e-6, 0.4, 1530.94),
+        ];
+        let (t0, h, k) = (-4500.0, 6.4e-4, 512);
+        let mut cp = CentrePhasors::new(terms.iter(), t0, h, k);
+        let exact = |centre: i64| -> Vec<Complex64> {
+            let (hi, lo) = grid_time(t0, h, centre);
+            terms
+                .iter()
+                .map(|t| {
+                    let theta = reduced_angle(t.phase_rad, t.frequency_rad_per_year, hi, lo);
+                    Complex64::from_polar(t.amplitude, theta)
+                })
+                .collect()
+        };
+        let mut worst: f64 = 0.0;
+        for node in 0..40 {
+            let centre = 256 + node * k;
+            let got = cp.at(centre, k, grid_time(t0, h, centre)).to_vec();
+            for (g, (e, t)) in got.iter().zip(exact(centre).iter().zip(&terms)) {
+                worst = worst.max((g - e).norm() / t.amplitude);
+            }
+            if node % CentrePhasors::EXACT_EVERY as i64 == 0 {
+                assert_eq!(got, exact(centre), "node {node} is exact");
+            }
+        }
+        assert!(worst < 2e-15, "{worst:e}");
+        assert!(worst > 0.0, "some nodes were rotated");
+        let jump = 256 + 1000 * k;
+        assert_eq!(cp.at(jump, k, grid_time(t0, h, jump)), &exact(jump)[..]);
+    }
 
     /// Degrees sorted downwards, padded lanes zero: both forms of the polynomial
     /// evaluation agree with a plain Horner evaluation of each quantity.
