@@ -53,7 +53,7 @@ pub const MAX_DEGREE: usize = 16;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepperOptions {
     /// Longest node interval (re-anchoring period), steps; halved until every degree fits
-    /// the highest Taylor degree ([`MAX_DEGREE`]). By default, 512.
+    /// the highest Taylor degree (16). By default, 512.
     pub max_node_steps: i64,
     /// Truncation target of each node polynomial, in units of `a` (rad for λ).
     /// By default, 1e-16.
