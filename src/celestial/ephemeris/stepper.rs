@@ -296,8 +296,7 @@ impl CentrePhasors {
     }
 
     /// The phasors at grid index `centre` (time `t_hi + t_lo`).
-    fn at(&mut self, centre: i64, node_steps: i64, (t_hi, t_lo): (f64, f64)) -> &[Complex64] {
-        debug_assert_eq!(node_steps, self.node_steps);
+    fn at(&mut self, centre: i64, (t_hi, t_lo): (f64, f64)) -> &[Complex64] {
         debug_assert_eq!((t_hi, t_lo), grid_time(self.t0, self.h, centre));
         let next = self.centre.is_some_and(|c| c + self.node_steps == centre);
         if next && self.rotated + 1 < Self::EXACT_EVERY {
@@ -790,10 +789,7 @@ impl<'a> SeriesStepper<'a> {
         .min(TERMS);
 
         // The phasors of the Δλ terms (in order), then of the slow terms, at the centre.
-        let mut centre_phasors = self
-            .centre_phasors
-            .at(self.node_center, self.node_steps, (hi, lo))
-            .iter();
+        let mut centre_phasors = self.centre_phasors.at(self.node_center, (hi, lo)).iter();
         // Δλ_k Taylor coefficients at the centre.
         let mut dl = [[0.0; TERMS]; 8];
         for (kk, terms) in eph.delta_lambda.iter().enumerate() {
@@ -1172,7 +1168,7 @@ mod tests {
         let mut worst: f64 = 0.0;
         for node in 0..40 {
             let centre = 256 + node * k;
-            let got = cp.at(centre, k, grid_time(t0, h, centre)).to_vec();
+            let got = cp.at(centre, grid_time(t0, h, centre)).to_vec();
             for (g, (e, t)) in got.iter().zip(exact(centre).iter().zip(&terms)) {
                 worst = worst.max((g - e).norm() / t.amplitude);
             }
@@ -1183,7 +1179,7 @@ mod tests {
         assert!(worst < 2e-15, "{worst:e}");
         assert!(worst > 0.0, "some nodes were rotated");
         let jump = 256 + 1000 * k;
-        assert_eq!(cp.at(jump, k, grid_time(t0, h, jump)), &exact(jump)[..]);
+        assert_eq!(cp.at(jump, grid_time(t0, h, jump)), &exact(jump)[..]);
     }
 
     /// Degrees sorted downwards, padded lanes zero: both forms of the polynomial
