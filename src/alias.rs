@@ -630,6 +630,7 @@ mod tests {
                     frequency_sigma: 1e-12,
                     amplitude_sigma: 1e-9,
                     phase_sigma: 1e-8,
+                    ..Default::default()
                 }
             })
             .collect();

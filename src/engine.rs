@@ -3,6 +3,7 @@
 use crate::error::{Error, Result};
 use crate::series::{Series, MIN_SAMPLES};
 use crate::spectrum::SpectrumPlan;
+use crate::stability::Stability;
 use crate::term::Decomposition;
 use crate::window::HannWindow;
 
@@ -10,6 +11,28 @@ use crate::window::HannWindow;
 /// needs its own main lobe, `2(p + 1)` resolution bins wide.
 pub fn max_supported_terms(len: usize, window_order: u32) -> usize {
     (len / (2 * (window_order as usize + 1))).max(1)
+}
+
+/// The false-alarm probability of the default significance floor: the chance that white
+/// noise alone puts one spurious term into a decomposition (see [`default_min_signal_to_noise`]).
+pub const DEFAULT_FALSE_ALARM_PROBABILITY: f64 = 1e-3;
+
+/// The default signal-to-noise floor for `len` samples: `√(2 ln(N / P_fa))` with
+/// `P_fa` = [`DEFAULT_FALSE_ALARM_PROBABILITY`].
+///
+/// For white noise, `(A/σ_A)²/2` of the strongest of the `N` independent frequencies of a
+/// periodogram is the maximum of `N` unit exponential variables, so the floor is crossed
+/// by noise alone with probability `≈ N·exp(−snr²/2) = P_fa`. It is 5.3 at N = 1024, 5.9 at
+/// 16384 and 6.4 at 2^20.
+pub fn default_min_signal_to_noise(len: usize) -> f64 {
+    (2.0 * (len.max(2) as f64 / DEFAULT_FALSE_ALARM_PROBABILITY).ln()).sqrt()
+}
+
+/// The default resolution rule of a window of order `p`: no two terms closer than the
+/// main-lobe half-width of the Hann^p window, `(p + 1)` resolution bins `2π/T` (for
+/// `p = 1`, the `2ν0` of Noyelles, Lemaître & Vienne 2008, Sect. 5).
+pub fn default_min_separation_bins(window_order: u32) -> f64 {
+    window_order as f64 + 1.0
 }
 
 /// When to apply the final least-squares polish (see [`NaffBuilder::polish`]).
@@ -38,7 +61,32 @@ pub struct NaffOptions {
     pub(crate) phase_origin: Option<f64>,
     pub(crate) padding: usize,
     pub(crate) polish: Polish,
-    pub(crate) min_signal_to_noise: f64,
+    /// `None`: [`default_min_signal_to_noise`].
+    pub(crate) min_signal_to_noise: Option<f64>,
+    /// `None`: [`default_min_separation_bins`].
+    pub(crate) min_separation_bins: Option<f64>,
+    pub(crate) stability: Stability,
+}
+
+impl NaffOptions {
+    /// The significance floor in force for `len` samples (0: off).
+    pub fn min_signal_to_noise_for(&self, len: usize) -> f64 {
+        self.min_signal_to_noise
+            .unwrap_or_else(|| default_min_signal_to_noise(len))
+    }
+    /// The resolution rule in force, in resolution bins `2π/T`.
+    pub fn min_separation_in_bins(&self) -> f64 {
+        self.min_separation_bins
+            .unwrap_or_else(|| default_min_separation_bins(self.window_order))
+    }
+    /// The Hann order of the window.
+    pub fn window_order(&self) -> u32 {
+        self.window_order
+    }
+    /// The stability test.
+    pub fn stability(&self) -> Stability {
+        self.stability
+    }
 }
 
 impl Default for NaffOptions {
@@ -54,7 +102,9 @@ impl Default for NaffOptions {
             phase_origin: None,
             padding: 2,
             polish: Polish::Auto,
-            min_signal_to_noise: 0.0,
+            min_signal_to_noise: None,
+            min_separation_bins: None,
+            stability: Stability::Off,
         }
     }
 }
@@ -122,9 +172,31 @@ impl NaffBuilder {
         self
     }
     /// Stop when the next term's amplitude is below this multiple of its own standard
-    /// error. By default, 0 (off). Must be ≥ 0.
+    /// error, the noise being measured on the residual's spectrum (its median power).
+    /// By default [`default_min_signal_to_noise`] (false-alarm probability 1e-3 for white
+    /// noise: 5.3 at N = 1024, 6.4 at 2^20). 0 switches the floor off. Must be ≥ 0.
     pub fn min_signal_to_noise(mut self, snr: f64) -> Self {
-        self.options.min_signal_to_noise = snr;
+        self.options.min_signal_to_noise = Some(snr);
+        self
+    }
+    /// The resolution rule: no two terms closer than this many resolution bins `2π/T`.
+    /// A peak closer than that to a term already found is not a new term; the term is
+    /// re-refined and its [`Term::unresolved_neighbours`](crate::Term::unresolved_neighbours)
+    /// counts the event. By default the window's main-lobe half-width, `p + 1` bins
+    /// ([`default_min_separation_bins`]).
+    ///
+    /// Below that is **super-resolution**: it can separate close lines of exact synthetic
+    /// data, but on real records (noise, drift, modulation) it fits one broad line by
+    /// several close terms whose amplitudes and frequencies mean nothing. Must be in
+    /// [0.05, 16].
+    pub fn min_separation(mut self, bins: f64) -> Self {
+        self.options.min_separation_bins = Some(bins);
+        self
+    }
+    /// The model-error estimate given to every term ([`Stability`]). By default
+    /// [`Stability::Off`]; `Window` and `Halves` each cost about one more decomposition.
+    pub fn stability(mut self, test: Stability) -> Self {
+        self.options.stability = test;
         self
     }
 
@@ -182,12 +254,23 @@ impl NaffBuilder {
                 });
             }
         }
-        if !(o.min_signal_to_noise >= 0.0 && o.min_signal_to_noise.is_finite()) {
-            return Err(invalid(
-                "min_signal_to_noise",
-                o.min_signal_to_noise.to_string(),
-                "must be finite and ≥ 0",
-            ));
+        if let Some(snr) = o.min_signal_to_noise {
+            if !(snr >= 0.0 && snr.is_finite()) {
+                return Err(invalid(
+                    "min_signal_to_noise",
+                    snr.to_string(),
+                    "must be finite and ≥ 0",
+                ));
+            }
+        }
+        if let Some(bins) = o.min_separation_bins {
+            if !(0.05..=16.0).contains(&bins) {
+                return Err(invalid(
+                    "min_separation",
+                    bins.to_string(),
+                    "must be in [0.05, 16] resolution bins",
+                ));
+            }
         }
         Ok(o)
     }
@@ -210,6 +293,9 @@ pub struct Naff {
     /// `Σ w_n² n_c² / (Σ w_n n_c²)²` and `Σ w_n² / N²`: the window's noise gains.
     frequency_noise_gain: f64,
     amplitude_noise_gain: f64,
+    /// The plan of the stability test: window order `p + 1` on `N` samples, or order `p`
+    /// on `⌊N/2⌋` samples.
+    stability_plan: Option<Box<Naff>>,
 }
 
 impl Naff {
@@ -236,6 +322,40 @@ impl Naff {
                 max,
             });
         }
+        let stability_plan = match options.stability {
+            Stability::Off => None,
+            Stability::Window => {
+                let mut o = options.clone();
+                o.stability = Stability::Off;
+                // The next order, or the previous one at the top of the range.
+                o.window_order = if o.window_order < 16 {
+                    o.window_order + 1
+                } else {
+                    o.window_order - 1
+                };
+                o.min_separation_bins = options.min_separation_bins;
+                o.max_terms = o
+                    .max_terms
+                    .min(max_supported_terms(n_samples, o.window_order));
+                o.max_terms_explicit = false;
+                Some(Box::new(Naff::plan(o, n_samples)?))
+            }
+            Stability::Halves => {
+                let half = n_samples / 2;
+                if half < MIN_SAMPLES {
+                    return Err(Error::InvalidOption {
+                        name: "stability",
+                        value: "halves".into(),
+                        reason: "needs at least 32 samples (two halves of 16)",
+                    });
+                }
+                let mut o = options.clone();
+                o.stability = Stability::Off;
+                o.max_terms = o.max_terms.min(max_supported_terms(half, o.window_order));
+                o.max_terms_explicit = false;
+                Some(Box::new(Naff::plan(o, half)?))
+            }
+        };
         let window = HannWindow::new(options.window_order, n_samples);
         let spectrum = SpectrumPlan::new(n_samples, options.padding);
         let half = 0.5 * (n_samples as f64 - 1.0);
@@ -254,6 +374,7 @@ impl Naff {
             spectrum,
             frequency_noise_gain: s_w2n2 / (s_wn2 * s_wn2),
             amplitude_noise_gain: s_w2 / (len * len),
+            stability_plan,
         })
     }
 
@@ -275,7 +396,26 @@ impl Naff {
                 len: series.len(),
             });
         }
-        crate::naff_loop::run(self, series)
+        let mut d = crate::naff_loop::run(self, series, self.options.max_terms)?;
+        if let Some(plan) = &self.stability_plan {
+            // The comparison analysis looks for a few more terms than were found, so that
+            // a line found in a different order is still matched.
+            let budget = (d.terms.len() + 2).min(plan.options.max_terms).max(1);
+            match self.options.stability {
+                Stability::Window => {
+                    let alternate = crate::naff_loop::run(plan, series, budget)?;
+                    crate::stability::apply_window(&mut d, &alternate);
+                }
+                Stability::Halves => {
+                    let (first, second) = series.halves(plan.n_samples);
+                    let first = crate::naff_loop::run(plan, &first, budget)?;
+                    let second = crate::naff_loop::run(plan, &second, budget)?;
+                    crate::stability::apply_halves(&mut d, &first, &second);
+                }
+                Stability::Off => {}
+            }
+        }
+        Ok(d)
     }
 
     pub(crate) fn window(&self) -> &HannWindow {

@@ -38,6 +38,7 @@ mod polish;
 mod refine;
 pub mod series;
 mod spectrum;
+pub mod stability;
 pub mod term;
 pub mod window;
 
@@ -48,8 +49,12 @@ pub mod io;
 #[cfg(feature = "plot")]
 pub mod plot;
 
-pub use engine::{decompose, Naff, NaffBuilder, NaffOptions, Polish};
+pub use engine::{
+    decompose, default_min_separation_bins, default_min_signal_to_noise, Naff, NaffBuilder,
+    NaffOptions, Polish,
+};
 pub use error::{Error, Result};
 pub use num_complex::Complex64;
 pub use series::{Samples, Series};
+pub use stability::Stability;
 pub use term::{Decomposition, RefinementReport, RefinementStop, SignalKind, StopReason, Term};

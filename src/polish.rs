@@ -21,7 +21,7 @@ use crate::window::HannWindow;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use rustfft::FftPlanner;
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 
 /// Gauss–Newton iterations at most.
 const MAX_ITERATIONS: usize = 40;
@@ -86,16 +86,34 @@ pub(crate) fn weighted_least_squares(
         .iter()
         .any(|c| matches!(c, Component::Sinusoid { .. }));
     let mut terms: Vec<(f64, Complex64)> = Vec::with_capacity(2 * components.len());
+    // An edge term of a real series (ν = 0 or Nyquist) is one real function: one
+    // exponential of fixed frequency, with the full coefficient.
+    let mut fixed = Vec::with_capacity(2 * components.len());
     for c in components {
         match *c {
-            Component::Exponential { omega, a } => terms.push((omega, a)),
+            Component::Exponential { omega, a } => {
+                terms.push((omega, a));
+                fixed.push(false);
+            }
             Component::Sinusoid {
                 omega: 0.0, alpha, ..
-            } => terms.push((0.0, Complex64::new(alpha, 0.0))),
+            } => {
+                terms.push((0.0, Complex64::new(alpha, 0.0)));
+                fixed.push(true);
+            }
+            Component::Sinusoid {
+                omega: PI,
+                alpha,
+                beta,
+            } => {
+                terms.push((PI, Complex64::new(alpha, -beta)));
+                fixed.push(true);
+            }
             Component::Sinusoid { omega, alpha, beta } => {
                 let a = 0.5 * Complex64::new(alpha, -beta);
                 terms.push((omega, a));
                 terms.push((-omega, a.conj()));
+                fixed.extend([false, false]);
             }
         }
     }
@@ -123,8 +141,8 @@ pub(crate) fn weighted_least_squares(
     let amplitude_sigma = (0.5 * residual_var / len as f64).sqrt();
     let mut layout = Vec::with_capacity(terms.len());
     let mut unknowns = 0;
-    for (_, a) in &terms {
-        let with_frequency = a.norm() > MIN_SIGNAL_TO_NOISE * amplitude_sigma;
+    for ((_, a), &fixed) in terms.iter().zip(&fixed) {
+        let with_frequency = !fixed && a.norm() > MIN_SIGNAL_TO_NOISE * amplitude_sigma;
         layout.push(Unknowns {
             first: unknowns,
             with_frequency,
@@ -209,7 +227,7 @@ pub(crate) fn weighted_least_squares(
                         .collect(),
                 );
             }
-            return Some(back_to_sinusoids(components, &terms));
+            return Some(back_to_sinusoids(components, &terms, len));
         }
     }
     None
@@ -217,7 +235,11 @@ pub(crate) fn weighted_least_squares(
 
 /// Folds the fitted exponential pairs back into sinusoids (in the order of `components`),
 /// averaging the two members of each pair: `α − iβ = a + conj(b)` at `(ω_a − ω_b)/2`.
-fn back_to_sinusoids(components: &[Component], terms: &[(f64, Complex64)]) -> Vec<Component> {
+fn back_to_sinusoids(
+    components: &[Component],
+    terms: &[(f64, Complex64)],
+    len: usize,
+) -> Vec<Component> {
     let mut out = Vec::with_capacity(components.len());
     let mut next = 0;
     for c in components {
@@ -226,6 +248,21 @@ fn back_to_sinusoids(components: &[Component], terms: &[(f64, Complex64)]) -> Ve
                 omega: 0.0,
                 alpha: terms[next].1.re,
                 beta: 0.0,
+            });
+            next += 1;
+        } else if matches!(c, Component::Sinusoid { omega: PI, .. }) {
+            // Re(a e^{iπ n_c}) = Re a · cos(π n_c) − Im a · sin(π n_c), of which only the
+            // sine exists for even N (n_c half-integer) and only the cosine for odd N.
+            let a = terms[next].1;
+            let (alpha, beta) = if len % 2 == 0 {
+                (0.0, -a.im)
+            } else {
+                (a.re, 0.0)
+            };
+            out.push(Component::Sinusoid {
+                omega: PI,
+                alpha,
+                beta,
             });
             next += 1;
         } else {

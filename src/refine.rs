@@ -14,6 +14,7 @@
 
 use crate::jet::Jet;
 use crate::series::Samples;
+use crate::term::phase_advance;
 use crate::window::HannWindow;
 use num_complex::Complex64;
 use std::f64::consts::TAU;
@@ -66,7 +67,8 @@ impl Projector {
                 Some(z.iter().zip(weights).map(|(z, w)| z.im * w * inv).collect()),
             ),
         };
-        // Phasors are anchor × table with both factors from sin_cos, so no error accumulates;
+        // Phasors are anchor × table, both from sin_cos of exactly reduced angles
+        // ([`phase_advance`]), so no error accumulates and none comes from the size of ω·n;
         // a block near √N balances the two tables.
         let block = ((len as f64).sqrt() as usize)
             .next_power_of_two()
@@ -86,7 +88,7 @@ impl Projector {
         let mut table_re = vec![0.0; b];
         let mut table_im = vec![0.0; b];
         for j in 0..b {
-            let (s, c) = (omega * j as f64).sin_cos();
+            let (s, c) = phase_advance(omega, j as f64).sin_cos();
             table_re[j] = c;
             table_im[j] = -s;
         }
@@ -95,7 +97,7 @@ impl Projector {
         let mut start = 0;
         while start < self.len {
             let end = (start + b).min(self.len);
-            let (s, c) = (omega * (start as f64 - self.half)).sin_cos();
+            let (s, c) = phase_advance(omega, start as f64 - self.half).sin_cos();
             let anchor = (c, -s);
             let part = accumulate(
                 anchor,
@@ -373,6 +375,9 @@ pub(crate) fn model_projection(
     acc
 }
 
+/// Squared norm below which a real basis function counts as absent (at ν = 0 or π).
+const NORM_FLOOR: f64 = 1e-13;
+
 /// The energy criterion `E(ν)` from `ψ(ν)` (see the module docs).
 pub(crate) fn energy(window: &HannWindow, real: bool, psi: ComplexJet, nu: f64) -> Jet {
     if !real {
@@ -384,8 +389,13 @@ pub(crate) fn energy(window: &HannWindow, real: bool, psi: ComplexJet, nu: f64) 
     let sin_norm = (one - g2).scale(0.5);
     let c = psi.re;
     let s = -psi.im;
-    let mut e = c.square() / cos_norm;
-    if sin_norm.v > 1e-13 {
+    // At ν = 0 only the cosine exists, at ν = π only one of the two (the sine for even N,
+    // in centred time): the vanishing one carries no energy.
+    let mut e = Jet::constant(0.0);
+    if cos_norm.v > NORM_FLOOR {
+        e = e + c.square() / cos_norm;
+    }
+    if sin_norm.v > NORM_FLOOR {
         e = e + s.square() / sin_norm;
     }
     e
@@ -426,7 +436,6 @@ pub(crate) fn maximize(
     let accept = bracket.accept_bins * bin;
     let max_step = 0.25 * bin;
     let mut omega = bracket.start.clamp(bracket.lower, bracket.upper);
-    let mut last = None;
     for _ in 0..60 {
         let phi = projector.project(omega);
         let model = model_projection(window, others, omega);
@@ -444,17 +453,28 @@ pub(crate) fn maximize(
         step = step.clamp(-max_step, max_step);
         let next = (omega + step).clamp(bracket.lower, bracket.upper);
         let taken = next - omega;
-        last = Some(Refined {
-            omega: next,
-            data_projection: phi.taylor(taken),
-            energy: e.v + taken * (e.d1 + 0.5 * taken * e.d2),
-        });
         if taken.abs() <= accept {
-            break;
+            return Refined {
+                omega: next,
+                data_projection: phi.taylor(taken),
+                energy: e.v + taken * (e.d1 + 0.5 * taken * e.d2),
+            };
         }
         omega = next;
     }
-    last.expect("at least one iteration")
+    // Not converged (a flat or noisy maximum): the Taylor step is no longer small, so
+    // the projection and the energy are evaluated where the search ended.
+    let phi = projector.project(omega);
+    let model = model_projection(window, others, omega);
+    let psi = ComplexJet {
+        re: phi.re - model.re,
+        im: phi.im - model.im,
+    };
+    Refined {
+        omega,
+        data_projection: phi.value(),
+        energy: energy(window, real, psi, omega).v,
+    }
 }
 
 /// `Σ components(n)` at every sample, as (real parts, imaginary parts); for sinusoids
@@ -478,14 +498,15 @@ pub(crate) fn synthesize(components: &[Component], len: usize) -> (Vec<f64>, Vec
             }
         };
         for j in 0..block {
-            let (s, c) = (omega * j as f64).sin_cos();
+            let (s, c) = phase_advance(omega, j as f64).sin_cos();
             table_re[j] = c;
             table_im[j] = s;
         }
         let mut start = 0;
         while start < len {
             let end = (start + block).min(len);
-            let a = coefficient * Complex64::from_polar(1.0, omega * (start as f64 - half));
+            let a =
+                coefficient * Complex64::from_polar(1.0, phase_advance(omega, start as f64 - half));
             let (ar, ai) = (a.re, a.im);
             let m = end - start;
             for ((o, tr), ti) in out_re[start..end]

@@ -112,8 +112,76 @@ impl Series {
     pub fn time(&self, n: usize) -> f64 {
         self.t0 + n as f64 * self.dt
     }
+    /// The first `len` samples and the last `len` samples, as two series (`len ≤ N/2`,
+    /// at least [`MIN_SAMPLES`]).
+    pub(crate) fn halves(&self, len: usize) -> (Series, Series) {
+        let n = self.len();
+        let second_start = n - len;
+        let part = |start: usize| Series {
+            samples: match &self.samples {
+                Samples::Real(x) => Samples::Real(x[start..start + len].to_vec()),
+                Samples::Complex(z) => Samples::Complex(z[start..start + len].to_vec()),
+            },
+            dt: self.dt,
+            t0: self.t0 + start as f64 * self.dt,
+        };
+        (part(0), part(second_start))
+    }
+
+    /// A copy with every sample multiplied by `2^k` (exact, barring overflow or
+    /// underflow).
+    pub(crate) fn scaled_by_power_of_two(&self, k: i32) -> Series {
+        let samples = match &self.samples {
+            Samples::Real(x) => Samples::Real(x.iter().map(|v| ldexp(*v, k)).collect()),
+            Samples::Complex(z) => Samples::Complex(
+                z.iter()
+                    .map(|v| Complex64::new(ldexp(v.re, k), ldexp(v.im, k)))
+                    .collect(),
+            ),
+        };
+        Series {
+            samples,
+            dt: self.dt,
+            t0: self.t0,
+        }
+    }
+
+    /// The largest absolute value of a sample (of a real or imaginary part).
+    pub(crate) fn max_abs(&self) -> f64 {
+        match &self.samples {
+            Samples::Real(x) => x.iter().fold(0.0, |m, v| m.max(v.abs())),
+            Samples::Complex(z) => z.iter().fold(0.0, |m, v| m.max(v.re.abs()).max(v.im.abs())),
+        }
+    }
+
     /// The time span `T = N·dt` that sets the frequency resolution `2π/T`.
     pub fn span(&self) -> f64 {
         self.len() as f64 * self.dt
+    }
+}
+
+/// `x · 2^k`, exact when the result is a normal number, in steps that cannot overflow the
+/// factor itself.
+pub(crate) fn ldexp(x: f64, k: i32) -> f64 {
+    let mut x = x;
+    let mut k = k;
+    while k != 0 {
+        let step = k.clamp(-1000, 1000);
+        x *= f64::from_bits(((1023 + step) as u64) << 52);
+        k -= step;
+    }
+    x
+}
+
+/// The exponent `e` with `2^e ≤ |x| < 2^{e+1}` of a finite, non-zero `x` (subnormals too).
+pub(crate) fn binary_exponent(x: f64) -> i32 {
+    let bits = x.abs().to_bits();
+    let biased = (bits >> 52) as i32;
+    if biased == 0 {
+        // Subnormal: the leading bit of the fraction sets the exponent.
+        let fraction = bits & ((1u64 << 52) - 1);
+        -1023 - (fraction.leading_zeros() as i32 - 12)
+    } else {
+        biased - 1023
     }
 }

@@ -72,10 +72,15 @@ pub(crate) struct CoarseSpectrum {
     edge_kernel: f64,
     /// `(power, bin)` of the strongest bin of each block of `PEAK_BLOCK` bins.
     block_peaks: Vec<(f64, usize)>,
+    /// Bins the peak search skips: peaks already judged unresolved from a term.
+    masked: Vec<bool>,
 }
 
 /// Bins per block of the peak index: a peak search rescans only the blocks that changed.
 const PEAK_BLOCK: usize = 256;
+
+/// Bins sampled for the noise estimate.
+const NOISE_SAMPLE_BINS: usize = 4096;
 
 impl CoarseSpectrum {
     pub fn new(plan: &SpectrumPlan, window: &HannWindow, samples: &Samples) -> Self {
@@ -100,7 +105,9 @@ impl CoarseSpectrum {
             half_width,
             edge_kernel,
             block_peaks: Vec::new(),
+            masked: Vec::new(),
         };
+        out.masked = vec![false; out.n_bins()];
         let weighted: Vec<Complex64> = match samples {
             Samples::Real(x) => x
                 .iter()
@@ -315,11 +322,54 @@ impl CoarseSpectrum {
         let end = (start + PEAK_BLOCK).min(self.power.len());
         let mut best = (-1.0, start);
         for (m, &p) in self.power[start..end].iter().enumerate() {
-            if p > best.0 {
+            if p > best.0 && !self.masked[start + m] {
                 best = (p, start + m);
             }
         }
         best
+    }
+
+    /// Excludes the frequencies in `[lower, upper]` (rad per sample) from the peak search.
+    pub fn exclude(&mut self, lower: f64, upper: f64) {
+        let width = self.bin_width();
+        let first = (lower / width).floor() as i64;
+        let last = (upper / width).ceil() as i64;
+        let n_bins = self.n_bins();
+        let mut blocks = Vec::new();
+        for m in first..=last.min(first + self.fft_len as i64) {
+            let bin = if self.real {
+                if m < 0 || m as usize >= n_bins {
+                    continue;
+                }
+                m as usize
+            } else {
+                m.rem_euclid(self.fft_len as i64) as usize
+            };
+            self.masked[bin] = true;
+            blocks.push(bin / PEAK_BLOCK);
+        }
+        blocks.dedup();
+        for b in blocks {
+            self.block_peaks[b] = self.block_peak(b);
+        }
+    }
+
+    /// Whether some frequencies have been excluded from the peak search.
+    pub fn has_exclusions(&self) -> bool {
+        self.masked.iter().any(|&m| m)
+    }
+
+    /// The mean power `E|S|²` of the noise in the residual spectrum, from the median of
+    /// (at most [`NOISE_SAMPLE_BINS`] evenly spaced) bins: for white noise the ordinates
+    /// are exponential, with median `ln 2` times the mean. Lines occupy few bins, so the
+    /// median sees the floor between them.
+    pub fn noise_power(&self) -> f64 {
+        let n = self.power.len();
+        let stride = n.div_ceil(NOISE_SAMPLE_BINS).max(1);
+        let mut sample: Vec<f64> = self.power.iter().step_by(stride).copied().collect();
+        let mid = sample.len() / 2;
+        let (_, median, _) = sample.select_nth_unstable_by(mid, f64::total_cmp);
+        *median / std::f64::consts::LN_2
     }
 
     /// The strongest bin: `(bin, |spectrum|)`.

@@ -4,6 +4,7 @@
 //! a term of a **real** decomposition stands for `A·cos(ν·(t − t_origin) + φ)` with
 //! `ν ≥ 0` (see the crate docs for every convention).
 
+pub use crate::stability::Stability;
 use num_complex::Complex64;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -17,7 +18,7 @@ pub enum SignalKind {
 }
 
 /// One quasi-periodic term.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Term {
     /// Angular frequency ν, in rad per time unit of the input.
     pub frequency: f64,
@@ -31,6 +32,17 @@ pub struct Term {
     pub amplitude_sigma: f64,
     /// Standard error of `phase` (rad), at the phase origin.
     pub phase_sigma: f64,
+    /// The model-error estimate of `frequency` (rad per time unit): how far the line moves
+    /// under the stability test of the decomposition ([`Decomposition::stability`]), the
+    /// change of window order or the two halves of the record. `None` when no test ran.
+    /// A line the test does not find again gets half a resolution bin, `π/T`.
+    pub frequency_stability: Option<f64>,
+    /// The same for `amplitude`: the absolute change of the amplitude.
+    pub amplitude_stability: Option<f64>,
+    /// How many peaks were found closer to this term than the resolution rule allows
+    /// ([`crate::NaffBuilder::min_separation`]) and were not taken as terms of their own:
+    /// non-zero means the line is a blend (of close lines, a drift or a modulation).
+    pub unresolved_neighbours: u32,
 }
 
 impl Term {
@@ -46,6 +58,21 @@ impl Term {
     pub fn period(&self) -> f64 {
         TAU / self.frequency
     }
+    /// The total uncertainty of the frequency, `√(σ² + stability²)` (rad per time unit):
+    /// the white-noise standard error combined with the model-error estimate, when one ran.
+    pub fn frequency_uncertainty(&self) -> f64 {
+        self.frequency_sigma
+            .hypot(self.frequency_stability.unwrap_or(0.0))
+    }
+    /// The total uncertainty of the amplitude, `√(σ² + stability²)`.
+    pub fn amplitude_uncertainty(&self) -> f64 {
+        self.amplitude_sigma
+            .hypot(self.amplitude_stability.unwrap_or(0.0))
+    }
+    /// Whether peaks closer than the resolution were merged into this term.
+    pub fn is_blend(&self) -> bool {
+        self.unresolved_neighbours > 0
+    }
     /// Complex amplitude `A·exp(iφ)`.
     pub fn complex_amplitude(&self) -> Complex64 {
         Complex64::from_polar(self.amplitude, self.phase)
@@ -55,6 +82,25 @@ impl Term {
     pub fn sine_phase(&self) -> f64 {
         wrap_phase(self.phase + FRAC_PI_2)
     }
+}
+
+/// `ν·Δt` reduced to (−π, π] without rounding error beyond the last bit: the product by an
+/// error-free transformation (`ν·Δt = p + e` exactly, with a fused multiply-add), the
+/// reduction of `p` by 2π in two parts (Cody & Waite), so that carrying a phase over
+/// `N/2` samples loses nothing to the size of `ν·Δt`.
+pub(crate) fn phase_advance(frequency: f64, elapsed: f64) -> f64 {
+    // 2π = TAU_HI + TAU_LO; TAU_HI is the double nearest 2π.
+    const TAU_HI: f64 = TAU;
+    const TAU_LO: f64 = 2.449_293_598_294_706_4e-16;
+    let p = frequency * elapsed;
+    if !p.is_finite() {
+        return p;
+    }
+    let e = frequency.mul_add(elapsed, -p);
+    let turns = (p / TAU).round();
+    // Exact: p and turns·TAU_HI are multiples of ulp(TAU_HI) and their difference is < 2π.
+    let reduced = (-turns).mul_add(TAU_HI, p) - turns * TAU_LO;
+    wrap_phase(reduced + e)
 }
 
 /// Wraps an angle to (−π, π].
@@ -93,32 +139,41 @@ pub enum StopReason {
     ResidualExhausted,
     /// Every representable frequency has been taken (as many terms as the data allow).
     DataExhausted,
+    /// Every sample is zero: there is nothing to decompose.
+    ZeroSeries,
+    /// Every remaining peak lies within the resolution of a term already found.
+    Unresolved,
 }
 
 impl std::fmt::Display for StopReason {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            StopReason::MaxTerms => write!(f, "maximum number of terms reached"),
+            StopReason::MaxTerms => write!(f, "the requested number of terms was found"),
             StopReason::AmplitudeFloor { amplitude, floor } => {
                 write!(
                     f,
-                    "next amplitude {amplitude:.3e} below the floor {floor:.3e}"
+                    "the next amplitude, {amplitude:.3e}, is below the floor {floor:.3e}"
                 )
             }
             StopReason::DuplicateFrequency { frequency } => {
                 write!(
                     f,
-                    "next frequency {frequency:.12e} duplicates a term already found"
+                    "the next frequency, {frequency:.12e}, repeats a term already found"
                 )
             }
             StopReason::NoiseFloor { signal_to_noise } => {
                 write!(
                     f,
-                    "next term not significant (amplitude/σ = {signal_to_noise:.2})"
+                    "the next term is not significant (amplitude/σ = {signal_to_noise:.2})"
                 )
             }
-            StopReason::ResidualExhausted => write!(f, "residual is zero to round-off"),
+            StopReason::ResidualExhausted => write!(f, "the residual is zero to round-off"),
             StopReason::DataExhausted => write!(f, "as many terms as the data support"),
+            StopReason::ZeroSeries => write!(f, "the series is zero"),
+            StopReason::Unresolved => write!(
+                f,
+                "every remaining peak is closer to a term than the resolution"
+            ),
         }
     }
 }
@@ -131,8 +186,9 @@ pub enum RefinementStop {
     Converged,
     /// The iteration cap was reached first.
     IterationCap,
-    /// The cap was reached (strongly overlapping lines converge slowly term by term), and a
-    /// joint Newton step on all frequencies in the windowed inner product converged.
+    /// Converged by a joint Newton fit of all frequencies in the windowed inner product,
+    /// after term-by-term passes reached the cap (strongly overlapping lines converge
+    /// slowly term by term). Displayed as "converged".
     ConvergedJointly,
     /// Re-refinement was switched off (`max_refinement_iterations(0)`).
     Disabled,
@@ -142,8 +198,8 @@ impl std::fmt::Display for RefinementStop {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(match self {
             RefinementStop::Converged => "converged",
-            RefinementStop::IterationCap => "iteration cap reached",
-            RefinementStop::ConvergedJointly => "converged jointly after the iteration cap",
+            RefinementStop::IterationCap => "stopped at the iteration cap",
+            RefinementStop::ConvergedJointly => "converged",
             RefinementStop::Disabled => "disabled",
         })
     }
@@ -187,6 +243,8 @@ pub struct Decomposition {
     pub residual_rms: f64,
     /// Root mean square of the input series.
     pub signal_rms: f64,
+    /// The stability test that gave each term its model-error estimate.
+    pub stability: Stability,
 }
 
 impl Decomposition {
@@ -217,6 +275,7 @@ impl Decomposition {
             polished: false,
             residual_rms: 0.0,
             signal_rms: 1.0,
+            stability: Stability::Off,
         }
     }
 
@@ -245,7 +304,7 @@ impl Decomposition {
         let shift = t_origin - self.phase_origin;
         let mut out = self.clone();
         for k in &mut out.terms {
-            k.phase = wrap_phase(k.phase + k.frequency * shift);
+            k.phase = wrap_phase(k.phase + phase_advance(k.frequency, shift));
             // The phase error grows with the distance from the centre of the data.
             let t_mid = self.t0 + 0.5 * (self.n_samples as f64 - 1.0) * self.dt;
             let d_old = self.phase_origin - t_mid;

@@ -177,6 +177,7 @@ fn table(dt: f64, lines: &[(f64, f64, f64)]) -> Decomposition {
                 frequency_sigma: 0.0,
                 amplitude_sigma: 0.0,
                 phase_sigma: 0.0,
+                ..Default::default()
             })
             .collect(),
         dt,

@@ -770,11 +770,16 @@ fn modes_identify_each_term_in_json_and_table() {
         modes.to_str().unwrap(),
     ];
     let out = naff.run(&args).success();
-    let rows: Vec<&str> = out.stdout.lines().skip(3).collect();
+    let header = out
+        .stdout
+        .lines()
+        .position(|l| l.trim_start().starts_with("N°"))
+        .expect("a table header");
+    let rows: Vec<&str> = out.stdout.lines().skip(header + 1).collect();
     assert!(
         out.stdout
             .lines()
-            .nth(2)
+            .nth(header)
             .unwrap()
             .ends_with("identification"),
         "{}",

@@ -219,7 +219,7 @@ fn a_zero_series_has_no_terms() {
     )
     .unwrap();
     assert!(d.terms.is_empty());
-    assert_eq!(d.stop_reason, naff::StopReason::ResidualExhausted);
+    assert_eq!(d.stop_reason, naff::StopReason::ZeroSeries);
 }
 
 #[test]

@@ -6,6 +6,7 @@ mod engine;
 mod ephemeris;
 mod identify;
 mod ode;
+mod robustness;
 mod rotation;
 mod signals;
 mod titan_run;

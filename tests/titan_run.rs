@@ -179,12 +179,16 @@ fn shortened_run_measures_phi_u_and_titan_orbital_period() {
         c.t_u_years
     );
     // T_w (306 y) over 1130 years: the resolution 2π/T = 5.6e-3 rad/yr is twice the
-    // distance from φw (0.0205) to the line φ6 − Φ6 (0.0179), so the two are not resolved.
-    // The +φw member is pulled by it and moves with the window order (291.8 y with p = 1,
-    // 278.0 y with p = 2); the reliability test takes the −φw member (303.1 y, shift
-    // 1.5e-4 rad/yr = 2.2 y). So T_w is within 2% here (the full run gets 0.1%: see
-    // `titan_full_run_compact`), and the reported uncertainty covers the difference from
-    // the analytical period up to the 0.15% the paper finds between the two over 9000 y.
+    // distance from φw (0.0205) to the line φ6 − Φ6 (0.0179), so the two are not resolved
+    // (the pipeline decomposes with super-resolution, `pipeline::MIN_SEPARATION_BINS`).
+    // The +φw member is pulled by it and moves with the window order; the reliability
+    // test takes the member that moves least. So T_w is within 2% here, and the reported
+    // uncertainty covers the difference from the exact analytical period up to the gap
+    // between the averaged theory and the integration: 0.225% over the full 9059.6 years
+    // (305.952 y against 306.642 y, `titan_full_run_compact`, README), plus the 0.021% by
+    // which the integration's own T_w over 1130 years (305.887 y) differs from the full
+    // run's. That last shift is 6× the window shift of the chosen member: over 1130 years
+    // the window test underestimates the model error of T_w.
     let t_w_exact = c.periods_exact_years[2];
     assert!(
         ((c.t_w_years - t_w_exact) / t_w_exact).abs() < 0.02,
@@ -195,7 +199,7 @@ fn shortened_run_measures_phi_u_and_titan_orbital_period() {
     let f = w.frequency_rad_per_year;
     let t_w_uncertainty = TAU * w.uncertainty_rad_per_year / (f * f);
     assert!(
-        (c.t_w_years - t_w_exact).abs() < 3.0 * t_w_uncertainty + 1.5e-3 * t_w_exact,
+        (c.t_w_years - t_w_exact).abs() < 3.0 * t_w_uncertainty + 2.5e-3 * t_w_exact,
         "T_w = {} ± {t_w_uncertainty} vs analytical {t_w_exact}",
         c.t_w_years
     );

@@ -77,6 +77,19 @@ pub enum IoError {
         column: String,
         dt: f64,
     },
+    /// The delimiter is a line break, `#` or `"`, which cannot separate fields.
+    #[error(
+        "{file}: {delimiter:?} cannot be the delimiter (line breaks, `#` and `\"` are reserved)"
+    )]
+    InvalidDelimiter { file: String, delimiter: char },
+    /// The time column spans more than `f64` holds (`t_last − t_first` overflows).
+    #[error("{file}: column {column}: the time span from {first:e} to {last:e} overflows")]
+    TimeSpanOverflow {
+        file: String,
+        column: String,
+        first: f64,
+        last: f64,
+    },
     /// A decomposition JSON file is malformed or inconsistent.
     #[error("{file}: {message}")]
     Json { file: String, message: String },

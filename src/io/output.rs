@@ -214,7 +214,8 @@ pub struct DecompositionJson {
     pub window_order: u32,
     /// Time to which phases refer.
     pub phase_origin: f64,
-    /// Frequency resolution `2π/(N·dt)`, rad per time unit.
+    /// Frequency resolution `2π/(N·dt)`, rad per time unit (null if not finite).
+    #[serde(with = "nan_as_null")]
     pub resolution: f64,
     /// Why the term search stopped.
     pub stop_reason: StopReasonJson,
@@ -228,6 +229,9 @@ pub struct DecompositionJson {
     /// RMS of the input (null if not finite).
     #[serde(with = "nan_as_null")]
     pub signal_rms: f64,
+    /// The stability test of the model-error estimates: `off`, `window` or `halves`.
+    #[serde(default = "stability_off")]
+    pub stability: String,
     /// The terms.
     pub terms: Vec<TermJson>,
 }
@@ -306,6 +310,15 @@ pub struct TermJson {
     pub amplitude_sigma: Option<f64>,
     /// Standard error of φ, rad.
     pub phase_sigma: Option<f64>,
+    /// The model-error estimate of ν (rad per time unit) from the stability test.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frequency_stability: Option<f64>,
+    /// The model-error estimate of A from the stability test.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub amplitude_stability: Option<f64>,
+    /// Peaks closer than the resolution merged into this term (non-zero: a blend).
+    #[serde(default)]
+    pub unresolved_neighbours: u32,
     /// `identified`, `ambiguous` or `unidentified`, when the run had `--modes`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub identification: Option<LabelStatus>,
@@ -321,6 +334,10 @@ pub struct TermJson {
     /// Equally good combinations of an ambiguous term.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub alternatives: Option<Vec<String>>,
+}
+
+fn stability_off() -> String {
+    "off".to_string()
 }
 
 fn finite(x: f64) -> Option<f64> {
@@ -350,6 +367,9 @@ impl DecompositionJson {
                     frequency_sigma: finite(t.frequency_sigma),
                     amplitude_sigma: finite(t.amplitude_sigma),
                     phase_sigma: finite(t.phase_sigma),
+                    frequency_stability: t.frequency_stability.and_then(finite),
+                    amplitude_stability: t.amplitude_stability.and_then(finite),
+                    unresolved_neighbours: t.unresolved_neighbours,
                     identification: row.label.as_ref().map(|l| l.status),
                     combination: row.label.as_ref().and_then(|l| l.combination.clone()),
                     coefficients: row.label.as_ref().map(|l| l.coefficients.clone()),
@@ -395,6 +415,7 @@ impl DecompositionJson {
             polished: d.polished,
             residual_rms: d.residual_rms,
             signal_rms: d.signal_rms,
+            stability: d.stability.as_str().to_string(),
             terms,
         }
     }
@@ -440,7 +461,12 @@ impl DecompositionJson {
                 SeriesForm::Sin => wrap_phase(t.phase - FRAC_PI_2),
                 _ => t.phase,
             };
-            if !(t.frequency.is_finite() && t.amplitude.is_finite() && phase.is_finite()) {
+            // After the doubling, which can overflow; a null σ reads as NaN.
+            if !(t.frequency.is_finite()
+                && (scale * t.amplitude).is_finite()
+                && phase.is_finite()
+                && !(scale * t.amplitude_sigma.unwrap_or(0.0)).is_infinite())
+            {
                 return Err(bad(format!("term {} is not finite", t.index)));
             }
             terms.push(Term {
@@ -450,6 +476,9 @@ impl DecompositionJson {
                 frequency_sigma: t.frequency_sigma.unwrap_or(f64::NAN),
                 amplitude_sigma: scale * t.amplitude_sigma.unwrap_or(f64::NAN),
                 phase_sigma: t.phase_sigma.unwrap_or(f64::NAN),
+                frequency_stability: t.frequency_stability,
+                amplitude_stability: t.amplitude_stability.map(|a| scale * a),
+                unresolved_neighbours: t.unresolved_neighbours,
             });
             labels.push(t.identification.map(|status| TermLabel {
                 status,
@@ -477,6 +506,8 @@ impl DecompositionJson {
             },
             "residual_exhausted" => StopReason::ResidualExhausted,
             "data_exhausted" => StopReason::DataExhausted,
+            "zero_series" => StopReason::ZeroSeries,
+            "unresolved" => StopReason::Unresolved,
             other => return Err(bad(format!("unknown stop_reason code {other:?}"))),
         };
         let stop = match self.refinement.stop.as_str() {
@@ -504,6 +535,7 @@ impl DecompositionJson {
                 polished: self.polished,
                 residual_rms: self.residual_rms,
                 signal_rms: self.signal_rms,
+                stability: self.stability.parse().map_err(bad)?,
             },
             labels,
         ))
@@ -536,6 +568,8 @@ fn stop_reason_json(s: &StopReason) -> StopReasonJson {
         }
         StopReason::ResidualExhausted => "residual_exhausted",
         StopReason::DataExhausted => "data_exhausted",
+        StopReason::ZeroSeries => "zero_series",
+        StopReason::Unresolved => "unresolved",
     }
     .to_string();
     j
@@ -635,7 +669,7 @@ pub fn read_decomposition_json(path: &std::path::Path) -> Result<Decomposition, 
 // CSV
 
 /// The CSV columns, in order (a leading `series` column is added for several reports).
-pub const CSV_COLUMNS: [&str; 13] = [
+pub const CSV_COLUMNS: [&str; 16] = [
     "index",
     "frequency",
     "frequency_cycles",
@@ -648,6 +682,9 @@ pub const CSV_COLUMNS: [&str; 13] = [
     "frequency_sigma",
     "amplitude_sigma",
     "phase_sigma",
+    "frequency_stability",
+    "amplitude_stability",
+    "unresolved_neighbours",
     "combination",
 ];
 
@@ -673,8 +710,8 @@ pub fn write_csv<W: Write>(mut out: W, reports: &[Report<'_>]) -> Result<(), IoE
         )?;
         writeln!(
             out,
-            "# stop: {}; refinement: {} after {} iterations",
-            d.stop_reason, d.refinement.stop, d.refinement.iterations
+            "# stop: {}; refinement: {} after {} iterations; stability: {}",
+            d.stop_reason, d.refinement.stop, d.refinement.iterations, d.stability
         )?;
     }
     let mut w = csv::WriterBuilder::new().from_writer(out);
@@ -716,9 +753,12 @@ pub fn write_csv<W: Write>(mut out: W, reports: &[Report<'_>]) -> Result<(), IoE
                 t.frequency_sigma,
                 t.amplitude_sigma,
                 t.phase_sigma,
+                t.frequency_stability.unwrap_or(f64::NAN),
+                t.amplitude_stability.unwrap_or(f64::NAN),
             ] {
                 record.push(num(x));
             }
+            record.push(t.unresolved_neighbours.to_string());
             record.push(row.label.map(|l| l.display()).unwrap_or_default());
             w.write_record(&record).map_err(csv_err)?;
         }
@@ -789,6 +829,24 @@ pub fn write_table<W: Write>(mut out: W, reports: &[Report<'_>]) -> Result<(), I
         )?;
         let rows = r.rows();
         let identified = rows.iter().any(|row| row.label.is_some());
+        let with_stability = d.stability != crate::stability::Stability::Off;
+        let blends = rows.iter().any(|row| row.term.is_blend());
+        if with_stability {
+            writeln!(
+                out,
+                "# stab(freq): the frequency's model-error estimate, its shift {}",
+                match d.stability {
+                    crate::stability::Stability::Halves => "between the two halves of the record",
+                    _ => "when the window order goes from p to p + 1",
+                }
+            )?;
+        }
+        if blends {
+            writeln!(
+                out,
+                "# blend ×n: n peaks closer than the resolution rule were merged into the term"
+            )?;
+        }
         let frequency_header = format!("frequency (rad/{unit})");
         let period_header = format!("period ({period_unit})");
         write!(
@@ -796,6 +854,12 @@ pub fn write_table<W: Write>(mut out: W, reports: &[Report<'_>]) -> Result<(), I
             "{:>4}  {:>22}  {:>16}  {:>24}  {:>16}  {:>10}",
             "N°", "amplitude", "phase (°)", frequency_header, period_header, "σ(freq)"
         )?;
+        if with_stability {
+            write!(out, "  {:>10}", "stab(freq)")?;
+        }
+        if blends {
+            write!(out, "  {:>8}", "blend")?;
+        }
         if identified {
             write!(out, "  identification")?;
         }
@@ -812,6 +876,22 @@ pub fn write_table<W: Write>(mut out: W, reports: &[Report<'_>]) -> Result<(), I
                 sci(t.period() * period_scale, 9),
                 sci(t.frequency_sigma, 2)
             )?;
+            if with_stability {
+                write!(
+                    out,
+                    "  {:>10}",
+                    t.frequency_stability
+                        .map_or_else(|| "-".to_string(), |x| sci(x, 2))
+                )?;
+            }
+            if blends {
+                let mark = if t.is_blend() {
+                    format!("×{}", t.unresolved_neighbours)
+                } else {
+                    String::new()
+                };
+                write!(out, "  {mark:>8}")?;
+            }
             if identified {
                 let label = row.label.as_ref().map_or_else(String::new, |l| l.display());
                 write!(out, "  {label}")?;
@@ -849,6 +929,7 @@ mod tests {
                     frequency_sigma: 1e-15,
                     amplitude_sigma: 1e-14,
                     phase_sigma: 1e-13,
+                    ..Default::default()
                 },
                 Term {
                     frequency: 1.1,
@@ -857,6 +938,7 @@ mod tests {
                     frequency_sigma: f64::NAN,
                     amplitude_sigma: 2e-14,
                     phase_sigma: 2e-13,
+                    ..Default::default()
                 },
             ],
             kind: SignalKind::Real,
@@ -877,6 +959,7 @@ mod tests {
             polished: false,
             residual_rms: 1e-15,
             signal_rms: 0.73,
+            stability: crate::stability::Stability::Off,
         }
     }
 
@@ -928,6 +1011,56 @@ mod tests {
         assert!(text.contains("\"residual_rms\": null"), "{text}");
         let back = parse_decompositions_json("mem", &text).unwrap();
         assert!(back[0].decomposition.residual_rms.is_nan());
+    }
+
+    fn sample_json(form: SeriesForm) -> serde_json::Value {
+        let d = sample();
+        let mut buf = Vec::new();
+        write_json(&mut buf, &[report(&d, form)]).unwrap();
+        serde_json::from_slice(&buf).unwrap()
+    }
+
+    // Regression (cargo fuzz, decomposition_json): serde_json's default float parser can
+    // be 1 ulp off (`1e-30` read as 9.999999999999999e-31), so numbers did not read back
+    // as written; the crate now enables serde_json's `float_roundtrip`.
+    #[test]
+    fn json_numbers_read_back_exactly() {
+        let mut v = sample_json(SeriesForm::Cos);
+        v["residual_rms"] = serde_json::json!(1e-30);
+        v["terms"][0]["frequency"] = serde_json::json!(1.2345678901234568e-300);
+        let back = parse_decompositions_json("mem", &v.to_string()).unwrap();
+        let d = &back[0].decomposition;
+        assert_eq!(d.residual_rms.to_bits(), 1e-30f64.to_bits());
+        assert_eq!(
+            d.terms[0].frequency.to_bits(),
+            1.2345678901234568e-300f64.to_bits()
+        );
+    }
+
+    // Regression (cargo fuzz, decomposition_json): the amplitude of a real series written
+    // as exponentials is doubled on reading, which could overflow to infinity.
+    #[test]
+    fn doubled_amplitude_overflow_is_an_error() {
+        for key in ["amplitude", "amplitude_sigma"] {
+            let mut v = sample_json(SeriesForm::Exp);
+            v["terms"][0][key] = serde_json::json!(1.5e308);
+            let e = parse_decompositions_json("mem", &v.to_string()).unwrap_err();
+            assert!(e.to_string().contains("term 1 is not finite"), "{key}: {e}");
+        }
+    }
+
+    // Regression (cargo fuzz, decomposition_json): a resolution 2π/(N·dt) that is not
+    // finite (N = 0, or a tiny dt) was written as null, which did not read back.
+    #[test]
+    fn infinite_resolution_reads_back() {
+        let mut d = sample();
+        d.dt = 1e-320;
+        let mut buf = Vec::new();
+        write_json(&mut buf, &[report(&d, SeriesForm::Cos)]).unwrap();
+        let text = String::from_utf8(buf).unwrap();
+        assert!(text.contains("\"resolution\": null"), "{text}");
+        let back = parse_decompositions_json("mem", &text).unwrap();
+        assert_eq!(back[0].decomposition.dt, 1e-320);
     }
 
     #[test]

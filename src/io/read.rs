@@ -20,14 +20,14 @@ pub enum Delimiter {
 
 impl Delimiter {
     /// Parses a user's choice: `,` `comma`, `;` `semicolon`, `tab` `\t`, `space`
-    /// `whitespace`, or any other single ASCII byte.
+    /// `whitespace`, or any other single ASCII byte but a line break, `#` and `"`.
     pub fn parse(text: &str) -> Option<Delimiter> {
         match text {
             "," | "comma" => Some(Delimiter::Byte(b',')),
             ";" | "semicolon" => Some(Delimiter::Byte(b';')),
             "tab" | "\\t" | "\t" => Some(Delimiter::Byte(b'\t')),
             "space" | "spaces" | "whitespace" | " " => Some(Delimiter::Whitespace),
-            s if s.len() == 1 && s.as_bytes()[0].is_ascii() && s != "#" && s != "\"" => {
+            s if s.len() == 1 && s.as_bytes()[0].is_ascii() && !is_reserved(s.as_bytes()[0]) => {
                 Some(Delimiter::Byte(s.as_bytes()[0]))
             }
             _ => None,
@@ -40,8 +40,7 @@ impl Delimiter {
         if file_name.to_ascii_lowercase().ends_with(".tsv") {
             return Delimiter::Byte(b'\t');
         }
-        let first = bytes
-            .split(|&b| b == b'\n')
+        let first = text_lines(bytes)
             .map(trim_ascii)
             .find(|l| !l.is_empty() && l[0] != b'#')
             .unwrap_or(&[]);
@@ -52,6 +51,12 @@ impl Delimiter {
         }
         Delimiter::Whitespace
     }
+}
+
+/// Bytes that cannot separate fields: line breaks end records, `#` starts comments and
+/// `"` quotes.
+fn is_reserved(byte: u8) -> bool {
+    matches!(byte, b'\n' | b'\r' | b'#' | b'"')
 }
 
 /// Options of [`read_columns`].
@@ -152,7 +157,8 @@ impl Columns {
     /// Time step and first time of selected column `index`, checked for uniform spacing:
     /// every step must be within `relative_tolerance` of the median step (so one glitch is
     /// blamed on its own row), and the returned `dt = (t_last − t_first)/(N − 1)`. The
-    /// error names the first offending row.
+    /// error names the first offending row; a span `t_last − t_first` beyond `f64` is
+    /// [`IoError::TimeSpanOverflow`].
     pub fn uniform_time(
         &self,
         index: usize,
@@ -174,6 +180,14 @@ impl Columns {
         let middle = steps.len() / 2;
         let median = *steps.select_nth_unstable_by(middle, f64::total_cmp).1;
         let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
+        if !dt.is_finite() {
+            return Err(IoError::TimeSpanOverflow {
+                file: self.file.clone(),
+                column,
+                first: t[0],
+                last: t[n - 1],
+            });
+        }
         for (i, w) in t.windows(2).enumerate() {
             let step = w[1] - w[0];
             if (step - median).abs() > relative_tolerance * median {
@@ -221,7 +235,8 @@ fn is_header(options: &CsvOptions, fields: &[&[u8]]) -> bool {
 
 /// Reads the selected columns of `source` as numbers.
 ///
-/// Errors: [`IoError::Empty`] without data rows, [`IoError::SingleRow`] with only one,
+/// Errors: [`IoError::InvalidDelimiter`] for a line break, `#` or `"` as the delimiter,
+/// [`IoError::Empty`] without data rows, [`IoError::SingleRow`] with only one,
 /// [`IoError::UnknownColumn`] (listing the available names), [`IoError::NotNumeric`] and
 /// [`IoError::NonFinite`] naming line, column and text, [`IoError::Malformed`] for a
 /// short row or broken quoting.
@@ -350,7 +365,10 @@ impl Selection {
             let by_name = |name: &str| header_names.iter().position(|h| h == name);
             let index = match column {
                 ColumnRef::Name(name) => by_name(name),
-                ColumnRef::Index(i) => by_name(&i.to_string()).or(Some(i - 1).filter(|&j| j < n)),
+                // `Index(0)` is no column (positions are 1-based): unknown, not an underflow.
+                ColumnRef::Index(i) => {
+                    by_name(&i.to_string()).or_else(|| i.checked_sub(1).filter(|&j| j < n))
+                }
             };
             let Some(index) = index else {
                 return Err(IoError::UnknownColumn {
@@ -385,7 +403,7 @@ where
     let mut fields: Vec<&[u8]> = Vec::with_capacity(16);
     match delimiter {
         Delimiter::Whitespace => {
-            for (i, raw) in source.bytes.split(|&b| b == b'\n').enumerate() {
+            for (i, raw) in text_lines(&source.bytes).enumerate() {
                 let line = trim_ascii(raw);
                 if line.is_empty() || line[0] == b'#' {
                     continue;
@@ -400,6 +418,12 @@ where
                 }
             }
         }
+        Delimiter::Byte(byte) if is_reserved(byte) => {
+            return Err(IoError::InvalidDelimiter {
+                file: source.name.clone(),
+                delimiter: char::from(byte),
+            })
+        }
         Delimiter::Byte(byte) => {
             let mut reader = csv::ReaderBuilder::new()
                 .delimiter(byte)
@@ -409,12 +433,8 @@ where
                 .from_reader(source.bytes.as_slice());
             let mut record = csv::ByteRecord::new();
             let mut spare: Vec<&[u8]> = Vec::with_capacity(16);
-            // csv's positions skip comment lines, so a cursor walks the data lines alongside.
-            let mut lines = DataLines {
-                bytes: &source.bytes,
-                cursor: 0,
-                line: 1,
-            };
+            // csv's positions skip comment lines, so a cursor walks the records alongside.
+            let mut lines = RecordLines::new(&source.bytes);
             loop {
                 match reader.read_byte_record(&mut record) {
                     Ok(false) => break,
@@ -422,21 +442,18 @@ where
                     Err(e) => {
                         return Err(IoError::Malformed {
                             file: source.name.clone(),
-                            line: e.position().map_or(0, |p| p.line()),
+                            line: lines.record_start(),
                             message: e.to_string(),
                         })
                     }
                 }
+                // Every record moves the cursor past its text, a skipped one too; a quoted
+                // field may hold line breaks.
+                let line = lines.record_start();
+                lines.skip_record(record.iter().map(count_breaks).sum());
                 // A line of blanks is a record of blank fields: skip it like an empty line.
                 if record.iter().all(|f| trim_ascii(f).is_empty()) {
                     continue;
-                }
-                let line = lines.next_data_line();
-                // A quoted field may hold line breaks.
-                let mut rest = record.as_slice();
-                while let Some(p) = find_newline(rest) {
-                    lines.skip_line();
-                    rest = &rest[p + 1..];
                 }
                 let mut row = recycle(std::mem::take(&mut spare));
                 row.extend(record.iter());
@@ -451,59 +468,158 @@ where
     Ok(())
 }
 
-/// Walks the lines of a text that are neither blank nor `#` comments, as csv sees them.
-struct DataLines<'a> {
+/// The lines of a text, split at `\n`, `\r\n` or a lone `\r` (as csv and editors split
+/// them), without their line breaks; no empty last line after a final break.
+fn text_lines(bytes: &[u8]) -> impl Iterator<Item = &[u8]> {
+    let mut rest = bytes;
+    std::iter::from_fn(move || {
+        if rest.is_empty() {
+            return None;
+        }
+        let (line, next) = match find_break(rest) {
+            Some(p) => (&rest[..p], &rest[p + break_len(rest, p)..]),
+            None => (rest, &rest[rest.len()..]),
+        };
+        rest = next;
+        Some(line)
+    })
+}
+
+/// Length of the line break at `bytes[at]`: 2 for `\r\n`, 1 for `\n` or a lone `\r`, else 0.
+fn break_len(bytes: &[u8], at: usize) -> usize {
+    match bytes.get(at) {
+        Some(b'\n') => 1,
+        Some(b'\r') if bytes.get(at + 1) == Some(&b'\n') => 2,
+        Some(b'\r') => 1,
+        _ => 0,
+    }
+}
+
+/// Line breaks in a text (`\r\n` counts once).
+fn count_breaks(bytes: &[u8]) -> usize {
+    bytes
+        .iter()
+        .enumerate()
+        .filter(|&(i, &b)| b == b'\n' || (b == b'\r' && bytes.get(i + 1) != Some(&b'\n')))
+        .count()
+}
+
+/// Walks a text record by record as csv reads it, for the line numbers csv's own
+/// positions get wrong after comments: before a record csv skips empty lines and `#`
+/// comments (through their `\n`: a lone `\r` does not end a comment); a record ends at the
+/// first line break outside quotes. Lines are counted as [`text_lines`] splits them.
+struct RecordLines<'a> {
     bytes: &'a [u8],
     cursor: usize,
     line: u64,
 }
 
-impl DataLines<'_> {
-    /// End of the line starting at the cursor (index of its `\n`, or the end of the text).
-    fn line_end(&self) -> usize {
-        let start = self.cursor.min(self.bytes.len());
-        find_newline(&self.bytes[start..]).map_or(self.bytes.len(), |p| start + p)
+impl<'a> RecordLines<'a> {
+    fn new(bytes: &'a [u8]) -> Self {
+        // csv drops a UTF-8 byte-order mark.
+        let cursor = if bytes.starts_with(b"\xEF\xBB\xBF") {
+            3
+        } else {
+            0
+        };
+        RecordLines {
+            bytes,
+            cursor,
+            line: 1,
+        }
     }
-    fn skip_line(&mut self) {
-        self.cursor = self.line_end() + 1;
-        self.line += 1;
-    }
-    /// The 1-based number of the next data line, consumed.
-    fn next_data_line(&mut self) -> u64 {
-        while self.cursor < self.bytes.len() {
-            let end = self.line_end();
-            let text = &self.bytes[self.cursor..end];
-            let this = self.line;
-            self.cursor = end + 1;
-            self.line += 1;
-            if !(text.trim_ascii().is_empty() || text[0] == b'#') {
-                return this;
+
+    /// Skips what csv skips before a record and returns the 1-based line it starts on.
+    fn record_start(&mut self) -> u64 {
+        loop {
+            match self.bytes.get(self.cursor) {
+                Some(b'\n' | b'\r') => {
+                    self.cursor += break_len(self.bytes, self.cursor);
+                    self.line += 1;
+                }
+                Some(b'#') => {
+                    let rest = &self.bytes[self.cursor..];
+                    let end = find_newline(rest).map_or(rest.len(), |p| p + 1);
+                    self.line += count_breaks(&rest[..end]) as u64;
+                    self.cursor += end;
+                }
+                _ => return self.line,
             }
         }
-        self.line
+    }
+
+    /// Moves past a record whose quoted fields hold `inner` line breaks, and past the
+    /// break that ends it.
+    fn skip_record(&mut self, inner: usize) {
+        for _ in 0..=inner {
+            let rest = &self.bytes[self.cursor.min(self.bytes.len())..];
+            match find_break(rest) {
+                Some(p) => {
+                    self.cursor += p + break_len(rest, p);
+                    self.line += 1;
+                }
+                None => {
+                    self.cursor = self.bytes.len();
+                    return;
+                }
+            }
+        }
     }
 }
 
-/// Position of the first `\n`, eight bytes at a time (the classic "has a zero byte" bit
-/// trick on `word ^ 0x0a0a…`), so counting lines costs little next to parsing.
-fn find_newline(bytes: &[u8]) -> Option<usize> {
-    const ONES: u64 = 0x0101_0101_0101_0101;
-    const HIGHS: u64 = 0x8080_8080_8080_8080;
-    const NEWLINES: u64 = 0x0a0a_0a0a_0a0a_0a0a;
+const ONES: u64 = 0x0101_0101_0101_0101;
+const HIGHS: u64 = 0x8080_8080_8080_8080;
+
+/// Whether any byte of `word` is zero (the classic bit trick).
+fn has_zero_byte(word: u64) -> bool {
+    word.wrapping_sub(ONES) & !word & HIGHS != 0
+}
+
+/// Position of the first byte of `bytes` for which `is_match` holds, eight bytes at a time
+/// with `quick(word)` telling whether a word may hold one, so counting lines costs little
+/// next to parsing.
+fn find_byte(
+    bytes: &[u8],
+    quick: impl Fn(u64) -> bool,
+    is_match: impl Fn(u8) -> bool,
+) -> Option<usize> {
     let mut chunks = bytes.chunks_exact(8);
     let mut offset = 0;
     for chunk in &mut chunks {
-        let word = u64::from_le_bytes(chunk.try_into().expect("8 bytes")) ^ NEWLINES;
-        if word.wrapping_sub(ONES) & !word & HIGHS != 0 {
-            return chunk.iter().position(|&b| b == b'\n').map(|p| offset + p);
+        let word = u64::from_le_bytes(chunk.try_into().expect("8 bytes"));
+        if quick(word) {
+            if let Some(p) = chunk.iter().position(|&b| is_match(b)) {
+                return Some(offset + p);
+            }
         }
         offset += 8;
     }
     chunks
         .remainder()
         .iter()
-        .position(|&b| b == b'\n')
+        .position(|&b| is_match(b))
         .map(|p| offset + p)
+}
+
+/// Position of the first `\n`.
+fn find_newline(bytes: &[u8]) -> Option<usize> {
+    find_byte(
+        bytes,
+        |w| has_zero_byte(w ^ (ONES * u64::from(b'\n'))),
+        |b| b == b'\n',
+    )
+}
+
+/// Position of the first `\n` or `\r`.
+fn find_break(bytes: &[u8]) -> Option<usize> {
+    find_byte(
+        bytes,
+        |w| {
+            has_zero_byte(w ^ (ONES * u64::from(b'\n')))
+                || has_zero_byte(w ^ (ONES * u64::from(b'\r')))
+        },
+        |b| b == b'\n' || b == b'\r',
+    )
 }
 
 /// An empty vector with the allocation of `v`, for borrows of another lifetime (the
@@ -572,14 +688,102 @@ mod tests {
     fn finds_newlines_at_every_offset() {
         for len in 0..40 {
             for at in 0..=len {
-                let mut v = vec![b'x'; len];
-                if at < len {
-                    v[at] = b'\n';
+                for byte in [b'\n', b'\r'] {
+                    let mut v = vec![b'x'; len];
+                    if at < len {
+                        v[at] = byte;
+                    }
+                    let want = (at < len).then_some(at);
+                    assert_eq!(find_break(&v), want, "len {len} at {at}");
+                    let newline = if byte == b'\n' { want } else { None };
+                    assert_eq!(find_newline(&v), newline, "len {len} at {at}");
                 }
-                let want = (at < len).then_some(at);
-                assert_eq!(find_newline(&v), want, "len {len} at {at}");
             }
         }
+    }
+
+    // Regression (cargo fuzz, csv_reader): `ColumnRef::Index(0)` underflowed `i - 1`.
+    #[test]
+    fn column_zero_is_unknown() {
+        for text in ["t,x\n0,1\n1,2\n", "0 1\n1 2\n"] {
+            let e = read_columns(&src(text), &CsvOptions::default(), &[ColumnRef::Index(0)])
+                .unwrap_err();
+            assert!(matches!(e, IoError::UnknownColumn { .. }), "{e}");
+        }
+    }
+
+    // Regression (cargo fuzz, csv_reader): a record of blank fields (`,`) was skipped
+    // without moving the line cursor, so every later line number was one short.
+    #[test]
+    fn blank_records_keep_line_numbers() {
+        let s = src("t,x\n0,1\n,\n , \n\"\"\n1,abc\n");
+        let e = read_columns(&s, &CsvOptions::default(), &[ColumnRef::Index(2)]).unwrap_err();
+        assert!(matches!(e, IoError::NotNumeric { line: 6, .. }), "{e}");
+        let c = read_columns(
+            &src("t,x\n0,1\n,\n1,2\n"),
+            &CsvOptions::default(),
+            &[ColumnRef::Index(2)],
+        )
+        .unwrap();
+        assert_eq!(c.lines, vec![2, 4]);
+    }
+
+    // Regression (cargo fuzz, csv_reader): csv ends a record at a lone `\r` (old Mac line
+    // ends), the line cursor did not, so line numbers ran past the end of the file.
+    #[test]
+    fn lone_carriage_returns_end_lines() {
+        let e = read_columns(
+            &src("t,x\r0,1\r1,abc\r"),
+            &CsvOptions::default(),
+            &[ColumnRef::Index(2)],
+        )
+        .unwrap_err();
+        assert!(matches!(e, IoError::NotNumeric { line: 3, .. }), "{e}");
+        // In a quoted field, in a comment (csv ends those at `\n` only) and in whitespace
+        // tables too.
+        // Lines: `t,x`, `# a`, `b`, `0,"1`, `"`, `1,2`, `2,z`.
+        let s = src("t,x\r\n# a\rb\n0,\"1\r\"\r1,2\n2,z");
+        let e = read_columns(&s, &CsvOptions::default(), &[ColumnRef::Index(2)]).unwrap_err();
+        assert!(matches!(e, IoError::NotNumeric { line: 7, .. }), "{e}");
+        let c = read_columns(
+            &src("t x\r0 1\r\r1 2\r"),
+            &CsvOptions::default(),
+            &[ColumnRef::parse("x")],
+        )
+        .unwrap();
+        assert_eq!(c.values[0], vec![1.0, 2.0]);
+        assert_eq!(c.lines, vec![2, 4]);
+    }
+
+    // Regression (cargo fuzz, csv_reader): a line break as the delimiter (which
+    // `Delimiter::parse("\n")` gave) made line numbers go backwards.
+    #[test]
+    fn reserved_delimiters_are_errors() {
+        for text in ["\n", "\r", "#", "\""] {
+            assert_eq!(Delimiter::parse(text), None, "{text:?}");
+        }
+        assert_eq!(Delimiter::parse("|"), Some(Delimiter::Byte(b'|')));
+        for byte in [b'\n', b'\r', b'#', b'"'] {
+            let options = CsvOptions {
+                delimiter: Some(Delimiter::Byte(byte)),
+                has_header: None,
+            };
+            let s = src("t\n0\n1\n");
+            let e = read_columns(&s, &options, &[ColumnRef::Index(1)]).unwrap_err();
+            assert!(matches!(e, IoError::InvalidDelimiter { .. }), "{e}");
+            assert!(column_names(&s, &options).is_err());
+        }
+    }
+
+    // Regression (cargo fuzz, csv_reader): a time column spanning more than f64 holds
+    // gave dt = inf.
+    #[test]
+    fn time_span_overflow_is_an_error() {
+        let s = src("t\n-1e308\n0\n1e308\n");
+        let c = read_columns(&s, &CsvOptions::default(), &[ColumnRef::parse("t")]).unwrap();
+        let e = c.uniform_time(0, 1e-6).unwrap_err();
+        assert!(matches!(e, IoError::TimeSpanOverflow { .. }), "{e}");
+        assert!(e.to_string().contains("overflows"), "{e}");
     }
 
     #[test]

@@ -512,6 +512,7 @@ mod tests {
                 frequency_sigma: 0.0,
                 amplitude_sigma: 0.0,
                 phase_sigma: 0.0,
+                ..Default::default()
             }],
             1.0,
             0.0,

@@ -258,10 +258,27 @@ pub struct AnalysisArgs {
     /// Final least-squares polish. By default, auto.
     #[arg(long, value_enum, value_name = "WHEN")]
     pub polish: Option<PolishArg>,
-    /// Stop when a term's amplitude is below this many of its standard errors. By default,
-    /// 0 (off).
+    /// Stop when the next term's amplitude is below this many of its standard errors (the
+    /// noise measured on the residual's spectrum); 0 switches it off. By default
+    /// √(2 ln(N/1e-3)): white noise alone adds a term with probability 1e-3 (5.3 at
+    /// N = 1024, 6.4 at 2^20).
     #[arg(long, value_name = "SNR")]
     pub min_snr: Option<f64>,
+    /// The resolution rule: no two terms closer than this many bins 2π/T. By default the
+    /// window's main-lobe half-width, p + 1. Lower values are super-resolution: they can
+    /// split close lines of exact synthetic data, but fit noisy, drifting or modulated
+    /// lines by meaningless clusters of terms.
+    #[arg(long, value_name = "BINS")]
+    pub min_separation: Option<f64>,
+    /// The model-error estimate of every term: `window` (the shift of each line when the
+    /// window order goes from p to p + 1), `halves` (the difference between the first
+    /// and the second half of the record) or `off`. By default, window.
+    #[arg(long, value_name = "TEST", value_parser = parse_stability)]
+    pub stability: Option<naff::Stability>,
+}
+
+fn parse_stability(text: &str) -> Result<naff::Stability, String> {
+    text.parse()
 }
 
 impl AnalysisArgs {
@@ -302,6 +319,10 @@ impl AnalysisArgs {
         if let Some(s) = self.min_snr {
             b = b.min_signal_to_noise(s);
         }
+        if let Some(bins) = self.min_separation {
+            b = b.min_separation(bins);
+        }
+        b = b.stability(self.stability.unwrap_or(naff::Stability::Window));
         // Validate every option here, before any file is read.
         b.clone()
             .options()
@@ -331,6 +352,8 @@ fn option_message(e: &naff::Error) -> String {
                 "refinement_tolerance" => "refinement tolerance",
                 "padding" => "--padding",
                 "min_signal_to_noise" => "--min-snr",
+                "min_separation" => "--min-separation",
+                "stability" => "--stability",
                 other => other,
             };
             format!("{flag} {reason}, got {value}")

@@ -34,29 +34,14 @@ const MATCH_FRACTION_OF_RESOLUTION: f64 = 0.5;
 /// quality, and it is measured less precisely.
 const MIN_MEMBER_AMPLITUDE_FRACTION: f64 = 0.1;
 
-/// The counterpart of `term` in `alternate`: same sign of frequency (for a complex series),
-/// within half a bin, the nearest in frequency and amplitude. Returns its index.
+/// The counterpart of `term` in `alternate` within half a bin: the engine's matching of
+/// the window stability test ([`crate::stability::counterpart`]). Returns its index.
 pub fn counterpart(term: &Term, alternate: &Decomposition, resolution_rad: f64) -> Option<usize> {
-    let reach = MATCH_FRACTION_OF_RESOLUTION * resolution_rad;
-    alternate
-        .terms
-        .iter()
-        .enumerate()
-        .filter(|(_, a)| a.frequency.signum() == term.frequency.signum() || term.frequency == 0.0)
-        .filter(|(_, a)| (a.frequency - term.frequency).abs() <= reach)
-        .map(|(j, a)| {
-            // Distance in bins plus the amplitude mismatch in e-folds: two lines of the
-            // same strength a quarter bin apart stay apart.
-            let amplitude_mismatch = if a.amplitude > 0.0 && term.amplitude > 0.0 {
-                (a.amplitude / term.amplitude).ln().abs()
-            } else {
-                f64::INFINITY
-            };
-            let d = (a.frequency - term.frequency).abs() / resolution_rad + amplitude_mismatch;
-            (j, d)
-        })
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|(j, _)| j)
+    crate::stability::counterpart(
+        term,
+        alternate,
+        MATCH_FRACTION_OF_RESOLUTION * resolution_rad,
+    )
 }
 
 /// `|ν(p = 1) − ν(p = 2)|` of `term`, rad per time unit, or `None` when it has no

@@ -312,6 +312,7 @@ fn parse_record(r: &Value, at: &str) -> Result<(Option<String>, Decomposition), 
             frequency_sigma: number(t, "frequency_sigma", &at)?.unwrap_or(0.0),
             amplitude_sigma: number(t, "amplitude_sigma", &at)?.unwrap_or(0.0),
             phase_sigma: number(t, "phase_sigma", &at)?.unwrap_or(0.0),
+            ..Default::default()
         });
     }
     let t0 = number(r, "t0", at)?.unwrap_or(0.0);
@@ -332,6 +333,7 @@ fn parse_record(r: &Value, at: &str) -> Result<(Option<String>, Decomposition), 
         polished: r.get("polished").and_then(Value::as_bool).unwrap_or(false),
         residual_rms: number(r, "residual_rms", at)?.unwrap_or(0.0),
         signal_rms: number(r, "signal_rms", at)?.unwrap_or(0.0),
+        stability: naff::Stability::Off,
     };
     let name = r.get("name").and_then(Value::as_str).map(str::to_string);
     Ok((name, decomposition))
