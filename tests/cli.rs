@@ -843,3 +843,72 @@ fn default_term_limit_keeps_exact_lines_exact() {
     let rows = table_rows(&out.stdout);
     assert_lines("default terms", &rows[..2], &X_LINES);
 }
+
+/// The model-error estimate is in every output format, `--stability` chooses the test,
+/// `--min-separation` the resolution rule, and a short record with the default term count
+/// works.
+#[test]
+fn stability_and_resolution_options_reach_every_output() {
+    let naff = Naff::new();
+    // Default: the window test, in the table, the JSON and the CSV.
+    let table = naff.run(&two_tones_x(&[])).success();
+    assert!(table.stdout.contains("stab(freq)"), "{}", table.stdout);
+    let json = naff.run(&two_tones_x(&["-f", "json"])).success();
+    let v: serde_json::Value = serde_json::from_str(&json.stdout).unwrap();
+    assert_eq!(v["stability"], "window");
+    for t in v["terms"].as_array().unwrap() {
+        let s = t["frequency_stability"].as_f64().expect("a stability");
+        // Exact lines: the two windows agree to round-off.
+        assert!(s < 1e-10, "{t}");
+        assert_eq!(t["unresolved_neighbours"], 0);
+    }
+    let csv = naff.run(&two_tones_x(&["-f", "csv"])).success();
+    let header = csv.stdout.lines().find(|l| !l.starts_with('#')).unwrap();
+    assert!(
+        header.contains("frequency_stability,amplitude_stability,unresolved_neighbours"),
+        "{header}"
+    );
+    assert!(csv.stdout.contains("stability: window"), "{}", csv.stdout);
+    let halves = naff
+        .run(&two_tones_x(&["-f", "json", "--stability", "halves"]))
+        .success();
+    let v: serde_json::Value = serde_json::from_str(&halves.stdout).unwrap();
+    assert_eq!(v["stability"], "halves");
+    let off = naff
+        .run(&two_tones_x(&["-f", "json", "--stability", "off"]))
+        .success();
+    let v: serde_json::Value = serde_json::from_str(&off.stdout).unwrap();
+    assert_eq!(v["stability"], "off");
+    assert!(v["terms"][0]["frequency_stability"].is_null());
+    let e = naff
+        .run(&two_tones_x(&["--stability", "sometimes"]))
+        .failure(2);
+    assert!(e.contains("unknown stability test `sometimes`"), "{e}");
+    let e = naff
+        .run(&two_tones_x(&["--min-separation", "40"]))
+        .failure(2);
+    assert!(e.contains("--min-separation must be in [0.05, 16]"), "{e}");
+
+    // 64 samples, default options: no error about the default term count.
+    let mut text = String::from("x\n");
+    for n in 0..64 {
+        let n = n as f64;
+        text += &format!("{:.17e}\n", (0.31 * std::f64::consts::TAU * n + 0.2).cos());
+    }
+    naff.write("short.csv", text);
+    let out = naff
+        .run(&[
+            "decompose",
+            "short.csv",
+            "--dt",
+            "1",
+            "-c",
+            "x",
+            "-f",
+            "json",
+        ])
+        .success();
+    let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
+    assert_eq!(v["terms"].as_array().unwrap().len(), 1, "{v}");
+    assert!((v["terms"][0]["frequency_cycles"].as_f64().unwrap() - 0.31).abs() < 1e-12);
+}
