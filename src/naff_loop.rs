@@ -67,6 +67,10 @@ const MIN_CLUSTER_ENERGY_RATIO: f64 = 0.25;
 /// sample modulus for complex input, twice it for the cosine amplitude of real input).
 const AMPLITUDE_BOUND_FACTOR: f64 = 2.0;
 
+/// The largest sharpness `(E''/E) / 2G''(0)` of a peak taken for a line (1 for a lone
+/// line; see [`Search::is_side_lobe`]).
+const MAX_LINE_SHARPNESS: f64 = 2.0;
+
 /// The smallest distance from 0 or Nyquist at which a real line is fitted as a pair of
 /// functions, in resolution bins, whatever the resolution rule.
 const MIN_EDGE_ZONE_BINS: f64 = 0.02;
@@ -302,6 +306,8 @@ pub(crate) fn run(naff: &Naff, series: &Series, max_terms: usize) -> Result<Deco
 struct Candidate {
     found: Found,
     energy: f64,
+    /// `E''/E` at the peak over that of a lone line, `2G''(0)`: about 1 for a line.
+    sharpness: f64,
 }
 
 /// One decomposition: the series, its projector and the rules in rad per sample.
@@ -321,6 +327,8 @@ struct Search<'a> {
     lobe: f64,
     /// The largest amplitude a term may have.
     amplitude_bound: f64,
+    /// `E''/E` at the peak of a lone line, `2G''(0)` (rad per sample)⁻².
+    line_sharpness: f64,
 }
 
 impl<'a> Search<'a> {
@@ -346,6 +354,7 @@ impl<'a> Search<'a> {
             edge_zone: (0.5 * separation_bins).max(MIN_EDGE_ZONE_BINS) * bin,
             lobe: 2.0 * (opts.window_order() as f64 + 1.0) * bin,
             amplitude_bound: AMPLITUDE_BOUND_FACTOR * largest_modulus,
+            line_sharpness: 2.0 * window.overlap_jet(crate::jet::Jet::variable(0.0)).d2,
         }
     }
 
@@ -387,6 +396,7 @@ impl<'a> Search<'a> {
                 projection: phi.value(),
             },
             energy: energy(self.window, true, psi, edge).v,
+            sharpness: 1.0,
         }
     }
 
@@ -420,6 +430,7 @@ impl<'a> Search<'a> {
                     projection: r.data_projection,
                 },
                 energy: r.energy,
+                sharpness: r.sharpness / self.line_sharpness,
             }
         };
         if !self.real {
@@ -468,6 +479,24 @@ impl<'a> Search<'a> {
             }
             None => candidate,
         }
+    }
+
+    /// Whether the candidate's peak is sharper than a line's can be: `E''/E` at the peak
+    /// more than [`MAX_LINE_SHARPNESS`] times that of a lone line, `2G''(0)`. A line, even
+    /// in noise, has the curvature of the window's main lobe (the windowed spectrum of
+    /// noise is as smooth as the kernel: a noise peak measures ~0.75); a side lobe is
+    /// about a bin wide and measures 3–8. Real candidates near the band edges, where the
+    /// mirror image bends the peak, and the rectangular window, whose side lobes are as
+    /// wide as its main lobe, are not judged.
+    fn is_side_lobe(&self, candidate: &Candidate) -> bool {
+        if self.naff.options().window_order() == 0 {
+            return false;
+        }
+        let w = candidate.found.omega;
+        if self.real && (w < 2.0 * self.lobe || w > PI - 2.0 * self.lobe) {
+            return false;
+        }
+        candidate.sharpness > MAX_LINE_SHARPNESS
     }
 
     /// The term closest to `omega` within the resolution rule, if any.
@@ -541,7 +570,7 @@ impl<'a> Search<'a> {
         // The number of terms at the last clean-up re-refinement (see below).
         let mut cleaned_at = None;
         let mut rejections = 0;
-        let max_rejections = 4 * max_terms + 16;
+        let max_rejections = 2 * max_terms + 8;
         let first_accept = if opts.max_refinement_iterations == 0 {
             FINAL_ACCEPT_BINS
         } else {
@@ -597,6 +626,21 @@ impl<'a> Search<'a> {
                 break;
             }
             let peak_omega = spectrum.bin_omega(m);
+            if self.is_side_lobe(&candidate) {
+                // Narrower than a line can be: the side lobe of an unresolved blend or of a
+                // misfit, not a line of its own.
+                self.exclude(&mut spectrum, None, peak_omega);
+                spectrum.exclude(
+                    candidate.found.omega - 0.5 * self.min_separation,
+                    candidate.found.omega + 0.5 * self.min_separation,
+                );
+                rejections += 1;
+                if rejections > max_rejections {
+                    stop = StopReason::Unresolved;
+                    break;
+                }
+                continue;
+            }
             if let Some(j) = neighbour {
                 // Not a new term: a blend with term j (close line, drift or modulation).
                 blends[j] += 1;

@@ -410,6 +410,8 @@ pub(crate) struct Refined {
     pub data_projection: Complex64,
     /// The energy of the residual at ω.
     pub energy: f64,
+    /// `E''/E` at ω: the sharpness of the peak (`2G''(0)` for a lone line).
+    pub sharpness: f64,
 }
 
 /// Search interval and starting point for one refinement, rad per sample.
@@ -458,6 +460,7 @@ pub(crate) fn maximize(
                 omega: next,
                 data_projection: phi.taylor(taken),
                 energy: e.v + taken * (e.d1 + 0.5 * taken * e.d2),
+                sharpness: e.d2 / e.v,
             };
         }
         omega = next;
@@ -470,10 +473,12 @@ pub(crate) fn maximize(
         re: phi.re - model.re,
         im: phi.im - model.im,
     };
+    let e = energy(window, real, psi, omega);
     Refined {
         omega,
         data_projection: phi.value(),
-        energy: energy(window, real, psi, omega).v,
+        energy: e.v,
+        sharpness: e.d2 / e.v,
     }
 }
 

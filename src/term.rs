@@ -141,7 +141,8 @@ pub enum StopReason {
     DataExhausted,
     /// Every sample is zero: there is nothing to decompose.
     ZeroSeries,
-    /// Every remaining peak lies within the resolution of a term already found.
+    /// Every remaining peak lies within the resolution of a term already found, or is the
+    /// side lobe of one (narrower than a line).
     Unresolved,
 }
 
@@ -172,7 +173,7 @@ impl std::fmt::Display for StopReason {
             StopReason::ZeroSeries => write!(f, "the series is zero"),
             StopReason::Unresolved => write!(
                 f,
-                "every remaining peak is closer to a term than the resolution"
+                "every remaining peak is unresolved from a term (a blend or its side lobes)"
             ),
         }
     }

@@ -177,6 +177,8 @@ fn a_drifting_line_stays_one_line_whatever_the_term_count() {
                 .filter(|t| ((t.frequency_cycles() - mean) * len as f64).abs() < 2.0)
                 .count();
             assert_eq!(near, 1, "D = {drift}, K = {k:?}: {:?}", d.terms);
+            // The drift's side lobes are not lines: the two lines are the only terms.
+            assert!(d.terms.len() <= 2, "D = {drift}, K = {k:?}: {:?}", d.terms);
         }
     }
 }
@@ -208,6 +210,9 @@ fn lines_closer_than_the_resolution_are_one_flagged_term_unless_super_resolution
         .filter(|t| (bins(t) - bins(s)).abs() < 2.0)
         .count();
     assert_eq!(near, 1, "{:?}", d.terms);
+    // The blend's side lobes are not lines: the pair is the only term.
+    assert_eq!(d.terms.len(), 1, "{:?}", d.terms);
+    assert_eq!(d.stop_reason, StopReason::Unresolved);
     let super_resolved = Naff::builder()
         .max_terms(2)
         .min_separation(0.5)
@@ -561,5 +566,117 @@ proptest! {
                 k + extra, t.amplitude, u.amplitude
             );
         }
+    }
+}
+
+/// Turn-by-turn data of a tracked particle: the 2D Hénon map
+/// `x′ = x cos ω + (p + x²) sin ω, p′ = −x sin ω + (p + x²) cos ω`, for which
+/// `z = x − i·p` turns by `e^{+iω}`, over 250 turns with beam-position-monitor noise.
+/// The tune must not depend on the number of terms asked, and it must agree, within its
+/// uncertainty, with the tune of a long noiseless record of the same orbit.
+#[test]
+fn tune_of_a_short_noisy_henon_record_does_not_depend_on_the_term_count() {
+    let omega = TAU * 0.205;
+    let (c, s) = (omega.cos(), omega.sin());
+    let orbit = |x0: f64, turns: usize| {
+        let (mut x, mut p) = (x0, 0.0f64);
+        let mut out = Vec::with_capacity(turns);
+        for _ in 0..turns {
+            out.push((x, p));
+            let q = p + x * x;
+            (x, p) = (x * c + q * s, -x * s + q * c);
+        }
+        out
+    };
+    let long = {
+        let z: Vec<Complex64> = orbit(0.15, 8192)
+            .into_iter()
+            .map(|(x, p)| Complex64::new(x, -p))
+            .collect();
+        let d = default_decomposition(&Series::complex(z, 1.0, 0.0).unwrap());
+        strongest(&d.terms).frequency_cycles()
+    };
+    let mut rng = SplitMix(77);
+    let z: Vec<Complex64> = orbit(0.15, 250)
+        .into_iter()
+        .map(|(x, p)| Complex64::new(x + 1e-4 * rng.normal(), -(p + 1e-4 * rng.normal())))
+        .collect();
+    let series = Series::complex(z, 1.0, 0.0).unwrap();
+    let tune = |k: Option<usize>| {
+        let mut b = Naff::builder().stability(Stability::Window);
+        if let Some(k) = k {
+            b = b.max_terms(k);
+        }
+        let d = b.build(250).unwrap().decompose(&series).unwrap();
+        *strongest(&d.terms)
+    };
+    let reference = tune(Some(3));
+    let u = TAU * reference.frequency_uncertainty();
+    assert!(
+        (reference.frequency_cycles() - long).abs() < 3.0 * u / TAU,
+        "250 turns: {} ± {}, 8192 turns: {long}",
+        reference.frequency_cycles(),
+        u / TAU
+    );
+    for k in [Some(8), Some(20), Some(30), None] {
+        let t = tune(k);
+        let tolerance = 3.0
+            * t.frequency_uncertainty()
+                .max(reference.frequency_uncertainty());
+        assert!(
+            (t.frequency - reference.frequency).abs() < tolerance,
+            "K = {k:?}: {} against {} (tolerance {tolerance:e})",
+            t.frequency_cycles(),
+            reference.frequency_cycles()
+        );
+    }
+}
+
+/// A mean longitude, `exp(iλ)` with `λ = n t` plus small periodic perturbations, as a
+/// planet's from an N-body integration: one line of amplitude ~1 at `n`, whatever the
+/// number of terms asked.
+#[test]
+fn a_mean_longitude_stays_one_line_whatever_the_term_count() {
+    let len = 8192;
+    let dt = 2.5; // years
+    let n = TAU / 11.86; // rad/yr, Jupiter's mean motion
+    let (nu1, nu2) = (TAU / 883.0, TAU / 59.0); // great-inequality-like and synodic terms
+    let z: Vec<Complex64> = (0..len)
+        .map(|k| {
+            let t = k as f64 * dt;
+            let lambda = n * t + 0.3 + 3e-3 * (nu1 * t + 1.0).sin() + 4e-4 * (nu2 * t).sin();
+            Complex64::from_polar(1.0, lambda)
+        })
+        .collect();
+    let series = Series::complex(z, dt, 0.0).unwrap();
+    let resolution = TAU / (len as f64 * dt);
+    let mut first: Option<Term> = None;
+    for k in [3usize, 10, 30] {
+        let d = Naff::builder()
+            .max_terms(k)
+            .build(len)
+            .unwrap()
+            .decompose(&series)
+            .unwrap();
+        let s = *strongest(&d.terms);
+        assert!(
+            (s.frequency - n).abs() < 1e-3 * resolution,
+            "K = {k}: {s:?}"
+        );
+        assert!((s.amplitude - 1.0).abs() < 1e-5, "K = {k}: {s:?}");
+        let near = d
+            .terms
+            .iter()
+            .filter(|t| (t.frequency - n).abs() < 2.0 * resolution)
+            .count();
+        assert_eq!(near, 1, "K = {k}: {:?}", d.terms);
+        if let Some(f) = first {
+            assert!(
+                (s.frequency - f.frequency).abs()
+                    <= 1e-13 * n + 3.0 * f.frequency_sigma.max(s.frequency_sigma),
+                "K = {k}"
+            );
+        }
+        first.get_or_insert(s);
     }
 }
