@@ -1037,8 +1037,9 @@ mod tests {
         );
     }
 
-    // Regression (cargo fuzz, decomposition_json): the amplitude of a real series written
-    // as exponentials is doubled on reading, which could overflow to infinity.
+    // Regression (seen in review; the decomposition_json fuzz target checks it): the
+    // amplitude of a real series written as exponentials is doubled on reading, which
+    // could overflow to infinity.
     #[test]
     fn doubled_amplitude_overflow_is_an_error() {
         for key in ["amplitude", "amplitude_sigma"] {
@@ -1049,8 +1050,9 @@ mod tests {
         }
     }
 
-    // Regression (cargo fuzz, decomposition_json): a resolution 2π/(N·dt) that is not
-    // finite (N = 0, or a tiny dt) was written as null, which did not read back.
+    // Regression (seen in review; the decomposition_json fuzz target checks it): a
+    // resolution 2π/(N·dt) that is not finite (N = 0, or a tiny dt) was written as null,
+    // which did not read back.
     #[test]
     fn infinite_resolution_reads_back() {
         let mut d = sample();

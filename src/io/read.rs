@@ -712,8 +712,9 @@ mod tests {
         }
     }
 
-    // Regression (cargo fuzz, csv_reader): a record of blank fields (`,`) was skipped
-    // without moving the line cursor, so every later line number was one short.
+    // Regression (seen in review while fixing the next one; the csv_reader fuzz target
+    // checks it): a record of blank fields (`,`) was skipped without moving the line
+    // cursor, so every later line number was one short.
     #[test]
     fn blank_records_keep_line_numbers() {
         let s = src("t,x\n0,1\n,\n , \n\"\"\n1,abc\n");
@@ -775,8 +776,8 @@ mod tests {
         }
     }
 
-    // Regression (cargo fuzz, csv_reader): a time column spanning more than f64 holds
-    // gave dt = inf.
+    // Regression (seen in review; the csv_reader fuzz target checks it): a time column
+    // spanning more than f64 holds gave dt = inf.
     #[test]
     fn time_span_overflow_is_an_error() {
         let s = src("t\n-1e308\n0\n1e308\n");
