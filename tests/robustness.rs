@@ -680,3 +680,73 @@ fn a_mean_longitude_stays_one_line_whatever_the_term_count() {
         first.get_or_insert(s);
     }
 }
+
+/// A planet's eccentricity vector `e·exp(iϖ)` in a secular theory: the Laplace–Lagrange
+/// frequencies g1…g8 of the planets (arcsec/yr, Laskar 1990, Table 3; g3 and g4 a bin
+/// apart over this record, so unresolved) with Earth-like amplitudes, plus a forced
+/// short-period term and integration noise. The terms found with 3 terms asked are found
+/// again, within 3× their total uncertainty, with 8, 15 and 30 asked.
+#[test]
+fn secular_eccentricity_terms_do_not_move_with_the_term_count() {
+    let arcsec_per_year = TAU / (360.0 * 3600.0);
+    let g = [5.59, 7.45, 17.37, 17.92, 4.26, 28.22, 3.09, 0.67];
+    let amplitude = [
+        0.0187, 0.0163, 0.0278, 0.0080, 0.0044, 0.0019, 0.0012, 0.0006,
+    ];
+    let len = 8192;
+    let dt = 250.0; // years: 2.05 Myr
+    let mut rng = SplitMix(1990);
+    let phases: Vec<f64> = (0..8).map(|_| TAU * rng.uniform()).collect();
+    let z: Vec<Complex64> = (0..len)
+        .map(|k| {
+            let t = k as f64 * dt;
+            let secular: Complex64 = (0..8)
+                .map(|j| {
+                    Complex64::from_polar(amplitude[j], g[j] * arcsec_per_year * t + phases[j])
+                })
+                .sum();
+            secular
+                + Complex64::from_polar(2e-4, TAU * t / 1100.0)
+                + Complex64::new(1e-6 * rng.normal(), 1e-6 * rng.normal())
+        })
+        .collect();
+    let series = Series::complex(z, dt, 0.0).unwrap();
+    let decompose = |k: usize| {
+        Naff::builder()
+            .max_terms(k)
+            .stability(Stability::Window)
+            .build(len)
+            .unwrap()
+            .decompose(&series)
+            .unwrap()
+    };
+    let few = decompose(3);
+    for k in [8, 15, 30] {
+        let many = decompose(k);
+        for t in &few.terms {
+            let u = many
+                .terms
+                .iter()
+                .min_by(|a, b| {
+                    (a.frequency - t.frequency)
+                        .abs()
+                        .total_cmp(&(b.frequency - t.frequency).abs())
+                })
+                .unwrap();
+            let tolerance = 3.0 * t.frequency_uncertainty().max(u.frequency_uncertainty());
+            assert!(
+                (u.frequency - t.frequency).abs() <= tolerance,
+                "K = {k}: {} → {} rad/yr (tolerance {tolerance:e}; σ {:e}, stability {:?})",
+                t.frequency,
+                u.frequency,
+                t.frequency_sigma,
+                t.frequency_stability
+            );
+            let tolerance = 3.0 * t.amplitude_uncertainty().max(u.amplitude_uncertainty());
+            assert!(
+                (u.amplitude - t.amplitude).abs() <= tolerance,
+                "K = {k}: {t:?} → {u:?}"
+            );
+        }
+    }
+}
