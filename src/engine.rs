@@ -311,6 +311,14 @@ impl Naff {
                 min: MIN_SAMPLES,
             });
         }
+        let window_min = 2 * options.window_order as usize + 2;
+        if n_samples < window_min {
+            return Err(Error::WindowTooLong {
+                order: options.window_order,
+                len: n_samples,
+                min: window_min,
+            });
+        }
         let max = max_supported_terms(n_samples, options.window_order);
         if !options.max_terms_explicit {
             options.max_terms = options.max_terms.min(max);
@@ -327,11 +335,13 @@ impl Naff {
             Stability::Window => {
                 let mut o = options.clone();
                 o.stability = Stability::Off;
-                // The next order, or the previous one at the top of the range.
-                o.window_order = if o.window_order < 16 {
-                    o.window_order + 1
+                // The next order, or the previous one at the top of the range or when the
+                // next one would not fit in the series.
+                let next = o.window_order + 1;
+                o.window_order = if next <= 16 && n_samples >= 2 * next as usize + 2 {
+                    next
                 } else {
-                    o.window_order - 1
+                    o.window_order.saturating_sub(1)
                 };
                 o.min_separation_bins = options.min_separation_bins;
                 o.max_terms = o

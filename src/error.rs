@@ -26,6 +26,9 @@ pub enum Error {
         value: String,
         reason: &'static str,
     },
+    /// The window of this order spans more samples than the series has.
+    #[error("a window of order {order} needs at least {min} samples, the series has {len}")]
+    WindowTooLong { order: u32, len: usize, min: usize },
     /// More terms were requested than the data can support.
     #[error("{requested} terms requested, but {len} samples support at most {max}")]
     TooManyTerms {

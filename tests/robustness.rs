@@ -750,3 +750,43 @@ fn secular_eccentricity_terms_do_not_move_with_the_term_count() {
         }
     }
 }
+
+/// Found by the engine fuzz target: a window longer than a short series is a structured
+/// error, and huge samples give finite standard errors.
+#[test]
+fn fuzzed_engine_inputs() {
+    let e = Naff::builder()
+        .window_order(8)
+        .build(16)
+        .err()
+        .expect("an error");
+    assert!(e.to_string().contains("window"), "{e}");
+    assert!(Naff::builder().window_order(7).build(16).is_ok());
+    let x: Vec<f64> = [-6.677614145500822e153, -1.0474638392330504e-133]
+        .iter()
+        .copied()
+        .cycle()
+        .take(180)
+        .collect();
+    let d = Naff::builder()
+        .window_order(8)
+        .padding(6)
+        .polish(naff::Polish::Off)
+        .min_relative_amplitude(0.0)
+        .duplicate_tolerance(0.01)
+        .max_refinement_iterations(8)
+        .refinement_tolerance(1e-3)
+        .build(180)
+        .unwrap()
+        .decompose(&Series::real(x, 1e-110, -33000.0).unwrap())
+        .unwrap();
+    for t in &d.terms {
+        assert!(
+            t.amplitude_sigma.is_finite()
+                && t.phase_sigma.is_finite()
+                && t.frequency_sigma.is_finite(),
+            "{t:?}"
+        );
+    }
+    assert!(d.residual_rms.is_finite() && d.signal_rms.is_finite());
+}
