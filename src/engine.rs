@@ -296,6 +296,8 @@ pub struct Naff {
     /// The plan of the stability test: window order `p + 1` on `N` samples, or order `p`
     /// on `⌊N/2⌋` samples.
     stability_plan: Option<Box<Naff>>,
+    /// The polish's rectangular window, made on first use.
+    polish_plan: std::sync::OnceLock<crate::polish::PolishPlan>,
 }
 
 impl Naff {
@@ -385,6 +387,7 @@ impl Naff {
             frequency_noise_gain: s_w2n2 / (s_wn2 * s_wn2),
             amplitude_noise_gain: s_w2 / (len * len),
             stability_plan,
+            polish_plan: std::sync::OnceLock::new(),
         })
     }
 
@@ -428,6 +431,10 @@ impl Naff {
         Ok(d)
     }
 
+    pub(crate) fn polish_plan(&self) -> &crate::polish::PolishPlan {
+        self.polish_plan
+            .get_or_init(|| crate::polish::PolishPlan::new(self.n_samples))
+    }
     pub(crate) fn window(&self) -> &HannWindow {
         &self.window
     }

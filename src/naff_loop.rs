@@ -67,6 +67,11 @@ const MIN_CLUSTER_ENERGY_RATIO: f64 = 0.25;
 /// sample modulus for complex input, twice it for the cosine amplitude of real input).
 const AMPLITUDE_BOUND_FACTOR: f64 = 2.0;
 
+/// Significance within this factor of the floor is decided on an exact noise floor (the
+/// residual spectrum rebuilt by an FFT of the true residual), farther from it on the
+/// locally updated spectrum.
+const MARGINAL_SIGNIFICANCE: f64 = 3.0;
+
 /// The largest sharpness `(E''/E) / 2G''(0)` of a peak taken for a line (1 for a lone
 /// line; see [`Search::is_side_lobe`]).
 const MAX_LINE_SHARPNESS: f64 = 2.0;
@@ -579,16 +584,14 @@ impl<'a> Search<'a> {
 
         while found.len() < max_terms {
             let (mut m, mut peak) = spectrum.peak();
-            let mut noise = spectrum.noise_power();
-            if peak < 100.0 * leak || noise.sqrt() < 10.0 * leak {
-                // The far fields neglected by the local updates could fake this peak or
-                // the noise floor.
+            if peak < 100.0 * leak {
+                // The far fields neglected by the local updates could fake this peak.
                 spectrum.rebuild(naff.spectrum_plan(), window, &residual(series, &components));
                 spectrum.mark_rebuilt(&components);
                 leak = 0.0;
                 (m, peak) = spectrum.peak();
-                noise = spectrum.noise_power();
             }
+            let mut noise = spectrum.noise_power();
             if peak.is_nan() || peak <= 0.0 {
                 stop = if spectrum.has_exclusions() {
                     StopReason::Unresolved
@@ -603,16 +606,24 @@ impl<'a> Search<'a> {
                 break;
             }
             let candidate = self.candidate(&spectrum, m, &components, first_accept);
-            let snr = self.signal_to_noise(candidate.energy, noise);
+            let mut snr = self.signal_to_noise(candidate.energy, noise);
+            if snr < MARGINAL_SIGNIFICANCE * min_snr && noise.sqrt() < 10.0 * leak {
+                // A marginal decision on a noise floor that the neglected far fields could
+                // bias: measure it again on the spectrum of the true residual. (The
+                // candidate's own energy is exact: it comes from the data's projection.)
+                spectrum.rebuild(naff.spectrum_plan(), window, &residual(series, &components));
+                spectrum.mark_rebuilt(&components);
+                leak = 0.0;
+                noise = spectrum.noise_power();
+                snr = self.signal_to_noise(candidate.energy, noise);
+            }
             let neighbour = self.unresolved_from(&found, candidate.found.omega);
-            // A weak peak, or one inside the resolution of a term, may be the first-pass
-            // error of terms refined while later lines still leaked into them. Re-refine
-            // everything found so far, start again from the true residual, and look
-            // again; a real line survives this, an artefact does not.
-            if (snr < min_snr || neighbour.is_some())
-                && cleaned_at != Some(found.len())
-                && !found.is_empty()
-            {
+            // A peak inside the resolution of a term may be the first-pass error of terms
+            // refined while later lines still leaked into them. Re-refine everything found
+            // so far, start again from the true residual, and look again; a real line
+            // survives this, an artefact does not. (An insignificant peak needs no such
+            // check: the re-refinement after the search only lowers the residual.)
+            if neighbour.is_some() && cleaned_at != Some(found.len()) && !found.is_empty() {
                 cleaned_at = Some(found.len());
                 self.rerefine(&spectrum, &mut found, &mut components);
                 basis = Basis::rebuild(window, real, &found).unwrap_or(basis);
@@ -741,8 +752,13 @@ impl<'a> Search<'a> {
 
         let mut residual_samples = residual(series, &components);
         let mut polished = false;
-        if should_polish(opts.polish, series, &residual_samples) {
-            if let Some(better) = crate::polish::least_squares(series, &components) {
+        if should_polish(opts.polish, series, &residual_samples, || {
+            spectrum.rebuild(naff.spectrum_plan(), window, &residual_samples);
+            spectrum.is_white()
+        }) {
+            if let Some(better) =
+                crate::polish::least_squares(series, &components, naff.polish_plan())
+            {
                 components = better;
                 residual_samples = residual(series, &components);
                 polished = true;
@@ -1119,7 +1135,12 @@ impl<'a> Search<'a> {
 
 /// Whether the final least-squares polish applies: on request, or (auto) when the residual
 /// is above round-off and has no line left in it, i.e. looks like white noise.
-fn should_polish(polish: Polish, series: &Series, residual: &[Complex64]) -> bool {
+fn should_polish(
+    polish: Polish,
+    series: &Series,
+    residual: &[Complex64],
+    is_white: impl FnOnce() -> bool,
+) -> bool {
     match polish {
         Polish::Off => false,
         Polish::On => true,
@@ -1129,7 +1150,7 @@ fn should_polish(polish: Polish, series: &Series, residual: &[Complex64]) -> boo
                 Samples::Complex(z) => z.iter().map(|v| v.norm_sqr()).sum(),
             };
             let noise: f64 = residual.iter().map(|r| r.norm_sqr()).sum();
-            noise > 1e-20 * signal && crate::polish::is_white(residual)
+            noise > 1e-20 * signal && is_white()
         }
     }
 }

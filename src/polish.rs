@@ -9,7 +9,7 @@
 //! `D` and its derivatives (`Σ_n n_c^m e^{iΔ n_c} = N (−i)^m D^{(m)}(Δ)`), so each
 //! iteration costs one O(N) data projection per term.
 //!
-//! It is applied automatically only when the residual is white (see [`is_white`]) and above
+//! It is applied automatically only when the residual is white (see [`is_white_periodogram`]) and above
 //! round-off: with unmodelled lines left in the data, a rectangular fit would let their
 //! leakage bias the result, and the windowed estimate is the better one. It applies to
 //! complex input, and to real input as conjugate pairs of exponentials.
@@ -20,7 +20,6 @@ use crate::series::Series;
 use crate::window::HannWindow;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
-use rustfft::FftPlanner;
 use std::f64::consts::{PI, TAU};
 
 /// Gauss–Newton iterations at most.
@@ -31,24 +30,27 @@ const MIN_SIGNAL_TO_NOISE: f64 = 10.0;
 /// Margin above `ln M` for the largest normalised periodogram ordinate of white noise.
 const WHITENESS_MARGIN: f64 = 12.0;
 
-/// True when the periodogram of `residual` has no ordinate that white noise would be
-/// unlikely to produce: the largest Hann-windowed power over the mean is below
-/// `ln M + 12` (exponentially distributed ordinates: false alarm ≈ 6e-6).
-pub(crate) fn is_white(residual: &[Complex64]) -> bool {
-    let len = residual.len();
-    let fft_len = len.next_power_of_two();
-    let window = HannWindow::new(1, len);
-    let mut buffer = vec![Complex64::new(0.0, 0.0); fft_len];
-    for ((b, r), w) in buffer.iter_mut().zip(residual).zip(window.weights()) {
-        *b = r * w;
-    }
-    FftPlanner::<f64>::new()
-        .plan_fft_forward(fft_len)
-        .process(&mut buffer);
-    let power: Vec<f64> = buffer.iter().map(|c| c.norm_sqr()).collect();
-    let mean = power.iter().sum::<f64>() / fft_len as f64;
+/// True when a periodogram of `M` ordinates has none that white noise would be unlikely
+/// to produce: the largest power over the mean is below `ln M + 12` (exponentially
+/// distributed ordinates: false alarm ≈ 6e-6). The power is the residual's windowed,
+/// zero-padded spectrum ([`crate::spectrum::CoarseSpectrum::is_white`]).
+pub(crate) fn is_white_periodogram(power: &[f64]) -> bool {
+    let mean = power.iter().sum::<f64>() / power.len() as f64;
     let max = power.iter().cloned().fold(0.0, f64::max);
-    mean > 0.0 && max / mean < (fft_len as f64).ln() + WHITENESS_MARGIN
+    mean > 0.0 && max / mean < (power.len() as f64).ln() + WHITENESS_MARGIN
+}
+
+/// The rectangular window of the polish, made once per plan.
+pub(crate) struct PolishPlan {
+    rectangular: HannWindow,
+}
+
+impl PolishPlan {
+    pub fn new(len: usize) -> Self {
+        Self {
+            rectangular: HannWindow::new(0, len),
+        }
+    }
 }
 
 /// Which columns of the Jacobian a term contributes.
@@ -60,10 +62,14 @@ struct Unknowns {
 
 /// Jointly refits all complex terms by unweighted least squares; `None` when the fit does
 /// not converge or would move a frequency by more than half a resolution bin.
-pub(crate) fn least_squares(series: &Series, components: &[Component]) -> Option<Vec<Component>> {
-    let rectangular = HannWindow::new(0, series.len());
+pub(crate) fn least_squares(
+    series: &Series,
+    components: &[Component],
+    plan: &PolishPlan,
+) -> Option<Vec<Component>> {
+    let rectangular = &plan.rectangular;
     let projector = Projector::new(rectangular.weights(), series.samples());
-    weighted_least_squares(series, components, &rectangular, &projector)
+    weighted_least_squares(series, components, rectangular, &projector)
 }
 
 /// The same Gauss–Newton fit in the windowed inner product of `window` (whose weights

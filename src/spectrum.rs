@@ -354,6 +354,12 @@ impl CoarseSpectrum {
         }
     }
 
+    /// Whether the spectrum looks like that of white noise
+    /// ([`crate::polish::is_white_periodogram`]).
+    pub fn is_white(&self) -> bool {
+        crate::polish::is_white_periodogram(&self.power)
+    }
+
     /// Whether some frequencies have been excluded from the peak search.
     pub fn has_exclusions(&self) -> bool {
         self.masked.iter().any(|&m| m)
