@@ -252,7 +252,7 @@ pub struct AnalysisArgs {
     /// Cap on passes of iterative re-refinement (0 switches it off). By default, 20.
     #[arg(long, value_name = "N")]
     pub refine_iterations: Option<usize>,
-    /// Zero-padding factor of the coarse FFT, 1..=16. By default, 4.
+    /// Zero-padding factor of the coarse FFT, 1..=16. By default, 2.
     #[arg(long, value_name = "FACTOR")]
     pub padding: Option<usize>,
     /// Final least-squares polish. By default, auto.
