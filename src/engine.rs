@@ -409,6 +409,22 @@ impl Naff {
                 len: series.len(),
             });
         }
+        if let Some(origin) = self.options.phase_origin {
+            let samples_away = (origin - series.t0()) / series.dt();
+            if !samples_away.is_finite() {
+                return Err(Error::PhaseOriginTooFar {
+                    origin,
+                    t0: series.t0(),
+                    dt: series.dt(),
+                });
+            }
+        } else if !(series.t0() / series.dt()).is_finite() {
+            return Err(Error::PhaseOriginTooFar {
+                origin: 0.0,
+                t0: series.t0(),
+                dt: series.dt(),
+            });
+        }
         let mut d = crate::naff_loop::run(self, series, self.options.max_terms)?;
         if let Some(plan) = &self.stability_plan {
             // The comparison analysis looks for a few more terms than were found, so that

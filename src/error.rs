@@ -26,6 +26,10 @@ pub enum Error {
         value: String,
         reason: &'static str,
     },
+    /// The phase origin is so many time steps from the first sample that the count
+    /// overflows: phases there mean nothing.
+    #[error("the phase origin t = {origin:e} is too far from t0 = {t0:e} in steps of dt = {dt:e}")]
+    PhaseOriginTooFar { origin: f64, t0: f64, dt: f64 },
     /// The window of this order spans more samples than the series has.
     #[error("a window of order {order} needs at least {min} samples, the series has {len}")]
     WindowTooLong { order: u32, len: usize, min: usize },

@@ -87,8 +87,11 @@ impl CoarseSpectrum {
         let len = window.len();
         let fft_len = plan.fft_len;
         let real = matches!(samples, Samples::Real(_));
-        let half_width =
-            local_update_half_width_bins(window.order()) * fft_len.div_ceil(len).max(1);
+        // Never wider than half the spectrum: a local window that wraps around would
+        // subtract a component twice (and cost O(fft_len) per component and update).
+        let half_width = (local_update_half_width_bins(window.order())
+            * fft_len.div_ceil(len).max(1))
+        .min((fft_len - 1) / 2);
         let edge = TAU * (half_width as f64 + 0.5) / fft_len as f64;
         let edge_kernel = window
             .overlap(edge)

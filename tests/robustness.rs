@@ -789,4 +789,36 @@ fn fuzzed_engine_inputs() {
         );
     }
     assert!(d.residual_rms.is_finite() && d.signal_rms.is_finite());
+    // A phase origin 1e311 steps away is an error, not a NaN phase.
+    let far = Naff::builder()
+        .build(16)
+        .unwrap()
+        .decompose(&Series::real(vec![1.0; 16], 1e-308, -1000.0).unwrap());
+    assert!(
+        matches!(far, Err(naff::Error::PhaseOriginTooFar { .. })),
+        "{far:?}"
+    );
+    // A rectangular window on a short, padded record: quick (it took 7.6 s when the local
+    // spectrum updates wrapped around the whole spectrum).
+    let z: Vec<Complex64> = (0..146)
+        .map(|n| {
+            let n = n as f64;
+            (0..8)
+                .map(|k| Complex64::from_polar(1.0 / (1.0 + k as f64), 0.37 * k as f64 * n + 0.1))
+                .sum()
+        })
+        .collect();
+    let start = std::time::Instant::now();
+    let d = Naff::builder()
+        .window_order(0)
+        .padding(16)
+        .max_terms(16)
+        .min_relative_amplitude(1e-14)
+        .refinement_tolerance(1e-15)
+        .build(146)
+        .unwrap()
+        .decompose(&Series::complex(z, 1.0, 0.0).unwrap())
+        .unwrap();
+    assert!(!d.terms.is_empty());
+    eprintln!("rectangular N = 146: {:?}", start.elapsed());
 }
