@@ -1,4 +1,4 @@
-//! Criterion benches of the NAFF engine (issue 2, "Speed").
+//! Criterion benches of the NAFF engine (README, "Speed").
 //!
 //! Groups, all on deterministic signals (lines at integer combinations of three base
 //! frequencies, amplitudes 0.5^order, phases from a seeded SplitMix64; the construction of

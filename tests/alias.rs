@@ -1,4 +1,4 @@
-//! Two-sample alias recovery (issue 3): synthetic signals through the engine, the paper's
+//! Two-sample alias recovery: synthetic signals through the engine, the paper's
 //! Table P numbers, and the `naff alias` command line.
 
 use crate::util::naff_command;

@@ -1,4 +1,4 @@
-//! Proper-mode identification (issue 3) against the paper's Tables R, σ, ρ, K and η+iξ
+//! Proper-mode identification against the paper's Tables R, σ, ρ, K and η+iξ
 //! (Noyelles, Lemaître & Vienne 2008, Sect. 4.2), and the `naff identify` command line.
 
 use naff::identify::{Combination, IdentificationStatus, Identifier, ModeSet, TimeUnit};

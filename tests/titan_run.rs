@@ -1,4 +1,4 @@
-//! `naff titan run` through the library (issue 7): a shortened run that checks the shape
+//! `naff titan run` through the library: a shortened run that checks the shape
 //! of every output and a few physically meaningful numbers, and the full 9000-year run
 //! (ignored) against the paper's Table comptit.
 
@@ -398,7 +398,7 @@ fn run_too_short_for_a_free_mode_is_an_error_not_a_nan_period() {
     }
 }
 
-/// The issue's acceptance with the full theory: T_u, T_v, T_w within 0.2% of the paper's
+/// The full theory: T_u, T_v, T_w within 0.2% of the paper's
 /// numerical values (Table comptit) with `--ephemeris tass`. Measured: −0.103%, −0.153%,
 /// −0.125% (T_w was −0.23% before the reliability test took the stable −φw member).
 #[test]

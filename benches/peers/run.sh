@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Times naff against nafflib 2.1.1, sussix, PyNAFF and NAFFlib 1.x, interleaved, and prints
 # one table per case. See README.md here. Cases:
-#   noiseless   N = 65536, 30 lines, no noise, 30 complex terms asked (issue 2's case)
+#   noiseless   N = 65536, 30 lines, no noise, 30 complex terms asked
 #   noisy65536  N = 65536, 10 lines in complex white noise 40 dB below the strongest line,
 #               30 terms asked
 #   noisy1m     the same at N = 2^20 = 1048576 (PyNAFF and NAFFlib left out: minutes a call)

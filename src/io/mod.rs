@@ -1,4 +1,4 @@
-//! CSV input and output (issue 4): numeric columns in, decompositions out as a
+//! CSV input and output: numeric columns in, decompositions out as a
 //! paper-style table, CSV or JSON, and that JSON back in (for `naff alias`).
 //!
 //! - [`read_columns`] reads selected columns of a delimited file (`,` `;` tab or

@@ -68,7 +68,7 @@ pub enum LabelStatus {
 }
 
 /// Identification of one term as an integer combination of named fundamental frequencies
-/// (filled from the identifier of issue 3; every writer shows it when present).
+/// (filled by [`crate::identify`]; every writer shows it when present).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TermLabel {
     /// The verdict.

@@ -1,4 +1,4 @@
-//! PNG plots (issue 4): amplitude spectra with the extracted lines, and stacked time
+//! PNG plots: amplitude spectra with the extracted lines, and stacked time
 //! series. Every drawing function is generic over the plotters [`DrawingBackend`], so tests
 //! render into an in-memory bitmap; [`render_png`] writes a file.
 //!

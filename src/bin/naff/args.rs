@@ -407,7 +407,7 @@ pub fn step_progress_bar(show: bool, total_steps: u64) -> indicatif::ProgressBar
     bar
 }
 
-/// Identification of the terms against proper modes (the identifier of issue 3).
+/// Identification of the terms against proper modes (`naff::identify`).
 #[derive(clap::Args, Debug, Clone)]
 pub struct ModesArgs {
     /// Identify each term as an integer combination of the proper modes in FILE (.csv or

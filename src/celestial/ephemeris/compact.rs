@@ -2,8 +2,7 @@
 //! work on a fresh clone.
 //!
 //! Source: TASS1.7 (Vienne & Duriez 1995, A&A 297, 588; Duriez & Vienne 1997, A&A 324,
-//! 366, as distributed by IMCCE), Titan's terms with amplitude ≥ 1e-5 excluding dn, as
-//! tabulated in issue 6 of this project. The arguments are phase + frequency·t: the
+//! 366, as distributed by IMCCE), Titan's terms with amplitude ≥ 1e-5 excluding dn. The arguments are phase + frequency·t: the
 //! multipliers of the other satellites' long-period longitudes are dropped (their effect
 //! on these terms is below 1e-7). The dn series is replaced by its constant term.
 

@@ -1,4 +1,4 @@
-//! The d = d0 variant (issue 7, acceptance): Saturn's tidal potential with the distance
+//! The d = d0 variant: Saturn's tidal potential with the distance
 //! held at its mean value d0, the direction still following the orbit.
 //!
 //! In eq. (hamilton) of Noyelles, Lemaître & Vienne (2008) the distance enters only

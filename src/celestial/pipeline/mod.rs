@@ -292,7 +292,7 @@ impl Variable {
         }
     }
     /// Terms extracted: more than the paper prints (so that the printed ones are all
-    /// there), 30 for ρ as the issue asks.
+    /// there), 30 for ρ (Table rho prints 30 rows).
     pub fn n_terms(self) -> usize {
         match self {
             Variable::BigP => 8,

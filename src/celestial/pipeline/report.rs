@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use std::f64::consts::TAU;
 use std::fmt::Write as _;
 
-/// Relative amplitude difference above which a term is listed (issue 7: 5%).
+/// Relative amplitude difference above which a term is listed (5%).
 pub const AMPLITUDE_THRESHOLD: f64 = 0.05;
 
 /// A paper row and the run term matched to it.

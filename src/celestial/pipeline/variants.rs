@@ -1,4 +1,4 @@
-//! Variant runs (issue 7, acceptance): one modelling choice switched at a time, to show
+//! Variant runs: one modelling choice switched at a time, to show
 //! which choices move which figures of the comparison and decomposition tables.
 
 use super::report::match_rows;

@@ -149,7 +149,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     let decompose_s = clock.elapsed().as_secs_f64();
 
-    // The identifier of issue 3 (src/identify.rs), with --modes.
+    // The identifier (src/identify.rs), with --modes.
     let clock = Instant::now();
     let mut labels: Vec<Option<Vec<Option<naff::io::TermLabel>>>> =
         vec![None; decompositions.len()];
