@@ -409,18 +409,10 @@ impl Naff {
                 len: series.len(),
             });
         }
-        if let Some(origin) = self.options.phase_origin {
-            let samples_away = (origin - series.t0()) / series.dt();
-            if !samples_away.is_finite() {
-                return Err(Error::PhaseOriginTooFar {
-                    origin,
-                    t0: series.t0(),
-                    dt: series.dt(),
-                });
-            }
-        } else if !(series.t0() / series.dt()).is_finite() {
+        let origin = self.options.phase_origin.unwrap_or(0.0);
+        if !((origin - series.t0()) / series.dt()).is_finite() {
             return Err(Error::PhaseOriginTooFar {
-                origin: 0.0,
+                origin,
                 t0: series.t0(),
                 dt: series.dt(),
             });

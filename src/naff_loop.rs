@@ -34,9 +34,7 @@
 use crate::engine::{Naff, Polish};
 use crate::error::Result;
 use crate::orthogonal::{Degenerate, GramSchmidt};
-use crate::refine::{
-    energy, maximize, model_projection, synthesize, Bracket, ComplexJet, Component, Projector,
-};
+use crate::refine::{maximize, residual_energy, synthesize, Bracket, Component, Projector};
 use crate::series::{binary_exponent, ldexp, Samples, Series};
 use crate::spectrum::CoarseSpectrum;
 use crate::term::{
@@ -265,6 +263,23 @@ fn restart_spectrum(
     0.0
 }
 
+/// Rebuilds the coarse spectrum from an FFT of the true residual of `components`, keeping
+/// the cached local spectra; returns the far-field bound of the local updates, now zero.
+fn rebuild_spectrum(
+    spectrum: &mut CoarseSpectrum,
+    naff: &Naff,
+    series: &Series,
+    components: &[Component],
+) -> f64 {
+    spectrum.rebuild(
+        naff.spectrum_plan(),
+        naff.window(),
+        &residual(series, components),
+    );
+    spectrum.mark_rebuilt(components);
+    0.0
+}
+
 /// Decomposes `series` with at most `max_terms` terms: the data are scaled by a power of
 /// two to a largest sample in [1, 2), searched, and the amplitudes scaled back.
 pub(crate) fn run(naff: &Naff, series: &Series, max_terms: usize) -> Result<Decomposition> {
@@ -389,18 +404,13 @@ impl<'a> Search<'a> {
 
     /// The residual energy explained by the edge function at `edge` (0 or π).
     fn edge_candidate(&self, components: &[Component], edge: f64) -> Candidate {
-        let phi = self.projector.project(edge);
-        let model = model_projection(self.window, components, edge);
-        let psi = ComplexJet {
-            re: phi.re - model.re,
-            im: phi.im - model.im,
-        };
+        let (phi, e) = residual_energy(&self.projector, self.window, components, true, edge);
         Candidate {
             found: Found {
                 omega: edge,
                 projection: phi.value(),
             },
-            energy: energy(self.window, true, psi, edge).v,
+            energy: e.v,
             sharpness: 1.0,
         }
     }
@@ -544,13 +554,14 @@ impl<'a> Search<'a> {
         model < MIN_CLUSTER_ENERGY_RATIO * sum
     }
 
-    /// Frequencies around a rejected peak and the term it was too close to, excluded
-    /// from the search from now on.
-    fn exclude(&self, spectrum: &mut CoarseSpectrum, term: Option<f64>, peak: f64) {
+    /// Frequencies around a rejected peak (its coarse bin, so the search always moves on)
+    /// and, given as `(centre, half-width)`, around what made it no term, excluded from
+    /// the search from now on.
+    fn exclude(&self, spectrum: &mut CoarseSpectrum, around: Option<(f64, f64)>, peak: f64) {
         let padded = spectrum.bin_width();
         spectrum.exclude(peak - padded, peak + padded);
-        if let Some(w) = term {
-            spectrum.exclude(w - self.min_separation, w + self.min_separation);
+        if let Some((w, half_width)) = around {
+            spectrum.exclude(w - half_width, w + half_width);
         }
     }
 
@@ -583,12 +594,14 @@ impl<'a> Search<'a> {
         };
 
         while found.len() < max_terms {
+            if rejections > max_rejections {
+                stop = StopReason::Unresolved;
+                break;
+            }
             let (mut m, mut peak) = spectrum.peak();
             if peak < 100.0 * leak {
                 // The far fields neglected by the local updates could fake this peak.
-                spectrum.rebuild(naff.spectrum_plan(), window, &residual(series, &components));
-                spectrum.mark_rebuilt(&components);
-                leak = 0.0;
+                leak = rebuild_spectrum(&mut spectrum, naff, series, &components);
                 (m, peak) = spectrum.peak();
             }
             let mut noise = spectrum.noise_power();
@@ -611,9 +624,7 @@ impl<'a> Search<'a> {
                 // A marginal decision on a noise floor that the neglected far fields could
                 // bias: measure it again on the spectrum of the true residual. (The
                 // candidate's own energy is exact: it comes from the data's projection.)
-                spectrum.rebuild(naff.spectrum_plan(), window, &residual(series, &components));
-                spectrum.mark_rebuilt(&components);
-                leak = 0.0;
+                leak = rebuild_spectrum(&mut spectrum, naff, series, &components);
                 noise = spectrum.noise_power();
                 snr = self.signal_to_noise(candidate.energy, noise);
             }
@@ -640,27 +651,17 @@ impl<'a> Search<'a> {
             if self.is_side_lobe(&candidate) {
                 // Narrower than a line can be: the side lobe of an unresolved blend or of a
                 // misfit, not a line of its own.
-                self.exclude(&mut spectrum, None, peak_omega);
-                spectrum.exclude(
-                    candidate.found.omega - 0.5 * self.min_separation,
-                    candidate.found.omega + 0.5 * self.min_separation,
-                );
+                let around = (candidate.found.omega, 0.5 * self.min_separation);
+                self.exclude(&mut spectrum, Some(around), peak_omega);
                 rejections += 1;
-                if rejections > max_rejections {
-                    stop = StopReason::Unresolved;
-                    break;
-                }
                 continue;
             }
             if let Some(j) = neighbour {
                 // Not a new term: a blend with term j (close line, drift or modulation).
                 blends[j] += 1;
-                self.exclude(&mut spectrum, Some(found[j].omega), peak_omega);
+                let around = (found[j].omega, self.min_separation);
+                self.exclude(&mut spectrum, Some(around), peak_omega);
                 rejections += 1;
-                if rejections > max_rejections {
-                    stop = StopReason::Unresolved;
-                    break;
-                }
                 continue;
             }
             if let Some(f) = found
@@ -675,8 +676,11 @@ impl<'a> Search<'a> {
             found.push(candidate.found);
             blends.push(0);
             let newest = found.len() - 1;
-            let accepted = basis.push(window, &found).is_ok() && {
-                let trial = basis.solve(&found);
+            let trial = basis
+                .push(window, &found)
+                .ok()
+                .map(|()| basis.solve(&found));
+            if let Some(trial) = &trial {
                 let new_amplitude = amplitude(&trial[newest]);
                 let floor = opts.min_relative_amplitude * strongest.max(new_amplitude);
                 if new_amplitude < floor || new_amplitude == 0.0 {
@@ -688,23 +692,18 @@ impl<'a> Search<'a> {
                     blends.pop();
                     break;
                 }
-                if self.cancels(&trial, newest) {
-                    false
-                } else {
-                    strongest = strongest.max(new_amplitude);
+            }
+            match trial {
+                Some(trial) if !self.cancels(&trial, newest) => {
+                    strongest = strongest.max(amplitude(&trial[newest]));
                     components = trial;
-                    true
                 }
-            };
-            if !accepted {
-                self.reject_newest(&mut found, &mut blends, &mut basis, &mut components);
-                self.exclude(&mut spectrum, None, peak_omega);
-                rejections += 1;
-                if rejections > max_rejections {
-                    stop = StopReason::Unresolved;
-                    break;
+                _ => {
+                    self.reject_newest(&mut found, &mut blends, &mut basis, &mut components);
+                    self.exclude(&mut spectrum, None, peak_omega);
+                    rejections += 1;
+                    continue;
                 }
-                continue;
             }
             let before = (found.clone(), components.clone());
             if self.resolve_cluster(&mut found, &mut components) {

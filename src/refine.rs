@@ -426,6 +426,24 @@ pub(crate) struct Bracket {
     pub accept_bins: f64,
 }
 
+/// The data's projection `φ(ω)` and the energy `E(ω)` of the residual of `others` there,
+/// each with its first two derivatives.
+pub(crate) fn residual_energy(
+    projector: &Projector,
+    window: &HannWindow,
+    others: &[Component],
+    real: bool,
+    omega: f64,
+) -> (ComplexJet, Jet) {
+    let phi = projector.project(omega);
+    let model = model_projection(window, others, omega);
+    let psi = ComplexJet {
+        re: phi.re - model.re,
+        im: phi.im - model.im,
+    };
+    (phi, energy(window, real, psi, omega))
+}
+
 /// Finds the maximum of `E` in `bracket` by safeguarded Newton on `E'`.
 pub(crate) fn maximize(
     projector: &Projector,
@@ -439,13 +457,7 @@ pub(crate) fn maximize(
     let max_step = 0.25 * bin;
     let mut omega = bracket.start.clamp(bracket.lower, bracket.upper);
     for _ in 0..60 {
-        let phi = projector.project(omega);
-        let model = model_projection(window, others, omega);
-        let psi = ComplexJet {
-            re: phi.re - model.re,
-            im: phi.im - model.im,
-        };
-        let e = energy(window, real, psi, omega);
+        let (phi, e) = residual_energy(projector, window, others, real, omega);
         let mut step = if e.d2 < 0.0 {
             -e.d1 / e.d2
         } else {
@@ -467,13 +479,7 @@ pub(crate) fn maximize(
     }
     // Not converged (a flat or noisy maximum): the Taylor step is no longer small, so
     // the projection and the energy are evaluated where the search ended.
-    let phi = projector.project(omega);
-    let model = model_projection(window, others, omega);
-    let psi = ComplexJet {
-        re: phi.re - model.re,
-        im: phi.im - model.im,
-    };
-    let e = energy(window, real, psi, omega);
+    let (phi, e) = residual_energy(projector, window, others, real, omega);
     Refined {
         omega,
         data_projection: phi.value(),
