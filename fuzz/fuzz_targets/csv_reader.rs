@@ -1,4 +1,4 @@
-//! Arbitrary bytes as a CSV / whitespace table through `naff::io`'s reader.
+//! Arbitrary bytes as a CSV / whitespace table through `naff_io`'s reader.
 //!
 //! The first four bytes choose the options (delimiter, header, file name, selected
 //! columns, time tolerance); the rest is the file. Checked: no panic; on success, every
@@ -11,7 +11,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use naff::io::{
+use naff_io::{
     column_names, parse_number, read_columns, ColumnRef, CsvOptions, Delimiter, IoError, Source,
 };
 
@@ -123,7 +123,7 @@ fn check_columns(
     source: &Source,
     options: &CsvOptions,
     select: &[ColumnRef],
-    columns: &naff::io::Columns,
+    columns: &naff_io::Columns,
 ) {
     let rows = columns.n_rows();
     assert!(rows >= 2, "read_columns returned {rows} rows");

@@ -10,7 +10,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use naff::io::{parse_decompositions_json, write_json, LoadedDecomposition, Report, SeriesForm};
+use naff_io::{parse_decompositions_json, write_json, LoadedDecomposition, Report, SeriesForm};
 use naff::{Decomposition, StopReason};
 
 fuzz_target!(|data: &[u8]| {

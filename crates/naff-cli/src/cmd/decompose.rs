@@ -1,0 +1,216 @@
+//! `naff decompose`: a CSV series in, its quasi-periodic terms out (table, CSV or JSON).
+
+use crate::args::{show_progress, with_spinner, AnalysisArgs, InputArgs, ModesArgs};
+use crate::error::CliError;
+use naff::Decomposition;
+use naff_io::{unit_in_days, write_csv, write_json, write_table, Report, SeriesForm};
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+const EXAMPLES: &str = "\
+Examples:
+  naff decompose orbit.csv --time t --column x --terms 10
+  naff decompose orbit.csv --time t --re x --im y --format json -o terms.json
+  naff decompose sigma.dat --no-header --dt 0.05 --column 2 --series sin --time-unit years
+  naff decompose orbit.csv --time t --batch -c x -c y -c z --format csv
+  naff decompose rho.csv --time t -c rho --series sin --time-unit years --modes titan
+  cat orbit.csv | naff decompose - --time t --column x --timings";
+
+/// Output format.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// Aligned columns like the paper's tables.
+    Table,
+    /// Comma-separated, one row per term, metadata in `#` lines.
+    Csv,
+    /// One object per series (an array for several), every field named.
+    Json,
+}
+
+/// Form of the reported series.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SeriesArg {
+    /// Σ A cos(νt + φ) (real input).
+    Cos,
+    /// Σ A sin(νt + φ) (real input).
+    Sin,
+    /// Σ A exp(i(νt + φ)).
+    Exp,
+}
+
+impl From<SeriesArg> for SeriesForm {
+    fn from(s: SeriesArg) -> Self {
+        match s {
+            SeriesArg::Cos => SeriesForm::Cos,
+            SeriesArg::Sin => SeriesForm::Sin,
+            SeriesArg::Exp => SeriesForm::Exp,
+        }
+    }
+}
+
+/// Decompose a series into quasi-periodic terms by NAFF.
+#[derive(clap::Args, Debug)]
+#[command(after_help = EXAMPLES)]
+pub struct Args {
+    #[command(flatten)]
+    pub input: InputArgs,
+    #[command(flatten)]
+    pub analysis: AnalysisArgs,
+    /// Output format.
+    #[arg(short = 'f', long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Write to this file instead of standard output.
+    #[arg(short = 'o', long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Report a real series as cosines or sines, or any series as exponentials. By
+    /// default, cos for real input and exp for complex input.
+    #[arg(long, value_enum, value_name = "FORM")]
+    pub series: Option<SeriesArg>,
+    /// Table only: show periods in this unit (s, min, h, d, yr); needs a known
+    /// --time-unit.
+    #[arg(long, value_name = "UNIT", requires = "time_unit")]
+    pub period_unit: Option<String>,
+    #[command(flatten)]
+    pub modes: ModesArgs,
+    /// Decompose every --column, in parallel (one result per column).
+    #[arg(long)]
+    pub batch: bool,
+    /// Print the wall time of each stage (read, decompose, identify, write) to stderr.
+    #[arg(long)]
+    pub timings: bool,
+    /// No progress display.
+    #[arg(short = 'q', long)]
+    pub quiet: bool,
+}
+
+pub fn run(args: Args) -> Result<(), CliError> {
+    let builder = args.analysis.builder()?;
+    let labeller = args.modes.labeller(args.input.time_unit.as_deref())?;
+    if args.input.columns.len() > 1 && !args.batch {
+        return Err(CliError::usage(format!(
+            "{} columns given: add --batch to decompose them all, or give one --column",
+            args.input.columns.len()
+        )));
+    }
+    let complex = args.input.is_complex();
+    let form = args.series.map(SeriesForm::from);
+    if let Some(f) = form {
+        if complex && f != SeriesForm::Exp {
+            return Err(CliError::usage(
+                "--series cos|sin needs a real series; a complex one (--re/--im, --polar) is exp",
+            ));
+        }
+    }
+    let period_unit = match &args.period_unit {
+        None => None,
+        Some(p) => {
+            let time_unit = args.input.time_unit.as_deref().unwrap_or_default();
+            match (unit_in_days(time_unit), unit_in_days(p)) {
+                (Some(t), Some(q)) => Some((p.clone(), t / q)),
+                _ => {
+                    return Err(CliError::usage(format!(
+                        "--period-unit converts between s, min, h, d and yr; got --time-unit \
+                         {time_unit:?} and --period-unit {p:?}"
+                    )))
+                }
+            }
+        }
+    };
+
+    let clock = Instant::now();
+    let loaded = args.input.load(true)?;
+    let series = args.input.series(&loaded)?;
+    let read_s = clock.elapsed().as_secs_f64();
+
+    let clock = Instant::now();
+    let n = series[0].series.len();
+    let plan = builder
+        .build(n)
+        .map_err(|e| CliError::data(format!("{}: {e}", loaded.file)))?;
+    let progress = show_progress(args.quiet) && (series.len() > 1 || n >= 1 << 17);
+    let results: Vec<naff::Result<Decomposition>> = with_spinner(
+        progress,
+        format!("decomposing {} series of {n} samples", series.len()),
+        || {
+            if series.len() == 1 {
+                vec![plan.decompose(&series[0].series)]
+            } else {
+                let all: Vec<naff::Series> = series.iter().map(|s| s.series.clone()).collect();
+                plan.decompose_batch(&all)
+            }
+        },
+    );
+    let mut decompositions = Vec::with_capacity(results.len());
+    for (s, r) in series.iter().zip(results) {
+        decompositions.push(
+            r.map_err(|e| CliError::data(format!("{}: series {}: {e}", loaded.file, s.name)))?,
+        );
+    }
+    let decompose_s = clock.elapsed().as_secs_f64();
+
+    // The identifier (src/identify.rs), with --modes.
+    let clock = Instant::now();
+    let mut labels: Vec<Option<Vec<Option<naff_io::TermLabel>>>> = vec![None; decompositions.len()];
+    if let Some(labeller) = &labeller {
+        for ((l, d), s) in labels.iter_mut().zip(&decompositions).zip(&series) {
+            *l =
+                Some(labeller.labels(d).map_err(|e| {
+                    CliError::data(format!("{}: series {}: {e}", loaded.file, s.name))
+                })?);
+        }
+    }
+    let identify_s = clock.elapsed().as_secs_f64();
+
+    let clock = Instant::now();
+    let reports: Vec<Report<'_>> = series
+        .iter()
+        .zip(&decompositions)
+        .zip(&labels)
+        .map(|((s, d), l)| Report {
+            name: Some(s.name.clone()),
+            decomposition: d,
+            form: form.unwrap_or(SeriesForm::natural(d.kind)),
+            labels: l.as_deref(),
+            time_unit: args.input.time_unit.clone(),
+            period_unit: period_unit.clone(),
+        })
+        .collect();
+    write_output(args.output.as_ref(), |out| match args.format {
+        Format::Table => write_table(out, &reports),
+        Format::Csv => write_csv(out, &reports),
+        Format::Json => write_json(out, &reports),
+    })?;
+    let write_s = clock.elapsed().as_secs_f64();
+
+    if args.timings {
+        eprintln!("read: {read_s:.6}");
+        eprintln!("decompose: {decompose_s:.6}");
+        eprintln!("identify: {identify_s:.6}");
+        eprintln!("write: {write_s:.6}");
+    }
+    Ok(())
+}
+
+/// Runs `write` on the output file (created) or on standard output, buffered.
+pub fn write_output<F>(path: Option<&PathBuf>, write: F) -> Result<(), CliError>
+where
+    F: FnOnce(&mut dyn Write) -> Result<(), naff_io::IoError>,
+{
+    match path {
+        Some(p) => {
+            let file = std::fs::File::create(p)
+                .map_err(|e| CliError::data(format!("{}: {e}", p.display())))?;
+            let mut out = std::io::BufWriter::new(file);
+            write(&mut out)?;
+            out.flush()
+                .map_err(|e| CliError::data(format!("{}: {e}", p.display())))?;
+        }
+        None => {
+            let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+            write(&mut out)?;
+            out.flush()?;
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,187 @@
+//! `naff titan run`: the whole of Sects. 4.2 and 5 of Noyelles, Lemaître & Vienne (2008)
+//! (integration, decompositions, short periods, identification, tables, figures, report)
+//! through [`naff_titan::pipeline`].
+
+use crate::args::{show_progress, step_progress_bar};
+use crate::error::CliError;
+use naff_titan::pipeline::{self, EphemerisChoice, PipelineEvent, PipelineSettings};
+use naff_titan::rotation::run::{InitialConditionSettings, ObliquityFormula, RunSettings};
+use naff_titan::rotation::{DistanceFactor, FreeRotation, ModelVariants};
+use std::path::PathBuf;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Titan's orbit: `compact` (built-in TASS1.7 truncation) or `tass:DIR` (the full
+    /// TASS1.7 series read from DIR).
+    #[arg(long, default_value = "compact")]
+    ephemeris: String,
+    /// C/(MR²), Titan's normalised polar moment of inertia (the paper: 0.31, also 0.35).
+    #[arg(long = "c-mr2", default_value_t = 0.31)]
+    c_mr2: f64,
+    /// Output directory (samples, tables.txt, report.md, summary.json, PNG figures).
+    #[arg(long, default_value = "titan-run")]
+    out: PathBuf,
+    /// Reuse the integration written by `naff titan integrate` (or an earlier run's
+    /// `integration/`) in this directory instead of integrating.
+    #[arg(long)]
+    from: Option<PathBuf>,
+    /// Length of the run, years (shortened runs for tests; the paper: 9059.5584).
+    #[arg(long, default_value_t = 9059.5584)]
+    years: f64,
+    /// At most this many samples per decimation (the paper: 65536).
+    #[arg(long, default_value_t = 65536)]
+    max_samples: usize,
+    /// Free-rotation term: `derived` or `printed-tandomod` (variant runs).
+    #[arg(long, default_value = "derived")]
+    free_rotation: String,
+    /// Distance factor: `d0-over-d` or `printed-vsnc` ((d/d0)³ as printed; variant runs).
+    #[arg(long, default_value = "d0-over-d")]
+    distance_factor: String,
+    /// Hold Saturn's distance at d0 (the d = d0 variant: the factor (d0/d)³ becomes 1,
+    /// Saturn's direction still follows the orbit).
+    #[arg(long)]
+    constant_distance: bool,
+    /// K0: `with-inclination` or `printed-kzero` (variant runs).
+    #[arg(long, default_value = "with-inclination")]
+    k0_formula: String,
+    /// Floor of the σ-based identification tolerance for long-period terms, rad/yr (each
+    /// term is matched within 3σ of its formal error and window shift).
+    #[arg(long, default_value_t = PipelineSettings::default().identify_tolerance_rad_per_year)]
+    identify_tolerance: f64,
+    /// Also run the variants (printed (d/d0)³, printed free-rotation term, printed K0,
+    /// initial offsets, and the other ephemeris when --variants-tass DIR is given or the
+    /// run uses tass) and add "which choices move which figures" to report.md.
+    #[arg(long)]
+    variants: bool,
+    /// The TASS1.7 directory for the compact ↔ tass variant.
+    #[arg(long)]
+    variants_tass: Option<PathBuf>,
+    /// Skip the figures.
+    #[arg(long)]
+    no_figures: bool,
+    /// Print only the timing summary.
+    #[arg(long)]
+    quiet: bool,
+}
+
+fn variants(args: &Args) -> Result<(ModelVariants, ObliquityFormula), CliError> {
+    let free_rotation = match args.free_rotation.as_str() {
+        "derived" => FreeRotation::Derived,
+        "printed-tandomod" => FreeRotation::PrintedTandomod,
+        s => {
+            return Err(CliError::usage(format!(
+                "--free-rotation: expected derived or printed-tandomod, got {s:?}"
+            )))
+        }
+    };
+    let distance_factor = match args.distance_factor.as_str() {
+        "d0-over-d" => DistanceFactor::D0OverD,
+        "printed-vsnc" => DistanceFactor::PrintedVsnC,
+        s => {
+            return Err(CliError::usage(format!(
+                "--distance-factor: expected d0-over-d or printed-vsnc, got {s:?}"
+            )))
+        }
+    };
+    let k0 = match args.k0_formula.as_str() {
+        "with-inclination" => ObliquityFormula::WithInclination,
+        "printed-kzero" => ObliquityFormula::PrintedKzero,
+        s => {
+            return Err(CliError::usage(format!(
+                "--k0-formula: expected with-inclination or printed-kzero, got {s:?}"
+            )))
+        }
+    };
+    Ok((
+        ModelVariants {
+            free_rotation,
+            distance_factor,
+        },
+        k0,
+    ))
+}
+
+pub fn run(args: Args) -> Result<(), CliError> {
+    let ephemeris =
+        EphemerisChoice::parse(&args.ephemeris).map_err(|e| CliError::usage(e.to_string()))?;
+    let (model_variants, k0) = variants(&args)?;
+    let settings = PipelineSettings {
+        ephemeris,
+        c_over_mr2: args.c_mr2,
+        run: RunSettings {
+            span_years: args.years,
+            max_samples: args.max_samples,
+            initial: InitialConditionSettings {
+                obliquity_formula: k0,
+                ..Default::default()
+            },
+            ..Default::default()
+        },
+        variants: model_variants,
+        constant_distance: args.constant_distance,
+        from_dir: args.from.clone(),
+        out_dir: Some(args.out.clone()),
+        figures: !args.no_figures,
+        identify_tolerance_rad_per_year: args.identify_tolerance,
+        ..Default::default()
+    };
+    settings
+        .validate()
+        .map_err(|e| CliError::usage(e.to_string()))?;
+
+    let bar = step_progress_bar(show_progress(args.quiet), settings.run.total_steps());
+    let quiet = args.quiet;
+    let output = pipeline::run(&settings, &mut |event| match event {
+        PipelineEvent::Integration(p) => bar.set_position(p.steps_done),
+        PipelineEvent::StageStarted(_) => {}
+        PipelineEvent::StageFinished {
+            stage,
+            seconds,
+            summary,
+        } => {
+            if stage == "integrate" {
+                bar.finish_and_clear();
+            }
+            if !quiet {
+                eprintln!("{stage:>10} {seconds:>7.2} s  {summary}");
+            }
+        }
+    })
+    .map_err(|e| CliError::data(e.to_string()))?;
+    if !quiet {
+        println!("{}", output.tables_text);
+    }
+    if args.variants {
+        if !quiet {
+            eprintln!("  variants  running one run per modelling choice…");
+        }
+        let started = std::time::Instant::now();
+        let results = pipeline::variants::run_variants(&settings, args.variants_tass.clone());
+        let section = pipeline::variants::variants_markdown(&output, &results);
+        let path = args.out.join("report.md");
+        let report = format!("{}\n{section}", output.report_markdown);
+        std::fs::write(&path, report)
+            .map_err(|e| CliError::data(format!("{}: {e}", path.display())))?;
+        if !quiet {
+            eprintln!(
+                "  variants {:>7.2} s  {} variant runs",
+                started.elapsed().as_secs_f64(),
+                results.len()
+            );
+            println!("{section}");
+        }
+    }
+    let t = &output.timings;
+    println!(
+        "naff titan run: integrate {:.2} s, decompose {:.2} s, recover {:.3} s, identify {:.2} s, plot {:.2} s; total {:.2} s; wrote {} ({} files)",
+        t.integrate,
+        t.decompose,
+        t.recover,
+        t.identify,
+        t.plot,
+        t.total,
+        args.out.display(),
+        output.files.len()
+    );
+    Ok(())
+}

@@ -1,0 +1,253 @@
+//! `naff alias`: two decimated samples of a Titan-like signal, as JSON files and as one
+//! CSV column.
+
+use crate::util::naff_command;
+use naff::{Decomposition, Naff, Series};
+use std::f64::consts::TAU;
+
+/// The paper's integration step (Sect. 4.2), years.
+const H_YEARS: f64 = 1.6e-4;
+/// Decimations of the two samples (Sect. 4.2: one point every 848, and every 864).
+const Q1: usize = 848;
+const Q2: usize = 864;
+const DAYS_PER_YEAR: f64 = 365.25;
+
+/// A real signal with a 15.95-day line, the free libration φu (2.09773 yr, Table P) and a
+/// constant, sampled every `q·h` from t = 0 with `n` points.
+fn titan_like(q: usize, n: usize, short_period_days: f64) -> Series {
+    let dt = q as f64 * H_YEARS;
+    let nu_short = TAU * DAYS_PER_YEAR / short_period_days;
+    let nu_u = TAU / 2.09773;
+    let x = (0..n)
+        .map(|i| {
+            let t = i as f64 * dt;
+            1.0 + 9.9514e-5 * (nu_u * t + 0.0133).cos() + 2.5104e-5 * (nu_short * t + 2.5133).cos()
+        })
+        .collect();
+    Series::real(x, dt, 0.0).unwrap()
+}
+
+fn decompose(s: &Series) -> Decomposition {
+    Naff::builder()
+        .max_terms(3)
+        .build(s.len())
+        .unwrap()
+        .decompose(s)
+        .unwrap()
+}
+
+/// Writes a decomposition the way `naff decompose --format json` does (with the extra
+/// fields the alias reader must tolerate).
+fn decompose_json(d: &Decomposition) -> serde_json::Value {
+    let terms: Vec<_> = d
+        .terms
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            serde_json::json!({
+                "index": i + 1,
+                "frequency": t.frequency,
+                "frequency_cycles": t.frequency / TAU,
+                "period": TAU / t.frequency,
+                "amplitude": t.amplitude,
+                "phase": t.phase,
+                "phase_deg": t.phase.to_degrees(),
+                "re": t.amplitude * t.phase.cos(),
+                "im": t.amplitude * t.phase.sin(),
+                "frequency_sigma": t.frequency_sigma,
+                "amplitude_sigma": t.amplitude_sigma,
+                "phase_sigma": t.phase_sigma,
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "name": "x",
+        "kind": "real",
+        "series": "cos",
+        "dt": d.dt,
+        "t0": d.t0,
+        "n_samples": d.n_samples,
+        "time_unit": "years",
+        "window_order": d.window_order,
+        "phase_origin": d.phase_origin,
+        "resolution": d.resolution(),
+        "stop_reason": {"code": "max_terms", "text": "maximum number of terms reached"},
+        "refinement": {"iterations": 1, "stop": "converged", "last_max_shift": 0.0},
+        "polished": d.polished,
+        "residual_rms": d.residual_rms,
+        "signal_rms": d.signal_rms,
+        "terms": terms,
+    })
+}
+#[test]
+fn cli_alias_two_json_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let n = 8192;
+    for (q, file) in [(Q1, "first.json"), (Q2, "second.json")] {
+        let d = decompose(&titan_like(q, n, 15.95));
+        std::fs::write(dir.path().join(file), decompose_json(&d).to_string()).unwrap();
+    }
+    let out = naff_command()
+        .current_dir(dir.path())
+        .args([
+            "alias",
+            "first.json",
+            "second.json",
+            "--format",
+            "json",
+            "--time-unit",
+            "years",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let lines = v["lines"].as_array().unwrap();
+    let short = lines.iter().find(|l| l["aliased"] == true).unwrap();
+    let days = short["period_days"].as_f64().unwrap();
+    assert!((days - 15.95).abs() / 15.95 < 1e-8, "{days}");
+    assert!(short["k1_residual"].as_f64().unwrap().abs() < 1e-6);
+    assert_eq!(short["k1"], -3);
+    assert!((v["shortest_period_days"].as_f64().unwrap() - 1.87008).abs() < 1e-5);
+    assert_eq!(v["branches_indistinguishable"], true);
+    // The table form names the validity limit.
+    let out = naff_command()
+        .current_dir(dir.path())
+        .args(["alias", "first.json", "second.json", "--time-unit", "years"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("|ν(h2 − h1)| < 1/2"), "{text}");
+    assert!(text.contains("15.95000000"), "{text}");
+}
+#[test]
+fn cli_alias_csv_with_two_decimations_then_identify() {
+    // One CSV on the grid of step 16h; decimations 53 and 54 give the paper's 848h, 864h.
+    // The short line is λ6 itself (Table "Proper modes": 143.92404729 rad/yr).
+    let dir = tempfile::tempdir().unwrap();
+    let grid = 16.0 * H_YEARS;
+    let n_points = 2048;
+    let rows = 54 * n_points;
+    let lambda6 = 143.92404729;
+    let nu_u = TAU / 2.09773;
+    let mut csv = String::from("t,x\n");
+    for i in 0..rows {
+        let t = i as f64 * grid;
+        let x = 1.0 + 1e-4 * (nu_u * t + 0.3).cos() + 2.5e-5 * (lambda6 * t + 2.5).cos();
+        csv.push_str(&format!("{t:e},{x:e}\n"));
+    }
+    std::fs::write(dir.path().join("p.csv"), csv).unwrap();
+    let out = naff_command()
+        .current_dir(dir.path())
+        .args([
+            "alias",
+            "--csv",
+            "p.csv",
+            "--column",
+            "x",
+            "--decimations",
+            "53,54",
+        ])
+        .args([
+            "--dt",
+            &grid.to_string(),
+            "--max-terms",
+            "3",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::write(dir.path().join("alias.json"), &out.stdout).unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!((v["h1"].as_f64().unwrap() - 848.0 * H_YEARS).abs() < 1e-15);
+    let short = v["lines"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["aliased"] == true)
+        .unwrap();
+    let nu = short["frequency"].as_f64().unwrap();
+    assert!((nu - lambda6).abs() / lambda6 < 1e-8, "{nu}");
+    // The recovered frequencies go straight into the identifier.
+    let out = naff_command()
+        .current_dir(dir.path())
+        .args([
+            "identify",
+            "alias.json",
+            "--modes",
+            "titan",
+            "--tolerance",
+            "1e-6",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let labels: Vec<&str> = v["terms"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["combination"].as_str().unwrap_or("unidentified"))
+        .collect();
+    assert!(labels.contains(&"λ6"), "{labels:?}");
+    assert!(labels.contains(&"φu"), "{labels:?}");
+    assert!(labels.contains(&"constant"), "{labels:?}");
+}
+#[test]
+fn cli_alias_errors_are_one_line_with_exit_codes() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("bad.json"),
+        r#"{"dt": 1.0, "terms": [{"frequency": 1.0}]}"#,
+    )
+    .unwrap();
+    let out = naff_command()
+        .current_dir(dir.path())
+        .args(["alias", "bad.json", "bad.json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("bad.json, decomposition 1, term 1: missing number `amplitude`"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1);
+    let out = naff_command()
+        .current_dir(dir.path())
+        .args([
+            "alias",
+            "--csv",
+            "x.csv",
+            "--column",
+            "x",
+            "--decimations",
+            "848,848",
+            "--dt",
+            "1",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

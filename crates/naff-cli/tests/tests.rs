@@ -1,0 +1,7 @@
+//! Tests of the `naff` binary: each runs the built executable in a temporary directory.
+mod cli;
+mod cli_alias;
+mod cli_analytic;
+mod cli_identify;
+mod cli_rotation;
+mod util;

@@ -1,0 +1,8 @@
+//! The Titan model's integration tests, one module per area.
+mod analytic;
+mod ephemeris;
+mod identify;
+mod ode;
+mod rotation;
+mod titan_run;
+mod util;

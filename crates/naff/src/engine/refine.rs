@@ -1,0 +1,543 @@
+//! Frequency refinement to machine precision.
+//!
+//! For a residual `r = f − Σ_{j≠k} (terms)`, the next frequency maximises the windowed
+//! energy of `r` projected on the term's own basis: `E(ν) = |ψ(ν)|²` for complex input,
+//! with `ψ(ν) = ⟨r, e^{iνt}⟩_χ`, and `E(ν) = c²/C + s²/S` for real input (the projection on
+//! `{cos νt, sin νt}`, whose windowed Gram matrix is `diag(C, S)`). `ψ` is computed as
+//! the projection of the data minus the closed-form overlaps of the other terms
+//! ([`crate::engine::window::HannWindow::overlap`]), so only the data sum is O(N).
+//!
+//! The maximum is found as the root of `dE/dν` by safeguarded Newton, with `E'` and `E''`
+//! exact (forward-mode differentiation of the data sums and of the kernel). Maximising
+//! `E` by comparing its values (golden section, parabolas) stalls at `√ε` relative,
+//! because `E` is flat to second order at its peak; its derivative is not.
+
+use crate::engine::jet::Jet;
+use crate::engine::window::HannWindow;
+use crate::series::Samples;
+use crate::term::phase_advance;
+use num_complex::Complex64;
+use std::f64::consts::TAU;
+
+/// A complex value with its first two derivatives.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct ComplexJet {
+    pub re: Jet,
+    pub im: Jet,
+}
+
+impl ComplexJet {
+    pub fn value(&self) -> Complex64 {
+        Complex64::new(self.re.v, self.im.v)
+    }
+    /// The value at `x + h` from the second-order Taylor series at `x`.
+    pub fn taylor(&self, h: f64) -> Complex64 {
+        Complex64::new(
+            self.re.v + h * (self.re.d1 + 0.5 * h * self.re.d2),
+            self.im.v + h * (self.im.d1 + 0.5 * h * self.im.d2),
+        )
+    }
+}
+
+/// The windowed projections of one series, `φ(ω) = (1/N) Σ w_n f_n e^{−iω n_c}` with its
+/// first two derivatives in ω (rad per sample).
+pub(crate) struct Projector {
+    len: usize,
+    half: f64,
+    block: usize,
+    /// `g_n = w_n f_n / N` (real parts).
+    re: Vec<f64>,
+    /// Imaginary parts, for complex input.
+    im: Option<Vec<f64>>,
+}
+
+impl Projector {
+    /// Projector of `samples` weighted by `weights` (which must have the same length).
+    pub fn new(weights: &[f64], samples: &Samples) -> Self {
+        let len = weights.len();
+        let half = 0.5 * (len as f64 - 1.0);
+        let inv = 1.0 / len as f64;
+        let (re, im) = match samples {
+            Samples::Real(x) => (
+                x.iter().zip(weights).map(|(x, w)| x * w * inv).collect(),
+                None,
+            ),
+            Samples::Complex(z) => (
+                z.iter().zip(weights).map(|(z, w)| z.re * w * inv).collect(),
+                Some(z.iter().zip(weights).map(|(z, w)| z.im * w * inv).collect()),
+            ),
+        };
+        // Phasors are anchor × table, both from sin_cos of exactly reduced angles
+        // ([`phase_advance`]), so no error accumulates and none comes from the size of ω·n;
+        // a block near √N balances the two tables.
+        let block = ((len as f64).sqrt() as usize)
+            .next_power_of_two()
+            .clamp(16, 4096);
+        Self {
+            len,
+            half,
+            block,
+            re,
+            im,
+        }
+    }
+
+    /// `φ(ω)`, `φ'(ω)` and `φ''(ω)`.
+    pub fn project(&self, omega: f64) -> ComplexJet {
+        let b = self.block;
+        let mut table_re = vec![0.0; b];
+        let mut table_im = vec![0.0; b];
+        for j in 0..b {
+            let (s, c) = phase_advance(omega, j as f64).sin_cos();
+            table_re[j] = c;
+            table_im[j] = -s;
+        }
+        // Sums S_k = Σ g_k,n e^{−iω n_c}, k = 0, 1, 2, as (re, im).
+        let mut sums = [[0.0f64; 2]; 3];
+        let mut start = 0;
+        while start < self.len {
+            let end = (start + b).min(self.len);
+            let (s, c) = phase_advance(omega, start as f64 - self.half).sin_cos();
+            let anchor = (c, -s);
+            let part = accumulate(
+                anchor,
+                start as f64 - self.half,
+                &table_re[..end - start],
+                &table_im[..end - start],
+                &self.re[start..end],
+                self.im.as_ref().map(|im| &im[start..end]),
+            );
+            for k in 0..3 {
+                sums[k][0] += part[k][0];
+                sums[k][1] += part[k][1];
+            }
+            start = end;
+        }
+        // φ = S0, φ' = −i S1, φ'' = −S2.
+        ComplexJet {
+            re: Jet::new(sums[0][0], sums[1][1], -sums[2][0]),
+            im: Jet::new(sums[0][1], -sums[1][0], -sums[2][1]),
+        }
+    }
+}
+
+/// Width of the accumulator arrays; the compiler maps them onto SIMD registers.
+const LANES: usize = 4;
+
+/// `a·b + c` (not fused: `f64::mul_add` is a slow library call without FMA hardware).
+#[inline(always)]
+fn madd(a: f64, b: f64, c: f64) -> f64 {
+    a * b + c
+}
+
+#[inline(always)]
+fn lanes(x: &[f64], at: usize) -> &[f64; LANES] {
+    x[at..at + LANES].try_into().expect("a full chunk")
+}
+
+/// One block of `Σ_n n_c^k g_n e_n` (k = 0, 1, 2) with `e_n = anchor · table_j` and
+/// `n_c = first_index + j`; `gi` is `None` for real data. Returns `[re, im]` per k.
+/// The powers of `n_c` are formed on the fly: the loop then streams only `g` from memory.
+#[inline(always)]
+fn accumulate_body(
+    anchor: (f64, f64),
+    first_index: f64,
+    tr: &[f64],
+    ti: &[f64],
+    gr: &[f64],
+    gi: Option<&[f64]>,
+) -> [[f64; 2]; 3] {
+    let (ar, ai) = anchor;
+    let n = tr.len();
+    let full = n / LANES * LANES;
+    let mut acc_re = [[0.0f64; LANES]; 3];
+    let mut acc_im = [[0.0f64; LANES]; 3];
+    let mut index = [0.0f64; LANES];
+    for (l, x) in index.iter_mut().enumerate() {
+        *x = first_index + l as f64;
+    }
+    let zeros = [0.0f64; LANES];
+    let mut at = 0;
+    while at < full {
+        let (t_re, t_im) = (lanes(tr, at), lanes(ti, at));
+        let g_re = lanes(gr, at);
+        let g_im = match gi {
+            Some(gi) => lanes(gi, at),
+            None => &zeros,
+        };
+        let mut pr = [0.0; LANES];
+        let mut pi = [0.0; LANES];
+        for l in 0..LANES {
+            let er = madd(ar, t_re[l], -ai * t_im[l]);
+            let ei = madd(ar, t_im[l], ai * t_re[l]);
+            pr[l] = madd(g_re[l], er, -g_im[l] * ei);
+            pi[l] = madd(g_re[l], ei, g_im[l] * er);
+        }
+        for l in 0..LANES {
+            let (x, qr, qi) = (index[l], index[l] * pr[l], index[l] * pi[l]);
+            acc_re[0][l] += pr[l];
+            acc_im[0][l] += pi[l];
+            acc_re[1][l] += qr;
+            acc_im[1][l] += qi;
+            acc_re[2][l] = madd(x, qr, acc_re[2][l]);
+            acc_im[2][l] = madd(x, qi, acc_im[2][l]);
+            index[l] += LANES as f64;
+        }
+        at += LANES;
+    }
+    let mut out = [[0.0; 2]; 3];
+    for j in full..n {
+        let er = ar * tr[j] - ai * ti[j];
+        let ei = ar * ti[j] + ai * tr[j];
+        let (g_re, g_im) = (gr[j], gi.map_or(0.0, |gi| gi[j]));
+        let (pr, pi) = (g_re * er - g_im * ei, g_re * ei + g_im * er);
+        let x = first_index + j as f64;
+        out[0][0] += pr;
+        out[0][1] += pi;
+        out[1][0] += x * pr;
+        out[1][1] += x * pi;
+        out[2][0] += x * x * pr;
+        out[2][1] += x * x * pi;
+    }
+    for k in 0..3 {
+        out[k][0] += acc_re[k].iter().sum::<f64>();
+        out[k][1] += acc_im[k].iter().sum::<f64>();
+    }
+    out
+}
+
+/// The same sums with AVX2 + FMA intrinsics, four samples per register.
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn accumulate_avx2_fma(
+    anchor: (f64, f64),
+    first_index: f64,
+    tr: &[f64],
+    ti: &[f64],
+    gr: &[f64],
+    gi: Option<&[f64]>,
+) -> [[f64; 2]; 3] {
+    use std::arch::x86_64::*;
+    let n = tr.len();
+    assert!(ti.len() == n && gr.len() == n && gi.is_none_or(|g| g.len() == n));
+    let full = n / 4 * 4;
+    let ar = _mm256_set1_pd(anchor.0);
+    let ai = _mm256_set1_pd(anchor.1);
+    let step = _mm256_set1_pd(4.0);
+    let mut x = _mm256_setr_pd(
+        first_index,
+        first_index + 1.0,
+        first_index + 2.0,
+        first_index + 3.0,
+    );
+    let zero = _mm256_setzero_pd();
+    let (mut s0r, mut s0i, mut s1r, mut s1i, mut s2r, mut s2i) =
+        (zero, zero, zero, zero, zero, zero);
+    let mut at = 0;
+    while at < full {
+        // SAFETY: at + 4 <= full <= n for every slice (asserted above).
+        let t_re = _mm256_loadu_pd(tr.as_ptr().add(at));
+        let t_im = _mm256_loadu_pd(ti.as_ptr().add(at));
+        let g_re = _mm256_loadu_pd(gr.as_ptr().add(at));
+        let er = _mm256_fmsub_pd(ar, t_re, _mm256_mul_pd(ai, t_im));
+        let ei = _mm256_fmadd_pd(ar, t_im, _mm256_mul_pd(ai, t_re));
+        let (pr, pi) = match gi {
+            Some(gi) => {
+                let g_im = _mm256_loadu_pd(gi.as_ptr().add(at));
+                (
+                    _mm256_fmsub_pd(g_re, er, _mm256_mul_pd(g_im, ei)),
+                    _mm256_fmadd_pd(g_re, ei, _mm256_mul_pd(g_im, er)),
+                )
+            }
+            None => (_mm256_mul_pd(g_re, er), _mm256_mul_pd(g_re, ei)),
+        };
+        let qr = _mm256_mul_pd(x, pr);
+        let qi = _mm256_mul_pd(x, pi);
+        s0r = _mm256_add_pd(s0r, pr);
+        s0i = _mm256_add_pd(s0i, pi);
+        s1r = _mm256_add_pd(s1r, qr);
+        s1i = _mm256_add_pd(s1i, qi);
+        s2r = _mm256_fmadd_pd(x, qr, s2r);
+        s2i = _mm256_fmadd_pd(x, qi, s2i);
+        x = _mm256_add_pd(x, step);
+        at += 4;
+    }
+    let sum = |v: __m256d| -> f64 {
+        let mut lanes = [0.0f64; 4];
+        _mm256_storeu_pd(lanes.as_mut_ptr(), v);
+        lanes.iter().sum()
+    };
+    let mut out = [
+        [sum(s0r), sum(s0i)],
+        [sum(s1r), sum(s1i)],
+        [sum(s2r), sum(s2i)],
+    ];
+    if full < n {
+        let tail = accumulate_body(
+            anchor,
+            first_index + full as f64,
+            &tr[full..],
+            &ti[full..],
+            &gr[full..],
+            gi.map(|g| &g[full..]),
+        );
+        for k in 0..3 {
+            out[k][0] += tail[k][0];
+            out[k][1] += tail[k][1];
+        }
+    }
+    out
+}
+
+/// Dispatches to the widest kernel the CPU supports (checked once, then cached by std).
+fn accumulate(
+    anchor: (f64, f64),
+    first_index: f64,
+    tr: &[f64],
+    ti: &[f64],
+    gr: &[f64],
+    gi: Option<&[f64]>,
+) -> [[f64; 2]; 3] {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+        return unsafe { accumulate_avx2_fma(anchor, first_index, tr, ti, gr, gi) };
+    }
+    accumulate_body(anchor, first_index, tr, ti, gr, gi)
+}
+
+/// A term of the current model, in internal units (rad per sample, centred time).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Component {
+    /// `a · e^{iω n_c}`.
+    Exponential { omega: f64, a: Complex64 },
+    /// `α cos(ω n_c) + β sin(ω n_c)`.
+    Sinusoid { omega: f64, alpha: f64, beta: f64 },
+}
+
+impl Component {
+    pub fn omega(&self) -> f64 {
+        match *self {
+            Component::Exponential { omega, .. } | Component::Sinusoid { omega, .. } => omega,
+        }
+    }
+
+    /// `⟨component, e^{iνt}⟩_χ` at `ν`, closed form (value only).
+    pub fn projection_value(&self, window: &HannWindow, nu: f64) -> Complex64 {
+        match *self {
+            Component::Exponential { omega, a } => a * window.overlap(nu - omega),
+            Component::Sinusoid { omega, alpha, beta } => {
+                let minus = window.overlap(nu - omega);
+                let plus = window.overlap(nu + omega);
+                Complex64::new(0.5 * alpha * (minus + plus), -0.5 * beta * (minus - plus))
+            }
+        }
+    }
+
+    /// `⟨component, e^{iνt}⟩_χ` as a function of `ν` (with derivatives), closed form.
+    pub fn projection(&self, window: &HannWindow, nu: f64) -> ComplexJet {
+        match *self {
+            Component::Exponential { omega, a } => {
+                let g = window.overlap_jet(Jet::new(nu - omega, 1.0, 0.0));
+                ComplexJet {
+                    re: g.scale(a.re),
+                    im: g.scale(a.im),
+                }
+            }
+            Component::Sinusoid { omega, alpha, beta } => {
+                let minus = window.overlap_jet(Jet::new(nu - omega, 1.0, 0.0));
+                let plus = window.overlap_jet(Jet::new(nu + omega, 1.0, 0.0));
+                // cos → ½[G(ν−ω) + G(ν+ω)], sin → (1/2i)[G(ν−ω) − G(ν+ω)].
+                ComplexJet {
+                    re: (minus + plus).scale(0.5 * alpha),
+                    im: (minus - plus).scale(-0.5 * beta),
+                }
+            }
+        }
+    }
+}
+
+/// Sum of the closed-form projections of `components` at `nu`.
+pub(crate) fn model_projection(
+    window: &HannWindow,
+    components: &[Component],
+    nu: f64,
+) -> ComplexJet {
+    let mut acc = ComplexJet::default();
+    for c in components {
+        let p = c.projection(window, nu);
+        acc.re = acc.re + p.re;
+        acc.im = acc.im + p.im;
+    }
+    acc
+}
+
+/// Squared norm below which a real basis function counts as absent (at ν = 0 or π).
+const NORM_FLOOR: f64 = 1e-13;
+
+/// The energy criterion `E(ν)` from `ψ(ν)` (see the module docs).
+pub(crate) fn energy(window: &HannWindow, real: bool, psi: ComplexJet, nu: f64) -> Jet {
+    if !real {
+        return psi.re.square() + psi.im.square();
+    }
+    let g2 = window.overlap_jet(Jet::new(2.0 * nu, 2.0, 0.0));
+    let one = Jet::constant(1.0);
+    let cos_norm = (one + g2).scale(0.5);
+    let sin_norm = (one - g2).scale(0.5);
+    let c = psi.re;
+    let s = -psi.im;
+    // At ν = 0 only the cosine exists, at ν = π only one of the two (the sine for even N,
+    // in centred time): the vanishing one carries no energy.
+    let mut e = Jet::constant(0.0);
+    if cos_norm.v > NORM_FLOOR {
+        e = e + c.square() / cos_norm;
+    }
+    if sin_norm.v > NORM_FLOOR {
+        e = e + s.square() / sin_norm;
+    }
+    e
+}
+
+/// The outcome of one refinement.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Refined {
+    /// The frequency, rad per sample.
+    pub omega: f64,
+    /// The data projection `φ_f(ω)` (not the residual's).
+    pub data_projection: Complex64,
+    /// The energy of the residual at ω.
+    pub energy: f64,
+    /// `E''/E` at ω: the sharpness of the peak (`2G''(0)` for a lone line).
+    pub sharpness: f64,
+}
+
+/// Search interval and starting point for one refinement, rad per sample.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Bracket {
+    pub start: f64,
+    pub lower: f64,
+    pub upper: f64,
+    /// Stop when a Newton step is below this many resolution bins. Newton converges
+    /// quadratically, so the error after a step of `s` bins is `O(s²)`: 1e-10 gives
+    /// machine precision; the first pass may stop earlier because re-refinement follows.
+    pub accept_bins: f64,
+}
+
+/// The data's projection `φ(ω)` and the energy `E(ω)` of the residual of `others` there,
+/// each with its first two derivatives.
+pub(crate) fn residual_energy(
+    projector: &Projector,
+    window: &HannWindow,
+    others: &[Component],
+    real: bool,
+    omega: f64,
+) -> (ComplexJet, Jet) {
+    let phi = projector.project(omega);
+    let model = model_projection(window, others, omega);
+    let psi = ComplexJet {
+        re: phi.re - model.re,
+        im: phi.im - model.im,
+    };
+    (phi, energy(window, real, psi, omega))
+}
+
+/// Finds the maximum of `E` in `bracket` by safeguarded Newton on `E'`.
+pub(crate) fn maximize(
+    projector: &Projector,
+    window: &HannWindow,
+    others: &[Component],
+    real: bool,
+    bracket: Bracket,
+) -> Refined {
+    let bin = TAU / window.len() as f64;
+    let accept = bracket.accept_bins * bin;
+    let max_step = 0.25 * bin;
+    let mut omega = bracket.start.clamp(bracket.lower, bracket.upper);
+    for _ in 0..60 {
+        let (phi, e) = residual_energy(projector, window, others, real, omega);
+        let mut step = if e.d2 < 0.0 {
+            -e.d1 / e.d2
+        } else {
+            // Not concave here: move uphill by a fraction of a bin.
+            max_step.copysign(e.d1)
+        };
+        step = step.clamp(-max_step, max_step);
+        let next = (omega + step).clamp(bracket.lower, bracket.upper);
+        let taken = next - omega;
+        if taken.abs() <= accept {
+            return Refined {
+                omega: next,
+                data_projection: phi.taylor(taken),
+                energy: e.v + taken * (e.d1 + 0.5 * taken * e.d2),
+                sharpness: e.d2 / e.v,
+            };
+        }
+        omega = next;
+    }
+    // Not converged (a flat or noisy maximum): the Taylor step is no longer small, so
+    // the projection and the energy are evaluated where the search ended.
+    let (phi, e) = residual_energy(projector, window, others, real, omega);
+    Refined {
+        omega,
+        data_projection: phi.value(),
+        energy: e.v,
+        sharpness: e.d2 / e.v,
+    }
+}
+
+/// `Σ components(n)` at every sample, as (real parts, imaginary parts); for sinusoids
+/// only the real part is filled. Phasors are anchor × table, both from `sin_cos`, so the
+/// error does not grow with N.
+pub(crate) fn synthesize(components: &[Component], len: usize) -> (Vec<f64>, Vec<f64>) {
+    let half = 0.5 * (len as f64 - 1.0);
+    let block = ((len as f64).sqrt() as usize)
+        .next_power_of_two()
+        .clamp(16, 4096);
+    let mut out_re = vec![0.0; len];
+    let mut out_im = vec![0.0; len];
+    let mut table_re = vec![0.0; block];
+    let mut table_im = vec![0.0; block];
+    for c in components {
+        let (omega, coefficient, real) = match *c {
+            Component::Exponential { omega, a } => (omega, a, false),
+            // α cos + β sin = Re((α − iβ) e^{iω n_c}).
+            Component::Sinusoid { omega, alpha, beta } => {
+                (omega, Complex64::new(alpha, -beta), true)
+            }
+        };
+        for j in 0..block {
+            let (s, c) = phase_advance(omega, j as f64).sin_cos();
+            table_re[j] = c;
+            table_im[j] = s;
+        }
+        let mut start = 0;
+        while start < len {
+            let end = (start + block).min(len);
+            let a =
+                coefficient * Complex64::from_polar(1.0, phase_advance(omega, start as f64 - half));
+            let (ar, ai) = (a.re, a.im);
+            let m = end - start;
+            for ((o, tr), ti) in out_re[start..end]
+                .iter_mut()
+                .zip(&table_re[..m])
+                .zip(&table_im[..m])
+            {
+                *o += ar * tr - ai * ti;
+            }
+            if !real {
+                for ((o, tr), ti) in out_im[start..end]
+                    .iter_mut()
+                    .zip(&table_re[..m])
+                    .zip(&table_im[..m])
+                {
+                    *o += ar * ti + ai * tr;
+                }
+            }
+            start = end;
+        }
+    }
+    (out_re, out_im)
+}

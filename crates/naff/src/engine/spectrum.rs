@@ -1,0 +1,426 @@
+//! The coarse search: the strongest peak of the residual's windowed, zero-padded FFT.
+//!
+//! The FFT of the windowed data is taken once (realfft for real input, rustfft for complex
+//! input). When terms are found, the residual spectrum is updated exactly near each term,
+//! by subtracting the closed-form spectra of the terms ([`HannWindow::overlap`]), instead
+//! of redoing the FFT. Far from a term its kernel is below `~1e-6` (see
+//! [`local_update_half_width_bins`]) and is neglected; when a peak is so weak that this
+//! truncation could matter, the spectrum is rebuilt from an FFT of the true residual.
+
+use crate::engine::refine::Component;
+use crate::engine::window::{local_update_half_width_bins, HannWindow};
+use crate::series::Samples;
+use num_complex::Complex64;
+use realfft::{RealFftPlanner, RealToComplex};
+use rustfft::{Fft, FftPlanner};
+use std::f64::consts::TAU;
+use std::sync::{Arc, OnceLock};
+
+/// FFT plans for one series length and padding. The real and the complex plan are each
+/// made on first use, since a plan usually serves series of one kind only.
+pub(crate) struct SpectrumPlan {
+    fft_len: usize,
+    real: OnceLock<Arc<dyn RealToComplex<f64>>>,
+    complex: OnceLock<Arc<dyn Fft<f64>>>,
+}
+
+impl SpectrumPlan {
+    pub fn new(len: usize, padding: usize) -> Self {
+        Self {
+            fft_len: (len * padding).next_power_of_two(),
+            real: OnceLock::new(),
+            complex: OnceLock::new(),
+        }
+    }
+
+    fn real(&self) -> &Arc<dyn RealToComplex<f64>> {
+        self.real
+            .get_or_init(|| RealFftPlanner::<f64>::new().plan_fft_forward(self.fft_len))
+    }
+
+    fn complex(&self) -> &Arc<dyn Fft<f64>> {
+        self.complex
+            .get_or_init(|| FftPlanner::<f64>::new().plan_fft_forward(self.fft_len))
+    }
+}
+
+/// The cached spectrum of one component on the bins near its frequency.
+struct LocalKernel {
+    first_bin: usize,
+    /// Response per unit coefficient: for an exponential one array; for a sinusoid the
+    /// responses of `cos` and of `sin`.
+    unit: Vec<Complex64>,
+    unit_sin: Vec<Complex64>,
+    /// The coefficients already contained in `base`.
+    base: Complex64,
+    base_sin: f64,
+}
+
+/// The residual spectrum during the term search.
+pub(crate) struct CoarseSpectrum {
+    real: bool,
+    fft_len: usize,
+    len: usize,
+    /// Spectrum of the residual at the last FFT, uncentred: `Σ g_n e^{−iω_m n}`.
+    base: Vec<Complex64>,
+    /// Current residual spectrum and its power.
+    current: Vec<Complex64>,
+    power: Vec<f64>,
+    kernels: Vec<LocalKernel>,
+    half_width: usize,
+    /// Largest kernel value just outside the local windows.
+    edge_kernel: f64,
+    /// `(power, bin)` of the strongest bin of each block of `PEAK_BLOCK` bins.
+    block_peaks: Vec<(f64, usize)>,
+    /// Bins the peak search skips: peaks already judged unresolved from a term.
+    masked: Vec<bool>,
+}
+
+/// Bins per block of the peak index: a peak search rescans only the blocks that changed.
+const PEAK_BLOCK: usize = 256;
+
+/// Bins sampled for the noise estimate.
+const NOISE_SAMPLE_BINS: usize = 4096;
+
+impl CoarseSpectrum {
+    pub fn new(plan: &SpectrumPlan, window: &HannWindow, samples: &Samples) -> Self {
+        let len = window.len();
+        let fft_len = plan.fft_len;
+        let real = matches!(samples, Samples::Real(_));
+        // Never wider than half the spectrum: a local window that wraps around would
+        // subtract a component twice (and cost O(fft_len) per component and update).
+        let half_width = (local_update_half_width_bins(window.order())
+            * fft_len.div_ceil(len).max(1))
+        .min((fft_len - 1) / 2);
+        let edge = TAU * (half_width as f64 + 0.5) / fft_len as f64;
+        let edge_kernel = window
+            .overlap(edge)
+            .abs()
+            .max(window.overlap(edge * 1.01).abs());
+        let mut out = Self {
+            real,
+            fft_len,
+            len,
+            base: Vec::new(),
+            current: Vec::new(),
+            power: Vec::new(),
+            kernels: Vec::new(),
+            half_width,
+            edge_kernel,
+            block_peaks: Vec::new(),
+            masked: Vec::new(),
+        };
+        out.masked = vec![false; out.n_bins()];
+        let weighted: Vec<Complex64> = match samples {
+            Samples::Real(x) => x
+                .iter()
+                .zip(window.weights())
+                .map(|(x, w)| Complex64::new(x * w / len as f64, 0.0))
+                .collect(),
+            Samples::Complex(z) => z
+                .iter()
+                .zip(window.weights())
+                .map(|(z, w)| z * (w / len as f64))
+                .collect(),
+        };
+        out.rebuild_from(plan, &weighted);
+        out
+    }
+
+    fn n_bins(&self) -> usize {
+        if self.real {
+            self.fft_len / 2 + 1
+        } else {
+            self.fft_len
+        }
+    }
+
+    /// Frequency of bin `m`, rad per sample, in (−π, π].
+    pub fn bin_omega(&self, m: usize) -> f64 {
+        let w = TAU * m as f64 / self.fft_len as f64;
+        if w > std::f64::consts::PI {
+            w - TAU
+        } else {
+            w
+        }
+    }
+
+    /// Spacing of the padded bins, rad per sample.
+    pub fn bin_width(&self) -> f64 {
+        TAU / self.fft_len as f64
+    }
+
+    fn rebuild_from(&mut self, plan: &SpectrumPlan, weighted: &[Complex64]) {
+        if self.real {
+            let mut input = vec![0.0; self.fft_len];
+            for (i, v) in weighted.iter().enumerate() {
+                input[i] = v.re;
+            }
+            let fft = plan.real();
+            let mut output = fft.make_output_vec();
+            fft.process(&mut input, &mut output)
+                .expect("FFT buffers sized by the plan");
+            self.base = output;
+        } else {
+            let mut buffer = vec![Complex64::new(0.0, 0.0); self.fft_len];
+            buffer[..weighted.len()].copy_from_slice(weighted);
+            plan.complex().process(&mut buffer);
+            self.base = buffer;
+        }
+        self.current = self.base.clone();
+        self.power = self.current.iter().map(|c| c.norm_sqr()).collect();
+        self.block_peaks = (0..self.power.len().div_ceil(PEAK_BLOCK))
+            .map(|b| self.block_peak(b))
+            .collect();
+        for k in &mut self.kernels {
+            // The base now contains the component with its current coefficients;
+            // `update` records them.
+            k.base = Complex64::new(f64::NAN, f64::NAN);
+        }
+    }
+
+    /// Rebuilds the spectrum from an FFT of the true residual `weights · residual / N`.
+    pub fn rebuild(&mut self, plan: &SpectrumPlan, window: &HannWindow, residual: &[Complex64]) {
+        let weighted: Vec<Complex64> = residual
+            .iter()
+            .zip(window.weights())
+            .map(|(r, w)| r * (w / self.len as f64))
+            .collect();
+        self.rebuild_from(plan, &weighted);
+    }
+
+    /// Starts over from an FFT of the true residual, with the cached local spectra of
+    /// `components` recomputed (after their frequencies changed).
+    pub fn reset(
+        &mut self,
+        plan: &SpectrumPlan,
+        window: &HannWindow,
+        residual: &[Complex64],
+        components: &[Component],
+    ) {
+        self.kernels.clear();
+        self.rebuild(plan, window, residual);
+        for c in components {
+            self.add_component(window, c);
+        }
+        self.mark_rebuilt(components);
+        self.update(components);
+    }
+
+    /// Registers the cached local spectrum of a new component (appended last).
+    pub fn add_component(&mut self, window: &HannWindow, component: &Component) {
+        let omega = component.omega();
+        let centre = (omega.rem_euclid(TAU) / self.bin_width()).round() as i64;
+        let half = self.half_width as i64;
+        let (lo, hi) = if self.real {
+            (
+                (centre - half).max(0),
+                (centre + half).min(self.n_bins() as i64 - 1),
+            )
+        } else {
+            (centre - half, centre + half)
+        };
+        let centre_shift = 0.5 * (self.len as f64 - 1.0);
+        let mut unit = Vec::with_capacity((hi - lo + 1) as usize);
+        let mut unit_sin = Vec::new();
+        for m in lo..=hi {
+            let bin = m.rem_euclid(self.fft_len as i64) as usize;
+            let w = self.bin_omega(bin);
+            // Uncentred spectrum = e^{−iω c} × centred projection.
+            let phase = Complex64::from_polar(1.0, -w * centre_shift);
+            match *component {
+                Component::Exponential { omega, .. } => {
+                    let unit_component = Component::Exponential {
+                        omega,
+                        a: Complex64::new(1.0, 0.0),
+                    };
+                    unit.push(phase * unit_component.projection_value(window, w));
+                }
+                Component::Sinusoid { omega, .. } => {
+                    let c = Component::Sinusoid {
+                        omega,
+                        alpha: 1.0,
+                        beta: 0.0,
+                    };
+                    let s = Component::Sinusoid {
+                        omega,
+                        alpha: 0.0,
+                        beta: 1.0,
+                    };
+                    unit.push(phase * c.projection_value(window, w));
+                    unit_sin.push(phase * s.projection_value(window, w));
+                }
+            }
+        }
+        self.kernels.push(LocalKernel {
+            first_bin: lo.rem_euclid(self.fft_len as i64) as usize,
+            unit,
+            unit_sin,
+            base: Complex64::new(0.0, 0.0),
+            base_sin: 0.0,
+        });
+    }
+
+    /// Marks the current coefficients as contained in the base spectrum (after a rebuild).
+    pub fn mark_rebuilt(&mut self, components: &[Component]) {
+        for (k, c) in self.kernels.iter_mut().zip(components) {
+            let (a, b) = coefficients(c);
+            k.base = a;
+            k.base_sin = b;
+        }
+    }
+
+    /// Updates the residual spectrum for the current coefficients of `components` (the
+    /// same components, in the same order, as registered with `add_component`). Returns
+    /// the bound on the neglected far-field part, in amplitude.
+    pub fn update(&mut self, components: &[Component]) -> f64 {
+        let n_bins = self.n_bins();
+        // Restore the base on every window, then subtract the change of every component.
+        for k in &self.kernels {
+            for i in 0..k.unit.len() {
+                let bin = (k.first_bin + i) % self.fft_len;
+                if bin < n_bins {
+                    self.current[bin] = self.base[bin];
+                }
+            }
+        }
+        let mut leak = 0.0;
+        for (k, c) in self.kernels.iter().zip(components) {
+            let (a, b) = coefficients(c);
+            let da = a - k.base;
+            let db = b - k.base_sin;
+            leak += (da.norm() + db.abs()) * self.edge_kernel;
+            for i in 0..k.unit.len() {
+                let bin = (k.first_bin + i) % self.fft_len;
+                if bin >= n_bins {
+                    continue;
+                }
+                let mut delta = k.unit[i] * da;
+                if !k.unit_sin.is_empty() {
+                    delta += k.unit_sin[i] * db;
+                }
+                self.current[bin] -= delta;
+            }
+        }
+        let mut dirty = vec![false; self.block_peaks.len()];
+        for k in &self.kernels {
+            for i in 0..k.unit.len() {
+                let bin = (k.first_bin + i) % self.fft_len;
+                if bin < n_bins {
+                    self.power[bin] = self.current[bin].norm_sqr();
+                    dirty[bin / PEAK_BLOCK] = true;
+                }
+            }
+        }
+        for (b, d) in dirty.iter().enumerate() {
+            if *d {
+                self.block_peaks[b] = self.block_peak(b);
+            }
+        }
+        leak
+    }
+
+    fn block_peak(&self, block: usize) -> (f64, usize) {
+        let start = block * PEAK_BLOCK;
+        let end = (start + PEAK_BLOCK).min(self.power.len());
+        let mut best = (-1.0, start);
+        for (m, &p) in self.power[start..end].iter().enumerate() {
+            if p > best.0 && !self.masked[start + m] {
+                best = (p, start + m);
+            }
+        }
+        best
+    }
+
+    /// Excludes the frequencies in `[lower, upper]` (rad per sample) from the peak search.
+    pub fn exclude(&mut self, lower: f64, upper: f64) {
+        let width = self.bin_width();
+        let first = (lower / width).floor() as i64;
+        let last = (upper / width).ceil() as i64;
+        let n_bins = self.n_bins();
+        let mut blocks = Vec::new();
+        for m in first..=last.min(first + self.fft_len as i64) {
+            let bin = if self.real {
+                if m < 0 || m as usize >= n_bins {
+                    continue;
+                }
+                m as usize
+            } else {
+                m.rem_euclid(self.fft_len as i64) as usize
+            };
+            self.masked[bin] = true;
+            blocks.push(bin / PEAK_BLOCK);
+        }
+        blocks.dedup();
+        for b in blocks {
+            self.block_peaks[b] = self.block_peak(b);
+        }
+    }
+
+    /// Whether the spectrum looks like that of white noise
+    /// ([`crate::engine::polish::is_white_periodogram`]).
+    pub fn is_white(&self) -> bool {
+        crate::engine::polish::is_white_periodogram(&self.power)
+    }
+
+    /// Whether some frequencies have been excluded from the peak search.
+    pub fn has_exclusions(&self) -> bool {
+        self.masked.iter().any(|&m| m)
+    }
+
+    /// The mean power `E|S|²` of the noise in the residual spectrum, from the median of
+    /// (at most [`NOISE_SAMPLE_BINS`] evenly spaced) bins: for white noise the ordinates
+    /// are exponential, with median `ln 2` times the mean. Lines occupy few bins, so the
+    /// median sees the floor between them.
+    pub fn noise_power(&self) -> f64 {
+        let n = self.power.len();
+        let stride = n.div_ceil(NOISE_SAMPLE_BINS).max(1);
+        let mut sample: Vec<f64> = self.power.iter().step_by(stride).copied().collect();
+        let mid = sample.len() / 2;
+        let (_, median, _) = sample.select_nth_unstable_by(mid, f64::total_cmp);
+        *median / std::f64::consts::LN_2
+    }
+
+    /// The strongest bin: `(bin, |spectrum|)`.
+    pub fn peak(&self) -> (usize, f64) {
+        let best = self
+            .block_peaks
+            .iter()
+            .fold((-1.0, 0), |best, &b| if b.0 > best.0 { b } else { best });
+        (best.1, best.0.max(0.0).sqrt())
+    }
+
+    /// Sub-bin offset of the peak at `m` by a parabola through the log power (in bins).
+    pub fn interpolate(&self, m: usize) -> f64 {
+        let n = self.power.len();
+        if n < 3 {
+            return 0.0;
+        }
+        let (prev, next) = if self.real {
+            if m == 0 || m + 1 >= n {
+                return 0.0;
+            }
+            (m - 1, m + 1)
+        } else {
+            ((m + n - 1) % n, (m + 1) % n)
+        };
+        let floor = f64::MIN_POSITIVE;
+        let (a, b, c) = (
+            self.power[prev].max(floor).ln(),
+            self.power[m].max(floor).ln(),
+            self.power[next].max(floor).ln(),
+        );
+        let denom = a - 2.0 * b + c;
+        if denom >= 0.0 {
+            return 0.0;
+        }
+        (0.5 * (a - c) / denom).clamp(-0.5, 0.5)
+    }
+}
+
+fn coefficients(c: &Component) -> (Complex64, f64) {
+    match *c {
+        Component::Exponential { a, .. } => (a, 0.0),
+        Component::Sinusoid { alpha, beta, .. } => (Complex64::new(alpha, 0.0), beta),
+    }
+}

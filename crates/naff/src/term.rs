@@ -1,0 +1,324 @@
+//! The result of a decomposition: terms, stop reasons and reconstruction.
+//!
+//! A [`Term`] of a **complex** decomposition stands for `A·exp(i(ν·(t − t_origin) + φ))`;
+//! a term of a **real** decomposition stands for `A·cos(ν·(t − t_origin) + φ)` with
+//! `ν ≥ 0` (see the crate docs for every convention).
+
+pub use crate::engine::stability::Stability;
+use num_complex::Complex64;
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+/// Whether the analysed series was real or complex.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SignalKind {
+    /// Real input: cosine terms of frequency `ν ≥ 0`.
+    Real,
+    /// Complex input: exponential terms of signed frequency.
+    Complex,
+}
+
+/// One quasi-periodic term.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Term {
+    /// Angular frequency ν, in rad per time unit of the input.
+    pub frequency: f64,
+    /// Amplitude `A ≥ 0` (of the cosine for real input, of the exponential for complex input).
+    pub amplitude: f64,
+    /// Phase φ in rad, in (−π, π], at the phase origin of the decomposition.
+    pub phase: f64,
+    /// Standard error of `frequency` (rad per time unit), from the residual and the window.
+    pub frequency_sigma: f64,
+    /// Standard error of `amplitude`.
+    pub amplitude_sigma: f64,
+    /// Standard error of `phase` (rad), at the phase origin.
+    pub phase_sigma: f64,
+    /// The model-error estimate of `frequency` (rad per time unit): how far the line moves
+    /// under the stability test of the decomposition ([`Decomposition::stability`]), the
+    /// change of window order or the two halves of the record. `None` when no test ran.
+    /// A line the test does not find again gets half a resolution bin, `π/T`.
+    pub frequency_stability: Option<f64>,
+    /// The same for `amplitude`: the absolute change of the amplitude.
+    pub amplitude_stability: Option<f64>,
+    /// How many peaks were found closer to this term than the resolution rule allows
+    /// ([`crate::NaffBuilder::min_separation`]) and were not taken as terms of their own:
+    /// non-zero means the line is a blend (of close lines, a drift or a modulation).
+    pub unresolved_neighbours: u32,
+}
+
+impl Term {
+    /// Frequency in cycles per time unit, `ν/2π`.
+    pub fn frequency_cycles(&self) -> f64 {
+        self.frequency / TAU
+    }
+    /// Standard error of the frequency in cycles per time unit.
+    pub fn frequency_sigma_cycles(&self) -> f64 {
+        self.frequency_sigma / TAU
+    }
+    /// Period `2π/ν` in the time unit of the input (signed; infinite for ν = 0).
+    pub fn period(&self) -> f64 {
+        TAU / self.frequency
+    }
+    /// The total uncertainty of the frequency, `√(σ² + stability²)` (rad per time unit):
+    /// the white-noise standard error combined with the model-error estimate, when one ran.
+    pub fn frequency_uncertainty(&self) -> f64 {
+        self.frequency_sigma
+            .hypot(self.frequency_stability.unwrap_or(0.0))
+    }
+    /// The total uncertainty of the amplitude, `√(σ² + stability²)`.
+    pub fn amplitude_uncertainty(&self) -> f64 {
+        self.amplitude_sigma
+            .hypot(self.amplitude_stability.unwrap_or(0.0))
+    }
+    /// Whether peaks closer than the resolution were merged into this term.
+    pub fn is_blend(&self) -> bool {
+        self.unresolved_neighbours > 0
+    }
+    /// Complex amplitude `A·exp(iφ)`.
+    pub fn complex_amplitude(&self) -> Complex64 {
+        Complex64::from_polar(self.amplitude, self.phase)
+    }
+    /// Phase of the same term written as a sine, `A·sin(ν(t − t_origin) + φ_s)`:
+    /// `φ_s = φ + π/2`, wrapped to (−π, π].
+    pub fn sine_phase(&self) -> f64 {
+        wrap_phase(self.phase + FRAC_PI_2)
+    }
+}
+
+/// `ν·Δt` reduced to (−π, π] without rounding error beyond the last bit: the product by an
+/// error-free transformation (`ν·Δt = p + e` exactly, with a fused multiply-add), the
+/// reduction of `p` by 2π in two parts (Cody & Waite), so that carrying a phase over
+/// `N/2` samples loses nothing to the size of `ν·Δt`.
+pub(crate) fn phase_advance(frequency: f64, elapsed: f64) -> f64 {
+    // 2π = TAU_HI + TAU_LO; TAU_HI is the double nearest 2π.
+    const TAU_HI: f64 = TAU;
+    const TAU_LO: f64 = 2.449_293_598_294_706_4e-16;
+    let p = frequency * elapsed;
+    if !p.is_finite() {
+        return p;
+    }
+    let e = frequency.mul_add(elapsed, -p);
+    let turns = (p / TAU).round();
+    // Exact: p and turns·TAU_HI are multiples of ulp(TAU_HI) and their difference is < 2π.
+    let reduced = (-turns).mul_add(TAU_HI, p) - turns * TAU_LO;
+    wrap_phase(reduced + e)
+}
+
+/// Wraps an angle to (−π, π].
+pub fn wrap_phase(phase: f64) -> f64 {
+    let mut p = phase.rem_euclid(TAU);
+    if p > PI {
+        p -= TAU;
+    }
+    p
+}
+
+/// Why the term search stopped.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum StopReason {
+    /// The requested number of terms was found.
+    MaxTerms,
+    /// The next candidate fell below the amplitude floor (relative to the strongest term).
+    AmplitudeFloor {
+        /// Amplitude of the rejected candidate.
+        amplitude: f64,
+        /// The absolute floor it was compared with.
+        floor: f64,
+    },
+    /// The next candidate repeated a frequency already found (within the duplicate tolerance).
+    DuplicateFrequency {
+        /// The repeated frequency, rad per time unit.
+        frequency: f64,
+    },
+    /// The next candidate was not significant against the residual noise.
+    NoiseFloor {
+        /// Its amplitude over its own standard error.
+        signal_to_noise: f64,
+    },
+    /// Nothing is left: the residual is zero to round-off.
+    ResidualExhausted,
+    /// Every representable frequency has been taken (as many terms as the data allow).
+    DataExhausted,
+    /// Every sample is zero: there is nothing to decompose.
+    ZeroSeries,
+    /// Every remaining peak lies within the resolution of a term already found, or is the
+    /// side lobe of one (narrower than a line).
+    Unresolved,
+}
+
+impl std::fmt::Display for StopReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StopReason::MaxTerms => write!(f, "the requested number of terms was found"),
+            StopReason::AmplitudeFloor { amplitude, floor } => {
+                write!(
+                    f,
+                    "the next amplitude, {amplitude:.3e}, is below the floor {floor:.3e}"
+                )
+            }
+            StopReason::DuplicateFrequency { frequency } => {
+                write!(
+                    f,
+                    "the next frequency, {frequency:.12e}, repeats a term already found"
+                )
+            }
+            StopReason::NoiseFloor { signal_to_noise } => {
+                write!(
+                    f,
+                    "the next term is not significant (amplitude/σ = {signal_to_noise:.2})"
+                )
+            }
+            StopReason::ResidualExhausted => write!(f, "the residual is zero to round-off"),
+            StopReason::DataExhausted => write!(f, "as many terms as the data support"),
+            StopReason::ZeroSeries => write!(f, "the series is zero"),
+            StopReason::Unresolved => write!(
+                f,
+                "every remaining peak is unresolved from a term (a blend or its side lobes)"
+            ),
+        }
+    }
+}
+
+/// Why the iterative re-refinement (Champenois 1998) stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum RefinementStop {
+    /// No frequency moved by more than the tolerance.
+    Converged,
+    /// The iteration cap was reached first.
+    IterationCap,
+    /// Converged by a joint Newton fit of all frequencies in the windowed inner product,
+    /// after term-by-term passes reached the cap (strongly overlapping lines converge
+    /// slowly term by term). Displayed as "converged".
+    ConvergedJointly,
+    /// Re-refinement was switched off (`max_refinement_iterations(0)`).
+    Disabled,
+}
+
+impl std::fmt::Display for RefinementStop {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            RefinementStop::Converged => "converged",
+            RefinementStop::IterationCap => "stopped at the iteration cap",
+            RefinementStop::ConvergedJointly => "converged",
+            RefinementStop::Disabled => "disabled",
+        })
+    }
+}
+
+/// What the iterative re-refinement did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RefinementReport {
+    /// Number of full passes over all terms.
+    pub iterations: usize,
+    /// Why it stopped.
+    pub stop: RefinementStop,
+    /// Largest frequency change in the last pass, rad per time unit.
+    pub last_max_shift: f64,
+}
+
+/// A quasi-periodic decomposition of one series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decomposition {
+    /// Terms in the order they were found (strongest first, by construction).
+    pub terms: Vec<Term>,
+    /// Real (cosine series) or complex (exponential series).
+    pub kind: SignalKind,
+    /// Time step of the series.
+    pub dt: f64,
+    /// Time of the first sample.
+    pub t0: f64,
+    /// Number of samples.
+    pub n_samples: usize,
+    /// The Hann order p of the window.
+    pub window_order: u32,
+    /// The time to which phases refer (t = 0 by default).
+    pub phase_origin: f64,
+    /// Why the term search stopped.
+    pub stop_reason: StopReason,
+    /// What the iterative re-refinement did.
+    pub refinement: RefinementReport,
+    /// Whether the final least-squares polish was applied.
+    pub polished: bool,
+    /// Root mean square of the residual `f − Σ terms` over the samples.
+    pub residual_rms: f64,
+    /// Root mean square of the input series.
+    pub signal_rms: f64,
+    /// The stability test that gave each term its model-error estimate.
+    pub stability: Stability,
+}
+
+impl Decomposition {
+    /// A decomposition assembled from known terms (read from a file, or made by hand in
+    /// tests), with no search history: window order 1, phases at t = 0, stop reason
+    /// `MaxTerms`, re-refinement `Disabled`, residual 0 and signal RMS 1.
+    pub fn from_terms(
+        kind: SignalKind,
+        terms: Vec<Term>,
+        dt: f64,
+        t0: f64,
+        n_samples: usize,
+    ) -> Self {
+        Decomposition {
+            terms,
+            kind,
+            dt,
+            t0,
+            n_samples,
+            window_order: 1,
+            phase_origin: 0.0,
+            stop_reason: StopReason::MaxTerms,
+            refinement: RefinementReport {
+                iterations: 0,
+                stop: RefinementStop::Disabled,
+                last_max_shift: 0.0,
+            },
+            polished: false,
+            residual_rms: 0.0,
+            signal_rms: 1.0,
+            stability: Stability::Off,
+        }
+    }
+
+    /// Evaluates the series of terms at time `t` (complex; for real input, the real part is
+    /// the cosine series and the imaginary part is zero).
+    pub fn evaluate(&self, t: f64) -> Complex64 {
+        let dt_origin = t - self.phase_origin;
+        match self.kind {
+            SignalKind::Complex => self
+                .terms
+                .iter()
+                .map(|k| Complex64::from_polar(k.amplitude, k.frequency * dt_origin + k.phase))
+                .sum(),
+            SignalKind::Real => Complex64::new(
+                self.terms
+                    .iter()
+                    .map(|k| k.amplitude * (k.frequency * dt_origin + k.phase).cos())
+                    .sum(),
+                0.0,
+            ),
+        }
+    }
+
+    /// The same decomposition with phases referred to another origin `t_origin`.
+    pub fn with_phase_origin(&self, t_origin: f64) -> Decomposition {
+        let shift = t_origin - self.phase_origin;
+        let mut out = self.clone();
+        for k in &mut out.terms {
+            k.phase = wrap_phase(k.phase + phase_advance(k.frequency, shift));
+            // The phase error grows with the distance from the centre of the data.
+            let t_mid = self.t0 + 0.5 * (self.n_samples as f64 - 1.0) * self.dt;
+            let d_old = self.phase_origin - t_mid;
+            let d_new = t_origin - t_mid;
+            let var_mid = (k.phase_sigma.powi(2) - (d_old * k.frequency_sigma).powi(2)).max(0.0);
+            k.phase_sigma = (var_mid + (d_new * k.frequency_sigma).powi(2)).sqrt();
+        }
+        out.phase_origin = t_origin;
+        out
+    }
+
+    /// The frequency resolution `2π/T` with `T = N·dt`, rad per time unit.
+    pub fn resolution(&self) -> f64 {
+        TAU / (self.n_samples as f64 * self.dt)
+    }
+}
