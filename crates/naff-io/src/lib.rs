@@ -12,10 +12,11 @@ mod output;
 mod read;
 
 pub use error::IoError;
+pub use naff::SeriesForm;
 pub use output::{
     parse_decompositions_json, read_decomposition_json, read_decompositions_json, unit_in_days,
     write_csv, write_json, write_table, DecompositionJson, LabelStatus, LoadedDecomposition,
-    RefinementJson, Report, Row, SeriesForm, StopReasonJson, TermJson, TermLabel, CSV_COLUMNS,
+    RefinementJson, Report, Row, StopReasonJson, TermJson, TermLabel, CSV_COLUMNS,
 };
 pub use read::{
     column_names, parse_number, read_columns, ColumnRef, Columns, CsvOptions, Delimiter, Source,

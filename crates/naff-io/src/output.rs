@@ -14,45 +14,13 @@
 
 use super::error::IoError;
 use naff::term::{
-    wrap_phase, Decomposition, RefinementReport, RefinementStop, SignalKind, StopReason, Term,
+    wrap_phase, Decomposition, RefinementReport, RefinementStop, SeriesForm, SignalKind,
+    StopReason, Term,
 };
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::f64::consts::FRAC_PI_2;
 use std::io::Write;
-
-/// The form in which terms are reported (see the module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum SeriesForm {
-    /// Cosine series (real input).
-    Cos,
-    /// Sine series (real input).
-    Sin,
-    /// Complex exponentials.
-    Exp,
-}
-
-impl SeriesForm {
-    /// The natural form of a decomposition: `cos` for real input, `exp` for complex input.
-    pub fn natural(kind: SignalKind) -> SeriesForm {
-        match kind {
-            SignalKind::Real => SeriesForm::Cos,
-            SignalKind::Complex => SeriesForm::Exp,
-        }
-    }
-    /// Whether a decomposition of `kind` can be written in this form.
-    pub fn allowed_for(self, kind: SignalKind) -> bool {
-        kind == SignalKind::Real || self == SeriesForm::Exp
-    }
-    fn name(self) -> &'static str {
-        match self {
-            SeriesForm::Cos => "cosine",
-            SeriesForm::Sin => "sine",
-            SeriesForm::Exp => "exponential",
-        }
-    }
-}
 
 /// Verdict of the identifier on one term.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -38,7 +38,10 @@ pub use engine::{
 };
 pub use engine::{stability, window};
 pub use error::{Error, Result};
+pub use identify::JULIAN_YEAR_DAYS;
 pub use num_complex::Complex64;
 pub use series::{Samples, Series};
 pub use stability::Stability;
-pub use term::{Decomposition, RefinementReport, RefinementStop, SignalKind, StopReason, Term};
+pub use term::{
+    Decomposition, RefinementReport, RefinementStop, SeriesForm, SignalKind, StopReason, Term,
+};

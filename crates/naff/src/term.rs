@@ -322,3 +322,44 @@ impl Decomposition {
         TAU / (self.n_samples as f64 * self.dt)
     }
 }
+
+/// The form in which a decomposition's terms are written:
+/// - `Cos`: `A·cos(ν(t − t_origin) + φ)` (real input only);
+/// - `Sin`: `A·sin(ν(t − t_origin) + φ_s)` with `φ_s = φ + π/2` (real input only; the
+///   paper's tables for σ and ρ use it);
+/// - `Exp`: `A·exp(i(ν(t − t_origin) + φ))`; for real input each cosine of frequency
+///   ν > 0 is two exponentials, at `+ν` with phase `φ` and at `−ν` with phase `−φ`, each of
+///   amplitude `A/2`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum SeriesForm {
+    /// Cosine series (real input).
+    Cos,
+    /// Sine series (real input).
+    Sin,
+    /// Complex exponentials.
+    Exp,
+}
+
+impl SeriesForm {
+    /// The natural form of a decomposition: `cos` for real input, `exp` for complex input.
+    pub fn natural(kind: SignalKind) -> SeriesForm {
+        match kind {
+            SignalKind::Real => SeriesForm::Cos,
+            SignalKind::Complex => SeriesForm::Exp,
+        }
+    }
+    /// Whether a decomposition of `kind` can be written in this form.
+    pub fn allowed_for(self, kind: SignalKind) -> bool {
+        kind == SignalKind::Real || self == SeriesForm::Exp
+    }
+    /// The form's name in words: `cosine`, `sine` or `exponential`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SeriesForm::Cos => "cosine",
+            SeriesForm::Sin => "sine",
+            SeriesForm::Exp => "exponential",
+        }
+    }
+}

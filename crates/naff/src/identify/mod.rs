@@ -32,16 +32,22 @@
 //! "Cause" column of the paper's tables; with numeric values of the small parameters it is
 //! also a number, the plausibility score. It is shown, never used to accept or rank.
 
+mod label;
+pub use label::{AlternativeLabel, TermLabel};
+
 use crate::error::{Error, Result};
 use crate::term::{Decomposition, SignalKind};
 use std::f64::consts::TAU;
 use std::fmt::Write as _;
 
-/// Days per Julian year, for converting between rad/yr and rad/day.
+/// Days per Julian year (IAU: 365.25 days of 86400 s SI), for converting between rad/yr
+/// and rad/day.
 pub const JULIAN_YEAR_DAYS: f64 = 365.25;
 
 /// The time unit of the data the modes are applied to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum TimeUnit {
     /// Julian years (365.25 days).
     Years,
@@ -129,6 +135,7 @@ impl FrequencyUnit {
 
 /// What a mode's amplitude comes from, for the d'Alembert "Cause" column.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Cause {
     /// Symbol, e.g. `γ6`, `√V`, `Titan`.
     pub symbol: String,
@@ -140,6 +147,7 @@ pub struct Cause {
 
 /// One named fundamental frequency.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ProperMode {
     /// Display name (Unicode allowed), e.g. `Φ6`.
     pub name: String,
@@ -677,6 +685,8 @@ const TITAN_MODES: &[TitanRow] = &[
 
 /// How to write mode names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum NameStyle {
     /// `φv − 2Φ6 − Φ8`.
     Unicode,
@@ -686,6 +696,7 @@ pub enum NameStyle {
 
 /// An integer combination `Σ k_i·ν_i` of the modes of a [`ModeSet`] (sparse, by index).
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Combination {
     /// `(mode index, coefficient)`, sorted by index, no zero coefficient.
     pub coefficients: Vec<(usize, i32)>,
@@ -1011,6 +1022,7 @@ impl IdentifierBuilder {
 
 /// One accepted combination for a term.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Candidate {
     /// The combination, with the sign that matches the term.
     pub combination: Combination,
@@ -1032,6 +1044,8 @@ pub struct Candidate {
 
 /// The verdict on one term.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum IdentificationStatus {
     /// Exactly one combination in the best (order, number of modes) class.
     Identified,
@@ -1053,6 +1067,7 @@ impl std::fmt::Display for IdentificationStatus {
 
 /// The identification of one term.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Identification {
     /// The term's frequency as searched, rad per time unit (`|ν|` for a real series).
     pub frequency: f64,
