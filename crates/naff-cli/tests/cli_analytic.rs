@@ -59,13 +59,13 @@ fn cli_table_and_options() {
     let out = naff(&["titan", "analytic", "--c-mr2", "0.35"]);
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("Table frekdr"));
+    assert!(text.contains("Table 18 [tab:frekdr]"));
     assert!(text.contains("2.225839"), "prints the paper's 0.35 column");
     let path = crate_path("../naff-titan/fixtures/titan_2008.toml");
     let out = naff(&["titan", "analytic", "--params", path.to_str().unwrap()]);
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("Table muga") && text.contains("306.62399075"));
+    assert!(text.contains("Table 4 [tab:muga]") && text.contains("306.62399075"));
     let bad = naff(&["titan", "analytic", "--c-mr2", "-1"]);
     assert_eq!(bad.status.code(), Some(2));
     let missing = naff(&["titan", "analytic", "--params", "/nonexistent/params.toml"]);

@@ -38,7 +38,7 @@ pub struct Args {
 enum PaperCase {
     /// Titan with C/MR² = 0.31: every table of Sect. 3.
     Titan031,
-    /// Titan with C/MR² = 0.35: only Table frekdr (and the C/MR²-free tables ab, equilibrium).
+    /// Titan with C/MR² = 0.35: only Table 18 [tab:frekdr] (and the C/MR²-free tables ab, equilibrium).
     Titan035,
     /// Anything else: no printed values.
     Other,
@@ -165,7 +165,7 @@ fn build_tables(t: &AnalyticTheory, case: PaperCase) -> Tables {
         })
         .collect();
     eq_rows.push(Row {
-        label: "K* eq. (hs) approx (rad)",
+        label: "K* eq. (38) [equ:hs] approx (rad)",
         paper: None,
         computed: e.k_hs_rad,
         exact: Some(e.k_star_rad),
@@ -238,24 +238,24 @@ fn build_tables(t: &AnalyticTheory, case: PaperCase) -> Tables {
         });
     }
     let frek_name = if case == Titan035 {
-        "Table frekdr: free librations, C/MR2 = 0.35 (computed = paper formulas; third column = exact Hessian)"
+        "Table 18 [tab:frekdr]: free librations, C/MR2 = 0.35 (computed = paper formulas; third column = exact Hessian)"
     } else {
-        "Table frek: free librations (computed = paper formulas; third column = exact Hessian)"
+        "Table 6 [tab:frek]: free librations (computed = paper formulas; third column = exact Hessian)"
     };
     Tables {
         sections: vec![
-            ("Table coef: values used in the Hamiltonian", coef_rows),
-            ("Table ab: a_i and b_i (Appendix A)", ab_rows),
+            ("Table 2 [tab:coef]: values used in the Hamiltonian", coef_rows),
+            ("Table 3 [tab:ab]: a_i and b_i (Appendix A)", ab_rows),
             (
-                "Equilibrium, eqs. (Kstar), (Pstar), (Rstar), (hs) (third column = solved K*)",
+                "Equilibrium, eqs. (35)–(38) [equ:Kstar, equ:Pstar, equ:Rstar, equ:hs] (third column = solved K*)",
                 eq_rows,
             ),
             (
-                "Table muga: gamma_xx, mu_xx (computed = Appendix B as printed; third column = exact Hessian / 2n(1+ds))",
+                "Table 4 [tab:muga]: gamma_xx, mu_xx (computed = Appendix B as printed; third column = exact Hessian / 2n(1+ds))",
                 muga_rows,
             ),
             (
-                "Table decoupl: untangled coefficients (computed = Appendix B as printed; third column = Appendix B corrected)",
+                "Table 5 [tab:decoupl]: untangled coefficients (computed = Appendix B as printed; third column = Appendix B corrected)",
                 dec_rows,
             ),
             (frek_name, frek_rows),

@@ -40,13 +40,13 @@ pub struct Args {
     /// Output directory.
     #[arg(long, default_value = "titan-integration")]
     out: PathBuf,
-    /// Free-rotation term: `derived` (from eq. Tando) or `printed-tandomod` (eq. Tandomod as printed).
+    /// Free-rotation term: `derived` (from eq. (6) [equ:Tando]) or `printed-tandomod` (eq. (7) [equ:Tandomod] as printed).
     #[arg(long, default_value = "derived", value_parser = parse_free_rotation)]
     free_rotation: FreeRotation,
-    /// Distance factor: `d0-over-d` ((d0/d)³, eq. hamilton) or `printed-vsnc` ((d/d0)³, eq. VsnC as printed).
+    /// Distance factor: `d0-over-d` ((d0/d)³, eq. (21) [equ:hamilton]) or `printed-vsnc` ((d/d0)³, eq. (16) [equ:VsnC] as printed).
     #[arg(long, default_value = "d0-over-d", value_parser = parse_distance_factor)]
     distance_factor: DistanceFactor,
-    /// K0: `with-inclination` (eq. hs, × I) or `printed-kzero` (eq. kzero as printed).
+    /// K0: `with-inclination` (eq. (38) [equ:hs], × I) or `printed-kzero` (eq. (55) [equ:kzero] as printed).
     #[arg(long, default_value = "with-inclination", value_parser = parse_obliquity)]
     k0_formula: ObliquityFormula,
     /// No progress bar and no summary.
