@@ -3,82 +3,22 @@
 use super::{decimate, PlotError, FONT};
 use naff::series::{Samples, Series};
 use naff::term::Decomposition;
-use naff::Complex64;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 
-/// Amplitudes `|Σ f_n χ_n e^{−iω t_n}| / Σ χ_n` on the FFT grid, so a line of amplitude
-/// `A` peaks near `A` (for real input the one-sided spectrum is doubled, so a cosine of
-/// amplitude `A` peaks near `A`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct AmplitudeSpectrum {
-    /// Angular frequencies ω, rad per time unit, ascending (signed for complex input,
-    /// `0..=π/dt` for real input).
-    pub frequency: Vec<f64>,
-    /// Amplitude at each frequency.
-    pub amplitude: Vec<f64>,
-    /// Whether the input was complex.
-    pub complex: bool,
-}
+pub use naff::spectrum::AmplitudeSpectrum;
 
-/// The spectrum of `series` under the Hann^p window `χ(τ) = (1 + cos πτ)^p`,
-/// `τ ∈ [−1, 1]` across the samples (Laskar 1993; the engine's window), zero-padded to the
-/// power of two at or above `padding·N`.
+/// The spectrum of `series` under the engine's Hann^p window, zero-padded to the power of
+/// two at or above `padding·N` (a `padding` of 0 counts as 1): the spectrum in which the
+/// engine finds its peaks ([`naff::spectrum::amplitude_spectrum`]).
+///
+/// # Panics
+/// If the series has fewer than `2p + 2` samples (the window would not fit).
 pub fn amplitude_spectrum(series: &Series, window_order: u32, padding: usize) -> AmplitudeSpectrum {
-    let n = series.len();
-    let m = (padding.max(1) * n).next_power_of_two();
-    let window: Vec<f64> = (0..n)
-        .map(|k| {
-            let tau = 2.0 * k as f64 / (n - 1) as f64 - 1.0;
-            (1.0 + (PI * tau).cos()).powi(window_order as i32)
-        })
-        .collect();
-    let weight: f64 = window.iter().sum();
-    let mut buffer = vec![Complex64::new(0.0, 0.0); m];
-    let complex = match series.samples() {
-        Samples::Real(x) => {
-            for (b, (x, w)) in buffer.iter_mut().zip(x.iter().zip(&window)) {
-                *b = Complex64::new(x * w, 0.0);
-            }
-            false
-        }
-        Samples::Complex(z) => {
-            for (b, (z, w)) in buffer.iter_mut().zip(z.iter().zip(&window)) {
-                *b = z * w;
-            }
-            true
-        }
-    };
-    rustfft::FftPlanner::new()
-        .plan_fft_forward(m)
-        .process(&mut buffer);
-    let step = TAU / (m as f64 * series.dt());
-    let (mut frequency, mut amplitude) = (Vec::new(), Vec::new());
-    if complex {
-        // Reorder to ascending frequency: bins m/2+1..m are the negative ones.
-        for k in (m / 2 + 1..m).chain(0..=m / 2) {
-            let signed = if k > m / 2 {
-                k as f64 - m as f64
-            } else {
-                k as f64
-            };
-            frequency.push(signed * step);
-            amplitude.push(buffer[k].norm() / weight);
-        }
-    } else {
-        for (k, b) in buffer.iter().enumerate().take(m / 2 + 1) {
-            frequency.push(k as f64 * step);
-            let one_sided = if k == 0 { 1.0 } else { 2.0 };
-            amplitude.push(one_sided * b.norm() / weight);
-        }
-    }
-    AmplitudeSpectrum {
-        frequency,
-        amplitude,
-        complex,
-    }
+    naff::spectrum::amplitude_spectrum(series, window_order, padding.max(1))
+        .expect("a window that fits in the series")
 }
 
 /// The series minus the decomposition's terms, sample by sample.
@@ -383,6 +323,8 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use naff::Complex64;
+    use std::f64::consts::PI;
 
     /// Index and height of the highest bin.
     fn peak(s: &AmplitudeSpectrum) -> (usize, f64) {

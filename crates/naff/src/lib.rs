@@ -33,12 +33,12 @@ pub mod series;
 pub mod term;
 
 pub use engine::{
-    decompose, default_min_separation_bins, default_min_signal_to_noise, Naff, NaffBuilder,
-    NaffOptions, Polish,
+    decompose, decompose_complex, decompose_real, default_min_separation_bins,
+    default_min_signal_to_noise, Naff, NaffBuilder, NaffOptions, Polish,
 };
-pub use engine::{stability, window};
+pub use engine::{spectrum, stability, window};
 pub use error::{Error, Result};
 pub use num_complex::Complex64;
-pub use series::{Samples, Series};
+pub use series::{Samples, SamplesRef, Series, SeriesRef};
 pub use stability::Stability;
 pub use term::{Decomposition, RefinementReport, RefinementStop, SignalKind, StopReason, Term};

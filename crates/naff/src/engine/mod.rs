@@ -1,122 +1,49 @@
-//! The NAFF loop, planned once per length and run many times.
+//! The NAFF engine, planned once per length and run many times.
+//!
+//! Its files, in dependency order (each uses only files above it):
+//!
+//! - `jet`: second-order forward-mode numbers `(f, f', f'')`;
+//! - `simd`: the `NAFF_FORCE_PORTABLE` switch of the SIMD kernels;
+//! - `window`: the Hann^p window and the closed-form overlap `G(Δ)` of two windowed
+//!   exponentials (jet);
+//! - `orthogonal`: Gram–Schmidt as a Cholesky factor of the Gram matrix;
+//! - `model`: the terms of the model (`Component`), their closed-form projections and
+//!   their synthesis on the samples (jet, window);
+//! - `refine`: the data projection `φ(ω)` and its SIMD kernel, the energy `E(ν)` and its
+//!   Newton maximisation (jet, simd, window, model);
+//! - `spectrum`: the windowed, zero-padded FFT, the residual spectrum of the term search
+//!   and the whiteness test (window, model);
+//! - `polish`: the joint least-squares fit (jet, window, model, refine);
+//! - `stability`: the model-error estimate from a second analysis;
+//! - `options`: the options, their defaults and their validation (stability);
+//! - `plan`: what one decomposition reads from a plan (options, window, spectrum, polish);
+//! - `search`: the term loop (all of the above);
+//! - this file: [`Naff`] and [`NaffBuilder`] (options, plan, search, stability).
 
 pub(crate) mod jet;
+pub(crate) mod model;
+pub mod options;
 pub(crate) mod orthogonal;
+pub(crate) mod plan;
 pub(crate) mod polish;
 pub(crate) mod refine;
 pub(crate) mod search;
-pub(crate) mod spectrum;
+pub(crate) mod simd;
+pub mod spectrum;
 pub mod stability;
 pub mod window;
 
-use crate::engine::spectrum::SpectrumPlan;
+pub use crate::engine::options::{
+    default_min_separation_bins, default_min_signal_to_noise, max_supported_terms, NaffOptions,
+    Polish, DEFAULT_FALSE_ALARM_PROBABILITY,
+};
+
+use crate::engine::plan::Plan;
 use crate::engine::stability::Stability;
-use crate::engine::window::HannWindow;
 use crate::error::{Error, Result};
-use crate::series::{Series, MIN_SAMPLES};
+use crate::series::{Series, SeriesRef, MIN_SAMPLES};
 use crate::term::Decomposition;
-
-/// The most terms a series of `len` samples supports with a window of order `p`: each term
-/// needs its own main lobe, `2(p + 1)` resolution bins wide.
-pub fn max_supported_terms(len: usize, window_order: u32) -> usize {
-    (len / (2 * (window_order as usize + 1))).max(1)
-}
-
-/// The false-alarm probability of the default significance floor: the chance that white
-/// noise alone puts one spurious term into a decomposition (see [`default_min_signal_to_noise`]).
-pub const DEFAULT_FALSE_ALARM_PROBABILITY: f64 = 1e-3;
-
-/// The default signal-to-noise floor for `len` samples: `√(2 ln(N / P_fa))` with
-/// `P_fa` = [`DEFAULT_FALSE_ALARM_PROBABILITY`].
-///
-/// For white noise, `(A/σ_A)²/2` of the strongest of the `N` independent frequencies of a
-/// periodogram is the maximum of `N` unit exponential variables, so the floor is crossed
-/// by noise alone with probability `≈ N·exp(−snr²/2) = P_fa`. It is 5.3 at N = 1024, 5.9 at
-/// 16384 and 6.4 at 2^20.
-pub fn default_min_signal_to_noise(len: usize) -> f64 {
-    (2.0 * (len.max(2) as f64 / DEFAULT_FALSE_ALARM_PROBABILITY).ln()).sqrt()
-}
-
-/// The default resolution rule of a window of order `p`: no two terms closer than the
-/// main-lobe half-width of the Hann^p window, `(p + 1)` resolution bins `2π/T` (for
-/// `p = 1`, the `2ν0` of Noyelles, Lemaître & Vienne 2008, Sect. 5).
-pub fn default_min_separation_bins(window_order: u32) -> f64 {
-    window_order as f64 + 1.0
-}
-
-/// When to apply the final least-squares polish (see [`NaffBuilder::polish`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Polish {
-    /// Never.
-    Off,
-    /// Only when the residual is indistinguishable from white noise above round-off.
-    Auto,
-    /// Always.
-    On,
-}
-
-/// Options of the engine, validated by [`NaffBuilder::build`].
-#[derive(Debug, Clone, PartialEq)]
-pub struct NaffOptions {
-    pub(crate) window_order: u32,
-    pub(crate) max_terms: usize,
-    /// Whether `max_terms` was set explicitly (then exceeding the data is an error;
-    /// the default is clamped to what the data support).
-    pub(crate) max_terms_explicit: bool,
-    pub(crate) min_relative_amplitude: f64,
-    pub(crate) duplicate_tolerance: f64,
-    pub(crate) max_refinement_iterations: usize,
-    pub(crate) refinement_tolerance: f64,
-    pub(crate) phase_origin: Option<f64>,
-    pub(crate) padding: usize,
-    pub(crate) polish: Polish,
-    /// `None`: [`default_min_signal_to_noise`].
-    pub(crate) min_signal_to_noise: Option<f64>,
-    /// `None`: [`default_min_separation_bins`].
-    pub(crate) min_separation_bins: Option<f64>,
-    pub(crate) stability: Stability,
-}
-
-impl NaffOptions {
-    /// The significance floor in force for `len` samples (0: off).
-    pub fn min_signal_to_noise_for(&self, len: usize) -> f64 {
-        self.min_signal_to_noise
-            .unwrap_or_else(|| default_min_signal_to_noise(len))
-    }
-    /// The resolution rule in force, in resolution bins `2π/T`.
-    pub fn min_separation_in_bins(&self) -> f64 {
-        self.min_separation_bins
-            .unwrap_or_else(|| default_min_separation_bins(self.window_order))
-    }
-    /// The Hann order of the window.
-    pub fn window_order(&self) -> u32 {
-        self.window_order
-    }
-    /// The stability test.
-    pub fn stability(&self) -> Stability {
-        self.stability
-    }
-}
-
-impl Default for NaffOptions {
-    fn default() -> Self {
-        Self {
-            window_order: 1,
-            max_terms: 20,
-            max_terms_explicit: false,
-            min_relative_amplitude: 1e-10,
-            duplicate_tolerance: 0.1,
-            max_refinement_iterations: 20,
-            refinement_tolerance: 1e-11,
-            phase_origin: None,
-            padding: 2,
-            polish: Polish::Auto,
-            min_signal_to_noise: None,
-            min_separation_bins: None,
-            stability: Stability::Off,
-        }
-    }
-}
+use num_complex::Complex64;
 
 /// Builds a [`Naff`] plan. Every setter documents its default; [`build`](Self::build)
 /// validates all of them at once.
@@ -126,6 +53,11 @@ pub struct NaffBuilder {
 }
 
 impl NaffBuilder {
+    /// A builder that starts from `options` (e.g. those of another plan,
+    /// [`Naff::options`]); they are validated again by [`build`](Self::build).
+    pub fn from_options(options: NaffOptions) -> Self {
+        Self { options }
+    }
     /// Hann order `p` of the window `χ_p(τ) ∝ (1 + cos πτ)^p`; `p = 0` is rectangular.
     /// By default, 1. At most 16.
     pub fn window_order(mut self, p: u32) -> Self {
@@ -211,77 +143,7 @@ impl NaffBuilder {
 
     /// Validates the options and returns them.
     pub fn options(self) -> Result<NaffOptions> {
-        let o = self.options;
-        let invalid = |name, value: String, reason| Error::InvalidOption {
-            name,
-            value,
-            reason,
-        };
-        if o.window_order > 16 {
-            return Err(invalid(
-                "window_order",
-                o.window_order.to_string(),
-                "must be at most 16",
-            ));
-        }
-        if o.max_terms == 0 {
-            return Err(invalid("max_terms", "0".into(), "must be at least 1"));
-        }
-        if !(0.0..1.0).contains(&o.min_relative_amplitude) {
-            return Err(invalid(
-                "min_relative_amplitude",
-                o.min_relative_amplitude.to_string(),
-                "must be in [0, 1)",
-            ));
-        }
-        if !(o.duplicate_tolerance > 0.0 && o.duplicate_tolerance <= 1.0) {
-            return Err(invalid(
-                "duplicate_tolerance",
-                o.duplicate_tolerance.to_string(),
-                "must be in (0, 1]",
-            ));
-        }
-        if !(o.refinement_tolerance > 0.0 && o.refinement_tolerance.is_finite()) {
-            return Err(invalid(
-                "refinement_tolerance",
-                o.refinement_tolerance.to_string(),
-                "must be finite and > 0",
-            ));
-        }
-        if !(1..=16).contains(&o.padding) {
-            return Err(invalid(
-                "padding",
-                o.padding.to_string(),
-                "must be in 1..=16",
-            ));
-        }
-        if let Some(t) = o.phase_origin {
-            if !t.is_finite() {
-                return Err(Error::NonFiniteParameter {
-                    name: "phase_origin",
-                    value: t,
-                });
-            }
-        }
-        if let Some(snr) = o.min_signal_to_noise {
-            if !(snr >= 0.0 && snr.is_finite()) {
-                return Err(invalid(
-                    "min_signal_to_noise",
-                    snr.to_string(),
-                    "must be finite and ≥ 0",
-                ));
-            }
-        }
-        if let Some(bins) = o.min_separation_bins {
-            if !(0.05..=16.0).contains(&bins) {
-                return Err(invalid(
-                    "min_separation",
-                    bins.to_string(),
-                    "must be in [0.05, 16] resolution bins",
-                ));
-            }
-        }
-        Ok(o)
+        self.options.validate()
     }
 
     /// Validates the options and plans the engine for series of `n_samples` samples.
@@ -295,18 +157,10 @@ impl NaffBuilder {
 /// are made once, then [`decompose`](Naff::decompose) runs on any number of series.
 /// `Naff` is `Send + Sync`.
 pub struct Naff {
-    options: NaffOptions,
-    n_samples: usize,
-    window: HannWindow,
-    spectrum: SpectrumPlan,
-    /// `Σ w_n² n_c² / (Σ w_n n_c²)²` and `Σ w_n² / N²`: the window's noise gains.
-    frequency_noise_gain: f64,
-    amplitude_noise_gain: f64,
+    plan: Plan,
     /// The plan of the stability test: window order `p + 1` on `N` samples, or order `p`
     /// on `⌊N/2⌋` samples.
-    stability_plan: Option<Box<Naff>>,
-    /// The polish's rectangular window, made on first use.
-    polish_plan: std::sync::OnceLock<crate::engine::polish::PolishPlan>,
+    stability_plan: Option<Box<Plan>>,
 }
 
 impl Naff {
@@ -315,32 +169,9 @@ impl Naff {
         NaffBuilder::default()
     }
 
-    fn plan(mut options: NaffOptions, n_samples: usize) -> Result<Naff> {
-        if n_samples < MIN_SAMPLES {
-            return Err(Error::SeriesTooShort {
-                len: n_samples,
-                min: MIN_SAMPLES,
-            });
-        }
-        let window_min = 2 * options.window_order as usize + 2;
-        if n_samples < window_min {
-            return Err(Error::WindowTooLong {
-                order: options.window_order,
-                len: n_samples,
-                min: window_min,
-            });
-        }
-        let max = max_supported_terms(n_samples, options.window_order);
-        if !options.max_terms_explicit {
-            options.max_terms = options.max_terms.min(max);
-        }
-        if options.max_terms > max {
-            return Err(Error::TooManyTerms {
-                requested: options.max_terms,
-                len: n_samples,
-                max,
-            });
-        }
+    fn plan(options: NaffOptions, n_samples: usize) -> Result<Naff> {
+        let plan = Plan::new(options, n_samples)?;
+        let options = plan.options();
         let stability_plan = match options.stability {
             Stability::Off => None,
             Stability::Window => {
@@ -354,12 +185,11 @@ impl Naff {
                 } else {
                     o.window_order.saturating_sub(1)
                 };
-                o.min_separation_bins = options.min_separation_bins;
                 o.max_terms = o
                     .max_terms
                     .min(max_supported_terms(n_samples, o.window_order));
                 o.max_terms_explicit = false;
-                Some(Box::new(Naff::plan(o, n_samples)?))
+                Some(Box::new(Plan::new(o, n_samples)?))
             }
             Stability::Halves => {
                 let half = n_samples / 2;
@@ -374,51 +204,42 @@ impl Naff {
                 o.stability = Stability::Off;
                 o.max_terms = o.max_terms.min(max_supported_terms(half, o.window_order));
                 o.max_terms_explicit = false;
-                Some(Box::new(Naff::plan(o, half)?))
+                Some(Box::new(Plan::new(o, half)?))
             }
         };
-        let window = HannWindow::new(options.window_order, n_samples);
-        let spectrum = SpectrumPlan::new(n_samples, options.padding);
-        let half = 0.5 * (n_samples as f64 - 1.0);
-        let (mut s_w2n2, mut s_wn2, mut s_w2) = (0.0, 0.0, 0.0);
-        for (n, w) in window.weights().iter().enumerate() {
-            let x2 = (n as f64 - half).powi(2);
-            s_w2n2 += w * w * x2;
-            s_wn2 += w * x2;
-            s_w2 += w * w;
-        }
-        let len = n_samples as f64;
         Ok(Naff {
-            options,
-            n_samples,
-            window,
-            spectrum,
-            frequency_noise_gain: s_w2n2 / (s_wn2 * s_wn2),
-            amplitude_noise_gain: s_w2 / (len * len),
+            plan,
             stability_plan,
-            polish_plan: std::sync::OnceLock::new(),
         })
     }
 
     /// The length this plan was made for.
     pub fn n_samples(&self) -> usize {
-        self.n_samples
+        self.plan.n_samples()
     }
 
-    /// The validated options.
+    /// The validated options (a default `max_terms` clamped to what the planned length
+    /// supports). [`NaffBuilder::from_options`] makes a builder of them again.
     pub fn options(&self) -> &NaffOptions {
-        &self.options
+        self.plan.options()
     }
 
     /// Decomposes one series of the planned length.
     pub fn decompose(&self, series: &Series) -> Result<Decomposition> {
-        if series.len() != self.n_samples {
+        self.decompose_ref(series.view())
+    }
+
+    /// Decomposes one borrowed series of the planned length; the same result as
+    /// [`decompose`](Self::decompose) of a [`Series`] with the same samples, bit for bit.
+    pub fn decompose_ref(&self, series: SeriesRef<'_>) -> Result<Decomposition> {
+        if series.len() != self.n_samples() {
             return Err(Error::LengthMismatch {
-                planned: self.n_samples,
+                planned: self.n_samples(),
                 len: series.len(),
             });
         }
-        let origin = self.options.phase_origin.unwrap_or(0.0);
+        let options = self.options();
+        let origin = options.phase_origin.unwrap_or(0.0);
         if !((origin - series.t0()) / series.dt()).is_finite() {
             return Err(Error::PhaseOriginTooFar {
                 origin,
@@ -426,21 +247,21 @@ impl Naff {
                 dt: series.dt(),
             });
         }
-        let mut d = crate::engine::search::run(self, series, self.options.max_terms)?;
+        let mut d = search::run(&self.plan, series, options.max_terms)?;
         if let Some(plan) = &self.stability_plan {
             // The comparison analysis looks for a few more terms than were found, so that
             // a line found in a different order is still matched.
-            let budget = (d.terms.len() + 2).min(plan.options.max_terms).max(1);
-            match self.options.stability {
+            let budget = (d.terms.len() + 2).min(plan.options().max_terms).max(1);
+            match options.stability {
                 Stability::Window => {
-                    let alternate = crate::engine::search::run(plan, series, budget)?;
-                    crate::engine::stability::apply_window(&mut d, &alternate);
+                    let alternate = search::run(plan, series, budget)?;
+                    stability::apply_window(&mut d, &alternate);
                 }
                 Stability::Halves => {
-                    let (first, second) = series.halves(plan.n_samples);
-                    let first = crate::engine::search::run(plan, &first, budget)?;
-                    let second = crate::engine::search::run(plan, &second, budget)?;
-                    crate::engine::stability::apply_halves(&mut d, &first, &second);
+                    let (first, second) = series.halves(plan.n_samples());
+                    let first = search::run(plan, first, budget)?;
+                    let second = search::run(plan, second, budget)?;
+                    stability::apply_halves(&mut d, &first, &second);
                 }
                 Stability::Off => {}
             }
@@ -448,18 +269,27 @@ impl Naff {
         Ok(d)
     }
 
-    pub(crate) fn polish_plan(&self) -> &crate::engine::polish::PolishPlan {
-        self.polish_plan
-            .get_or_init(|| crate::engine::polish::PolishPlan::new(self.n_samples))
+    /// Decomposes the real samples `x_n = x(t0 + n·dt)` without copying them: validated
+    /// as [`Series::real`] validates them, then as [`decompose`](Self::decompose).
+    ///
+    /// ```
+    /// use naff::Naff;
+    /// let x: Vec<f64> = (0..256).map(|n| 0.5 * (0.3 * n as f64).cos()).collect();
+    /// let naff = Naff::builder().max_terms(1).build(x.len())?;
+    /// let d = naff.decompose_real(&x, 1.0, 0.0)?;
+    /// assert!((d.terms[0].frequency - 0.3).abs() < 1e-12);
+    /// assert!((d.terms[0].amplitude - 0.5).abs() < 1e-12);
+    /// # Ok::<(), naff::Error>(())
+    /// ```
+    pub fn decompose_real(&self, x: &[f64], dt: f64, t0: f64) -> Result<Decomposition> {
+        self.decompose_ref(SeriesRef::real(x, dt, t0)?)
     }
-    pub(crate) fn window(&self) -> &HannWindow {
-        &self.window
-    }
-    pub(crate) fn spectrum_plan(&self) -> &SpectrumPlan {
-        &self.spectrum
-    }
-    pub(crate) fn noise_gains(&self) -> (f64, f64) {
-        (self.frequency_noise_gain, self.amplitude_noise_gain)
+
+    /// Decomposes the complex samples `z_n = z(t0 + n·dt)` without copying them:
+    /// validated as [`Series::complex`] validates them, then as
+    /// [`decompose`](Self::decompose).
+    pub fn decompose_complex(&self, z: &[Complex64], dt: f64, t0: f64) -> Result<Decomposition> {
+        self.decompose_ref(SeriesRef::complex(z, dt, t0)?)
     }
 
     /// Decomposes many series of the planned length, in parallel with rayon when the
@@ -480,4 +310,31 @@ impl Naff {
 /// Decomposes one series with the given options (plans, then runs once).
 pub fn decompose(series: &Series, builder: NaffBuilder) -> Result<Decomposition> {
     builder.build(series.len())?.decompose(series)
+}
+
+/// Decomposes the real samples `x_n = x(t0 + n·dt)` with the given options, without
+/// copying them (plans, then runs once; see [`Naff::decompose_real`]).
+///
+/// ```
+/// let x: Vec<f64> = (0..512).map(|n| 2.0 * (0.7 * n as f64 + 0.25).cos()).collect();
+/// let d = naff::decompose_real(&x, 0.5, 0.0, naff::Naff::builder().max_terms(1))?;
+/// // 0.7 rad per sample at dt = 0.5: 1.4 rad per time unit.
+/// assert!((d.terms[0].frequency - 1.4).abs() < 1e-12);
+/// # Ok::<(), naff::Error>(())
+/// ```
+pub fn decompose_real(x: &[f64], dt: f64, t0: f64, builder: NaffBuilder) -> Result<Decomposition> {
+    let series = SeriesRef::real(x, dt, t0)?;
+    builder.build(series.len())?.decompose_ref(series)
+}
+
+/// Decomposes the complex samples `z_n = z(t0 + n·dt)` with the given options, without
+/// copying them (plans, then runs once; see [`Naff::decompose_complex`]).
+pub fn decompose_complex(
+    z: &[Complex64],
+    dt: f64,
+    t0: f64,
+    builder: NaffBuilder,
+) -> Result<Decomposition> {
+    let series = SeriesRef::complex(z, dt, t0)?;
+    builder.build(series.len())?.decompose_ref(series)
 }

@@ -9,15 +9,16 @@
 //! `D` and its derivatives (`Σ_n n_c^m e^{iΔ n_c} = N (−i)^m D^{(m)}(Δ)`), so each
 //! iteration costs one O(N) data projection per term.
 //!
-//! It is applied automatically only when the residual is white (see [`is_white_periodogram`]) and above
+//! It is applied automatically only when the residual is white (see [`crate::engine::spectrum::is_white_periodogram`]) and above
 //! round-off: with unmodelled lines left in the data, a rectangular fit would let their
 //! leakage bias the result, and the windowed estimate is the better one. It applies to
 //! complex input, and to real input as conjugate pairs of exponentials.
 
 use crate::engine::jet::Jet;
-use crate::engine::refine::{Component, Projector};
+use crate::engine::model::{synthesize, ComplexJet, Component};
+use crate::engine::refine::Projector;
 use crate::engine::window::HannWindow;
-use crate::series::Series;
+use crate::series::{SamplesRef, SeriesRef};
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use std::f64::consts::{PI, TAU};
@@ -27,19 +28,6 @@ const MAX_ITERATIONS: usize = 40;
 /// Terms whose amplitude is below this multiple of its standard error keep their
 /// frequency: a line buried in the noise has no frequency to polish.
 const MIN_SIGNAL_TO_NOISE: f64 = 10.0;
-/// Margin above `ln M` for the largest normalised periodogram ordinate of white noise.
-const WHITENESS_MARGIN: f64 = 12.0;
-
-/// True when a periodogram of `M` ordinates has none that white noise would be unlikely
-/// to produce: the largest power over the mean is below `ln M + 12` (exponentially
-/// distributed ordinates: false alarm ≈ 6e-6). The power is the residual's windowed,
-/// zero-padded spectrum ([`crate::engine::spectrum::CoarseSpectrum::is_white`]).
-pub(crate) fn is_white_periodogram(power: &[f64]) -> bool {
-    let mean = power.iter().sum::<f64>() / power.len() as f64;
-    let max = power.iter().cloned().fold(0.0, f64::max);
-    mean > 0.0 && max / mean < (power.len() as f64).ln() + WHITENESS_MARGIN
-}
-
 /// The rectangular window of the polish, made once per plan.
 pub(crate) struct PolishPlan {
     rectangular: HannWindow,
@@ -63,7 +51,7 @@ struct Unknowns {
 /// Jointly refits all complex terms by unweighted least squares; `None` when the fit does
 /// not converge or would move a frequency by more than half a resolution bin.
 pub(crate) fn least_squares(
-    series: &Series,
+    series: SeriesRef<'_>,
     components: &[Component],
     plan: &PolishPlan,
 ) -> Option<Vec<Component>> {
@@ -77,7 +65,7 @@ pub(crate) fn least_squares(
 /// frequencies: its fixed point is the NAFF fixed point, and it converges quadratically
 /// where term-by-term re-refinement of strongly overlapping lines converges slowly.
 pub(crate) fn weighted_least_squares(
-    series: &Series,
+    series: SeriesRef<'_>,
     components: &[Component],
     window: &HannWindow,
     projector: &Projector,
@@ -130,16 +118,16 @@ pub(crate) fn weighted_least_squares(
 
     // Noise level from the windowed fit's residual, for the significance of each line.
     let residual_var = {
-        let (re, im) = crate::engine::refine::synthesize(components, len);
+        let (re, im) = synthesize(components, len);
         match series.samples() {
-            crate::series::Samples::Complex(z) => {
+            SamplesRef::Complex(z) => {
                 z.iter()
                     .zip(re.iter().zip(&im))
                     .map(|(z, (r, i))| (z.re - r).powi(2) + (z.im - i).powi(2))
                     .sum::<f64>()
                     / len as f64
             }
-            crate::series::Samples::Real(x) => {
+            SamplesRef::Real(x) => {
                 x.iter().zip(&re).map(|(x, r)| (x - r).powi(2)).sum::<f64>() / len as f64
             }
         }
@@ -158,8 +146,7 @@ pub(crate) fn weighted_least_squares(
 
     for _ in 0..MAX_ITERATIONS {
         // Right-hand side: J^H r / N, with r = f − model.
-        let data: Vec<crate::engine::refine::ComplexJet> =
-            terms.iter().map(|t| projector.project(t.0)).collect();
+        let data: Vec<ComplexJet> = terms.iter().map(|t| projector.project(t.0)).collect();
         let mut normal = DMatrix::<f64>::zeros(unknowns, unknowns);
         let mut rhs = DVector::<f64>::zeros(unknowns);
         for (j, &(wj, aj)) in terms.iter().enumerate() {

@@ -13,31 +13,12 @@
 //! because `E` is flat to second order at its peak; its derivative is not.
 
 use crate::engine::jet::Jet;
+use crate::engine::model::{model_projection, ComplexJet, Component};
 use crate::engine::window::HannWindow;
-use crate::series::Samples;
+use crate::series::SamplesRef;
 use crate::term::phase_advance;
 use num_complex::Complex64;
 use std::f64::consts::TAU;
-
-/// A complex value with its first two derivatives.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct ComplexJet {
-    pub re: Jet,
-    pub im: Jet,
-}
-
-impl ComplexJet {
-    pub fn value(&self) -> Complex64 {
-        Complex64::new(self.re.v, self.im.v)
-    }
-    /// The value at `x + h` from the second-order Taylor series at `x`.
-    pub fn taylor(&self, h: f64) -> Complex64 {
-        Complex64::new(
-            self.re.v + h * (self.re.d1 + 0.5 * h * self.re.d2),
-            self.im.v + h * (self.im.d1 + 0.5 * h * self.im.d2),
-        )
-    }
-}
 
 /// The windowed projections of one series, `φ(ω) = (1/N) Σ w_n f_n e^{−iω n_c}` with its
 /// first two derivatives in ω (rad per sample).
@@ -53,16 +34,16 @@ pub(crate) struct Projector {
 
 impl Projector {
     /// Projector of `samples` weighted by `weights` (which must have the same length).
-    pub fn new(weights: &[f64], samples: &Samples) -> Self {
+    pub fn new(weights: &[f64], samples: SamplesRef<'_>) -> Self {
         let len = weights.len();
         let half = 0.5 * (len as f64 - 1.0);
         let inv = 1.0 / len as f64;
         let (re, im) = match samples {
-            Samples::Real(x) => (
+            SamplesRef::Real(x) => (
                 x.iter().zip(weights).map(|(x, w)| x * w * inv).collect(),
                 None,
             ),
-            Samples::Complex(z) => (
+            SamplesRef::Complex(z) => (
                 z.iter().zip(weights).map(|(z, w)| z.re * w * inv).collect(),
                 Some(z.iter().zip(weights).map(|(z, w)| z.im * w * inv).collect()),
             ),
@@ -292,7 +273,8 @@ unsafe fn accumulate_avx2_fma(
     out
 }
 
-/// Dispatches to the widest kernel the CPU supports (checked once, then cached by std).
+/// Dispatches to the widest kernel the CPU supports (checked once, then cached by std),
+/// unless `NAFF_FORCE_PORTABLE=1` ([`crate::engine::simd`]).
 fn accumulate(
     anchor: (f64, f64),
     first_index: f64,
@@ -302,77 +284,14 @@ fn accumulate(
     gi: Option<&[f64]>,
 ) -> [[f64; 2]; 3] {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+    if crate::engine::simd::simd_allowed()
+        && std::arch::is_x86_feature_detected!("avx2")
+        && std::arch::is_x86_feature_detected!("fma")
+    {
         // SAFETY: the CPU supports AVX2 and FMA (checked just above).
         return unsafe { accumulate_avx2_fma(anchor, first_index, tr, ti, gr, gi) };
     }
     accumulate_body(anchor, first_index, tr, ti, gr, gi)
-}
-
-/// A term of the current model, in internal units (rad per sample, centred time).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Component {
-    /// `a · e^{iω n_c}`.
-    Exponential { omega: f64, a: Complex64 },
-    /// `α cos(ω n_c) + β sin(ω n_c)`.
-    Sinusoid { omega: f64, alpha: f64, beta: f64 },
-}
-
-impl Component {
-    pub fn omega(&self) -> f64 {
-        match *self {
-            Component::Exponential { omega, .. } | Component::Sinusoid { omega, .. } => omega,
-        }
-    }
-
-    /// `⟨component, e^{iνt}⟩_χ` at `ν`, closed form (value only).
-    pub fn projection_value(&self, window: &HannWindow, nu: f64) -> Complex64 {
-        match *self {
-            Component::Exponential { omega, a } => a * window.overlap(nu - omega),
-            Component::Sinusoid { omega, alpha, beta } => {
-                let minus = window.overlap(nu - omega);
-                let plus = window.overlap(nu + omega);
-                Complex64::new(0.5 * alpha * (minus + plus), -0.5 * beta * (minus - plus))
-            }
-        }
-    }
-
-    /// `⟨component, e^{iνt}⟩_χ` as a function of `ν` (with derivatives), closed form.
-    pub fn projection(&self, window: &HannWindow, nu: f64) -> ComplexJet {
-        match *self {
-            Component::Exponential { omega, a } => {
-                let g = window.overlap_jet(Jet::new(nu - omega, 1.0, 0.0));
-                ComplexJet {
-                    re: g.scale(a.re),
-                    im: g.scale(a.im),
-                }
-            }
-            Component::Sinusoid { omega, alpha, beta } => {
-                let minus = window.overlap_jet(Jet::new(nu - omega, 1.0, 0.0));
-                let plus = window.overlap_jet(Jet::new(nu + omega, 1.0, 0.0));
-                // cos → ½[G(ν−ω) + G(ν+ω)], sin → (1/2i)[G(ν−ω) − G(ν+ω)].
-                ComplexJet {
-                    re: (minus + plus).scale(0.5 * alpha),
-                    im: (minus - plus).scale(-0.5 * beta),
-                }
-            }
-        }
-    }
-}
-
-/// Sum of the closed-form projections of `components` at `nu`.
-pub(crate) fn model_projection(
-    window: &HannWindow,
-    components: &[Component],
-    nu: f64,
-) -> ComplexJet {
-    let mut acc = ComplexJet::default();
-    for c in components {
-        let p = c.projection(window, nu);
-        acc.re = acc.re + p.re;
-        acc.im = acc.im + p.im;
-    }
-    acc
 }
 
 /// Squared norm below which a real basis function counts as absent (at ν = 0 or π).
@@ -486,58 +405,4 @@ pub(crate) fn maximize(
         energy: e.v,
         sharpness: e.d2 / e.v,
     }
-}
-
-/// `Σ components(n)` at every sample, as (real parts, imaginary parts); for sinusoids
-/// only the real part is filled. Phasors are anchor × table, both from `sin_cos`, so the
-/// error does not grow with N.
-pub(crate) fn synthesize(components: &[Component], len: usize) -> (Vec<f64>, Vec<f64>) {
-    let half = 0.5 * (len as f64 - 1.0);
-    let block = ((len as f64).sqrt() as usize)
-        .next_power_of_two()
-        .clamp(16, 4096);
-    let mut out_re = vec![0.0; len];
-    let mut out_im = vec![0.0; len];
-    let mut table_re = vec![0.0; block];
-    let mut table_im = vec![0.0; block];
-    for c in components {
-        let (omega, coefficient, real) = match *c {
-            Component::Exponential { omega, a } => (omega, a, false),
-            // α cos + β sin = Re((α − iβ) e^{iω n_c}).
-            Component::Sinusoid { omega, alpha, beta } => {
-                (omega, Complex64::new(alpha, -beta), true)
-            }
-        };
-        for j in 0..block {
-            let (s, c) = phase_advance(omega, j as f64).sin_cos();
-            table_re[j] = c;
-            table_im[j] = s;
-        }
-        let mut start = 0;
-        while start < len {
-            let end = (start + block).min(len);
-            let a =
-                coefficient * Complex64::from_polar(1.0, phase_advance(omega, start as f64 - half));
-            let (ar, ai) = (a.re, a.im);
-            let m = end - start;
-            for ((o, tr), ti) in out_re[start..end]
-                .iter_mut()
-                .zip(&table_re[..m])
-                .zip(&table_im[..m])
-            {
-                *o += ar * tr - ai * ti;
-            }
-            if !real {
-                for ((o, tr), ti) in out_im[start..end]
-                    .iter_mut()
-                    .zip(&table_re[..m])
-                    .zip(&table_im[..m])
-                {
-                    *o += ar * ti + ai * tr;
-                }
-            }
-            start = end;
-        }
-    }
-    (out_re, out_im)
 }

@@ -31,13 +31,18 @@
 //! that exists there (the constant, or the alternating sequence), never with an
 //! ill-conditioned pair.
 
+use crate::engine::jet::Jet;
+use crate::engine::model::{synthesize, Component};
+use crate::engine::options::Polish;
 use crate::engine::orthogonal::{Degenerate, GramSchmidt};
-use crate::engine::refine::{maximize, residual_energy, synthesize, Bracket, Component, Projector};
+use crate::engine::plan::Plan;
+use crate::engine::polish::{least_squares, weighted_least_squares};
+use crate::engine::refine::{maximize, residual_energy, Bracket, Projector};
 use crate::engine::spectrum::CoarseSpectrum;
+use crate::engine::stability::Stability;
 use crate::engine::window::HannWindow;
-use crate::engine::{Naff, Polish};
 use crate::error::Result;
-use crate::series::{binary_exponent, ldexp, Samples, Series};
+use crate::series::{binary_exponent, ldexp, SamplesRef, SeriesRef};
 use crate::term::{
     phase_advance, wrap_phase, Decomposition, RefinementReport, RefinementStop, SignalKind,
     StopReason, Term,
@@ -230,15 +235,15 @@ fn coefficient(c: &Component) -> Complex64 {
     }
 }
 
-fn residual(series: &Series, components: &[Component]) -> Vec<Complex64> {
+fn residual(series: SeriesRef<'_>, components: &[Component]) -> Vec<Complex64> {
     let (model_re, model_im) = synthesize(components, series.len());
     match series.samples() {
-        Samples::Real(x) => x
+        SamplesRef::Real(x) => x
             .iter()
             .zip(&model_re)
             .map(|(x, m)| Complex64::new(x - m, 0.0))
             .collect(),
-        Samples::Complex(z) => z
+        SamplesRef::Complex(z) => z
             .iter()
             .zip(model_re.iter().zip(&model_im))
             .map(|(z, (r, i))| Complex64::new(z.re - r, z.im - i))
@@ -250,13 +255,13 @@ fn residual(series: &Series, components: &[Component]) -> Vec<Complex64> {
 /// returns the far-field bound of the local updates, now zero.
 fn restart_spectrum(
     spectrum: &mut CoarseSpectrum,
-    naff: &Naff,
-    series: &Series,
+    plan: &Plan,
+    series: SeriesRef<'_>,
     components: &[Component],
 ) -> f64 {
     spectrum.reset(
-        naff.spectrum_plan(),
-        naff.window(),
+        plan.spectrum_plan(),
+        plan.window(),
         &residual(series, components),
         components,
     );
@@ -267,13 +272,13 @@ fn restart_spectrum(
 /// the cached local spectra; returns the far-field bound of the local updates, now zero.
 fn rebuild_spectrum(
     spectrum: &mut CoarseSpectrum,
-    naff: &Naff,
-    series: &Series,
+    plan: &Plan,
+    series: SeriesRef<'_>,
     components: &[Component],
 ) -> f64 {
     spectrum.rebuild(
-        naff.spectrum_plan(),
-        naff.window(),
+        plan.spectrum_plan(),
+        plan.window(),
         &residual(series, components),
     );
     spectrum.mark_rebuilt(components);
@@ -282,10 +287,10 @@ fn rebuild_spectrum(
 
 /// Decomposes `series` with at most `max_terms` terms: the data are scaled by a power of
 /// two to a largest sample in [1, 2), searched, and the amplitudes scaled back.
-pub(crate) fn run(naff: &Naff, series: &Series, max_terms: usize) -> Result<Decomposition> {
+pub(crate) fn run(plan: &Plan, series: SeriesRef<'_>, max_terms: usize) -> Result<Decomposition> {
     let largest = series.max_abs();
     if largest == 0.0 {
-        let empty = Search::new(naff, series);
+        let empty = Search::new(plan, series);
         return Ok(empty.finish(
             &[],
             &[],
@@ -301,10 +306,10 @@ pub(crate) fn run(naff: &Naff, series: &Series, max_terms: usize) -> Result<Deco
     }
     let exponent = binary_exponent(largest);
     if exponent == 0 {
-        return Search::new(naff, series).run(max_terms);
+        return Search::new(plan, series).run(max_terms);
     }
     let normalised = series.scaled_by_power_of_two(-exponent);
-    let mut d = Search::new(naff, &normalised).run(max_terms)?;
+    let mut d = Search::new(plan, normalised.view()).run(max_terms)?;
     let scale = |x: f64| ldexp(x, exponent);
     for t in &mut d.terms {
         t.amplitude = scale(t.amplitude);
@@ -332,8 +337,8 @@ struct Candidate {
 
 /// One decomposition: the series, its projector and the rules in rad per sample.
 struct Search<'a> {
-    naff: &'a Naff,
-    series: &'a Series,
+    plan: &'a Plan,
+    series: SeriesRef<'a>,
     window: &'a HannWindow,
     projector: Projector,
     real: bool,
@@ -352,19 +357,19 @@ struct Search<'a> {
 }
 
 impl<'a> Search<'a> {
-    fn new(naff: &'a Naff, series: &'a Series) -> Self {
-        let opts = naff.options();
-        let window = naff.window();
+    fn new(plan: &'a Plan, series: SeriesRef<'a>) -> Self {
+        let opts = plan.options();
+        let window = plan.window();
         let len = series.len();
         let real = series.is_real();
         let bin = TAU / len as f64;
         let separation_bins = opts.min_separation_in_bins();
         let largest_modulus = match series.samples() {
-            Samples::Real(x) => 2.0 * x.iter().fold(0.0f64, |m, v| m.max(v.abs())),
-            Samples::Complex(z) => z.iter().fold(0.0f64, |m, v| m.max(v.norm())),
+            SamplesRef::Real(x) => 2.0 * x.iter().fold(0.0f64, |m, v| m.max(v.abs())),
+            SamplesRef::Complex(z) => z.iter().fold(0.0f64, |m, v| m.max(v.norm())),
         };
         Search {
-            naff,
+            plan,
             series,
             window,
             projector: Projector::new(window.weights(), series.samples()),
@@ -374,10 +379,7 @@ impl<'a> Search<'a> {
             edge_zone: (0.5 * separation_bins).max(MIN_EDGE_ZONE_BINS) * bin,
             lobe: 2.0 * (opts.window_order() as f64 + 1.0) * bin,
             amplitude_bound: AMPLITUDE_BOUND_FACTOR * largest_modulus,
-            line_sharpness: 2.0
-                * window
-                    .overlap_jet(crate::engine::jet::Jet::variable(0.0))
-                    .d2,
+            line_sharpness: 2.0 * window.overlap_jet(Jet::variable(0.0)).d2,
         }
     }
 
@@ -507,7 +509,7 @@ impl<'a> Search<'a> {
     /// mirror image bends the peak, and the rectangular window, whose side lobes are as
     /// wide as its main lobe, are not judged.
     fn is_side_lobe(&self, candidate: &Candidate) -> bool {
-        if self.naff.options().window_order() == 0 {
+        if self.plan.options().window_order() == 0 {
             return false;
         }
         let w = candidate.found.omega;
@@ -569,14 +571,14 @@ impl<'a> Search<'a> {
     }
 
     fn run(&self, max_terms: usize) -> Result<Decomposition> {
-        let naff = self.naff;
-        let opts = naff.options();
+        let plan = self.plan;
+        let opts = plan.options();
         let window = self.window;
         let series = self.series;
         let (real, bin) = (self.real, self.bin);
         let len = series.len();
         let min_snr = opts.min_signal_to_noise_for(len);
-        let mut spectrum = CoarseSpectrum::new(naff.spectrum_plan(), window, series.samples());
+        let mut spectrum = CoarseSpectrum::new(plan.spectrum_plan(), window, series.samples());
 
         let mut found: Vec<Found> = Vec::new();
         let mut blends: Vec<u32> = Vec::new();
@@ -604,7 +606,7 @@ impl<'a> Search<'a> {
             let (mut m, mut peak) = spectrum.peak();
             if peak < 100.0 * leak {
                 // The far fields neglected by the local updates could fake this peak.
-                leak = rebuild_spectrum(&mut spectrum, naff, series, &components);
+                leak = rebuild_spectrum(&mut spectrum, plan, series, &components);
                 (m, peak) = spectrum.peak();
             }
             let mut noise = spectrum.noise_power();
@@ -627,7 +629,7 @@ impl<'a> Search<'a> {
                 // A marginal decision on a noise floor that the neglected far fields could
                 // bias: measure it again on the spectrum of the true residual. (The
                 // candidate's own energy is exact: it comes from the data's projection.)
-                leak = rebuild_spectrum(&mut spectrum, naff, series, &components);
+                leak = rebuild_spectrum(&mut spectrum, plan, series, &components);
                 noise = spectrum.noise_power();
                 snr = self.signal_to_noise(candidate.energy, noise);
             }
@@ -641,7 +643,7 @@ impl<'a> Search<'a> {
                 cleaned_at = Some(found.len());
                 self.rerefine(&spectrum, &mut found, &mut components);
                 basis = Basis::rebuild(window, real, &found).unwrap_or(basis);
-                leak = restart_spectrum(&mut spectrum, naff, series, &components);
+                leak = restart_spectrum(&mut spectrum, plan, series, &components);
                 continue;
             }
             if snr < min_snr {
@@ -720,7 +722,7 @@ impl<'a> Search<'a> {
                     basis = Basis::rebuild(window, real, &found).unwrap_or(basis);
                 }
                 // Terms moved: their cached local spectra are stale.
-                leak = restart_spectrum(&mut spectrum, naff, series, &components);
+                leak = restart_spectrum(&mut spectrum, plan, series, &components);
             } else {
                 spectrum.add_component(window, components.last().expect("just added"));
                 leak = spectrum.update(&components);
@@ -731,12 +733,9 @@ impl<'a> Search<'a> {
         if refinement.stop == RefinementStop::IterationCap
             && refinement.iterations == opts.max_refinement_iterations
         {
-            if let Some(joint) = crate::engine::polish::weighted_least_squares(
-                series,
-                &components,
-                window,
-                &self.projector,
-            ) {
+            if let Some(joint) =
+                weighted_least_squares(series, &components, window, &self.projector)
+            {
                 components = joint;
                 found = found
                     .iter()
@@ -758,12 +757,10 @@ impl<'a> Search<'a> {
         let mut residual_samples = residual(series, &components);
         let mut polished = false;
         if should_polish(opts.polish, series, &residual_samples, || {
-            spectrum.rebuild(naff.spectrum_plan(), window, &residual_samples);
+            spectrum.rebuild(plan.spectrum_plan(), window, &residual_samples);
             spectrum.is_white()
         }) {
-            if let Some(better) =
-                crate::engine::polish::least_squares(series, &components, naff.polish_plan())
-            {
+            if let Some(better) = least_squares(series, &components, plan.polish_plan()) {
                 components = better;
                 residual_samples = residual(series, &components);
                 polished = true;
@@ -965,7 +962,7 @@ impl<'a> Search<'a> {
         found: &mut Vec<Found>,
         components: &mut Vec<Component>,
     ) -> RefinementReport {
-        let opts = self.naff.options();
+        let opts = self.plan.options();
         if opts.max_refinement_iterations == 0 || found.is_empty() {
             return RefinementReport {
                 iterations: 0,
@@ -974,7 +971,7 @@ impl<'a> Search<'a> {
             };
         }
         // Per-sample noise variance and the frequency σ of a unit exponential.
-        let (gain_frequency, gain_amplitude) = self.naff.noise_gains();
+        let (gain_frequency, gain_amplitude) = self.plan.noise_gains();
         let noise_var = spectrum.noise_power() / gain_amplitude;
         let unit_sigma = (noise_var * gain_frequency / 2.0).sqrt();
         let tolerance = opts.refinement_tolerance * self.bin;
@@ -1038,9 +1035,9 @@ impl<'a> Search<'a> {
         mut refinement: RefinementReport,
         polished: bool,
     ) -> Decomposition {
-        let naff = self.naff;
+        let plan = self.plan;
         let series = self.series;
-        let opts = naff.options();
+        let opts = plan.options();
         let len = series.len();
         let dt = series.dt();
         let real = series.is_real();
@@ -1051,8 +1048,8 @@ impl<'a> Search<'a> {
 
         let residual_energy: f64 = residual.iter().map(|r| r.norm_sqr()).sum();
         let signal_energy: f64 = match series.samples() {
-            Samples::Real(x) => x.iter().map(|v| v * v).sum(),
-            Samples::Complex(z) => z.iter().map(|v| v.norm_sqr()).sum(),
+            SamplesRef::Real(x) => x.iter().map(|v| v * v).sum(),
+            SamplesRef::Complex(z) => z.iter().map(|v| v.norm_sqr()).sum(),
         };
         // Noise variance per sample (E|ε|²), with the fitted parameters removed.
         let params = 3.0 * components.len() as f64;
@@ -1062,7 +1059,7 @@ impl<'a> Search<'a> {
             len as f64 - 0.5 * params
         };
         let noise_var = residual_energy / dof.max(1.0);
-        let (mut gain_frequency, mut gain_amplitude) = naff.noise_gains();
+        let (mut gain_frequency, mut gain_amplitude) = plan.noise_gains();
         if polished {
             // Rectangular weights: Σn²/(Σn²)² and N/N².
             let n = len as f64;
@@ -1133,7 +1130,7 @@ impl<'a> Search<'a> {
             polished,
             residual_rms: (residual_energy / len as f64).sqrt(),
             signal_rms: (signal_energy / len as f64).sqrt(),
-            stability: crate::engine::stability::Stability::Off,
+            stability: Stability::Off,
         }
     }
 }
@@ -1142,7 +1139,7 @@ impl<'a> Search<'a> {
 /// is above round-off and has no line left in it, i.e. looks like white noise.
 fn should_polish(
     polish: Polish,
-    series: &Series,
+    series: SeriesRef<'_>,
     residual: &[Complex64],
     is_white: impl FnOnce() -> bool,
 ) -> bool {
@@ -1151,8 +1148,8 @@ fn should_polish(
         Polish::On => true,
         Polish::Auto => {
             let signal: f64 = match series.samples() {
-                Samples::Real(x) => x.iter().map(|v| v * v).sum(),
-                Samples::Complex(z) => z.iter().map(|v| v.norm_sqr()).sum(),
+                SamplesRef::Real(x) => x.iter().map(|v| v * v).sum(),
+                SamplesRef::Complex(z) => z.iter().map(|v| v.norm_sqr()).sum(),
             };
             let noise: f64 = residual.iter().map(|r| r.norm_sqr()).sum();
             noise > 1e-20 * signal && is_white()

@@ -1,15 +1,18 @@
-//! The coarse search: the strongest peak of the residual's windowed, zero-padded FFT.
+//! The windowed, zero-padded FFT: the coarse search of the term loop and the public
+//! [`amplitude_spectrum`].
 //!
-//! The FFT of the windowed data is taken once (realfft for real input, rustfft for complex
-//! input). When terms are found, the residual spectrum is updated exactly near each term,
-//! by subtracting the closed-form spectra of the terms ([`HannWindow::overlap`]), instead
-//! of redoing the FFT. Far from a term its kernel is below `~1e-6` (see
-//! [`local_update_half_width_bins`]) and is neglected; when a peak is so weak that this
-//! truncation could matter, the spectrum is rebuilt from an FFT of the true residual.
+//! The term search takes the strongest peak of the residual's spectrum. The FFT of the
+//! windowed data is taken once (realfft for real input, rustfft for complex input). When
+//! terms are found, the residual spectrum is updated exactly near each term, by
+//! subtracting the closed-form spectra of the terms ([`HannWindow::overlap`]), instead of
+//! redoing the FFT. Far from a term its kernel is below `~1e-6` (the half-width of
+//! `window::local_update_half_width_bins`) and is neglected; when a peak is so weak that
+//! this truncation could matter, the spectrum is rebuilt from an FFT of the true residual.
 
-use crate::engine::refine::Component;
+use crate::engine::model::Component;
 use crate::engine::window::{local_update_half_width_bins, HannWindow};
-use crate::series::Samples;
+use crate::error::{Error, Result};
+use crate::series::{SamplesRef, SeriesRef};
 use num_complex::Complex64;
 use realfft::{RealFftPlanner, RealToComplex};
 use rustfft::{Fft, FftPlanner};
@@ -41,6 +44,45 @@ impl SpectrumPlan {
     fn complex(&self) -> &Arc<dyn Fft<f64>> {
         self.complex
             .get_or_init(|| FftPlanner::<f64>::new().plan_fft_forward(self.fft_len))
+    }
+
+    /// The uncentred spectrum `Σ_n g_n e^{−iω_m n}` of `weighted` (zero-padded), on bins
+    /// `0..=fft_len/2` for real input (imaginary parts ignored), on all bins otherwise.
+    fn transform(&self, real: bool, weighted: &[Complex64]) -> Vec<Complex64> {
+        if real {
+            let mut input = vec![0.0; self.fft_len];
+            for (i, v) in weighted.iter().enumerate() {
+                input[i] = v.re;
+            }
+            let fft = self.real();
+            let mut output = fft.make_output_vec();
+            fft.process(&mut input, &mut output)
+                .expect("FFT buffers sized by the plan");
+            output
+        } else {
+            let mut buffer = vec![Complex64::new(0.0, 0.0); self.fft_len];
+            buffer[..weighted.len()].copy_from_slice(weighted);
+            self.complex().process(&mut buffer);
+            buffer
+        }
+    }
+}
+
+/// `w_n f_n / N`: the samples weighted by the window, with the engine's normalisation
+/// (mean weight 1, so a unit exponential on a bin has spectrum 1).
+fn weighted_samples(window: &HannWindow, samples: SamplesRef<'_>) -> Vec<Complex64> {
+    let len = window.len();
+    match samples {
+        SamplesRef::Real(x) => x
+            .iter()
+            .zip(window.weights())
+            .map(|(x, w)| Complex64::new(x * w / len as f64, 0.0))
+            .collect(),
+        SamplesRef::Complex(z) => z
+            .iter()
+            .zip(window.weights())
+            .map(|(z, w)| z * (w / len as f64))
+            .collect(),
     }
 }
 
@@ -82,11 +124,24 @@ const PEAK_BLOCK: usize = 256;
 /// Bins sampled for the noise estimate.
 const NOISE_SAMPLE_BINS: usize = 4096;
 
+/// Margin above `ln M` for the largest normalised periodogram ordinate of white noise.
+const WHITENESS_MARGIN: f64 = 12.0;
+
+/// True when a periodogram of `M` ordinates has none that white noise would be unlikely
+/// to produce: the largest power over the mean is below `ln M + 12` (exponentially
+/// distributed ordinates: false alarm ≈ 6e-6). The power is the residual's windowed,
+/// zero-padded spectrum ([`CoarseSpectrum::is_white`]).
+pub(crate) fn is_white_periodogram(power: &[f64]) -> bool {
+    let mean = power.iter().sum::<f64>() / power.len() as f64;
+    let max = power.iter().cloned().fold(0.0, f64::max);
+    mean > 0.0 && max / mean < (power.len() as f64).ln() + WHITENESS_MARGIN
+}
+
 impl CoarseSpectrum {
-    pub fn new(plan: &SpectrumPlan, window: &HannWindow, samples: &Samples) -> Self {
+    pub fn new(plan: &SpectrumPlan, window: &HannWindow, samples: SamplesRef<'_>) -> Self {
         let len = window.len();
         let fft_len = plan.fft_len;
-        let real = matches!(samples, Samples::Real(_));
+        let real = matches!(samples, SamplesRef::Real(_));
         // Never wider than half the spectrum: a local window that wraps around would
         // subtract a component twice (and cost O(fft_len) per component and update).
         let half_width = (local_update_half_width_bins(window.order())
@@ -111,18 +166,7 @@ impl CoarseSpectrum {
             masked: Vec::new(),
         };
         out.masked = vec![false; out.n_bins()];
-        let weighted: Vec<Complex64> = match samples {
-            Samples::Real(x) => x
-                .iter()
-                .zip(window.weights())
-                .map(|(x, w)| Complex64::new(x * w / len as f64, 0.0))
-                .collect(),
-            Samples::Complex(z) => z
-                .iter()
-                .zip(window.weights())
-                .map(|(z, w)| z * (w / len as f64))
-                .collect(),
-        };
+        let weighted = weighted_samples(window, samples);
         out.rebuild_from(plan, &weighted);
         out
     }
@@ -151,22 +195,7 @@ impl CoarseSpectrum {
     }
 
     fn rebuild_from(&mut self, plan: &SpectrumPlan, weighted: &[Complex64]) {
-        if self.real {
-            let mut input = vec![0.0; self.fft_len];
-            for (i, v) in weighted.iter().enumerate() {
-                input[i] = v.re;
-            }
-            let fft = plan.real();
-            let mut output = fft.make_output_vec();
-            fft.process(&mut input, &mut output)
-                .expect("FFT buffers sized by the plan");
-            self.base = output;
-        } else {
-            let mut buffer = vec![Complex64::new(0.0, 0.0); self.fft_len];
-            buffer[..weighted.len()].copy_from_slice(weighted);
-            plan.complex().process(&mut buffer);
-            self.base = buffer;
-        }
+        self.base = plan.transform(self.real, weighted);
         self.current = self.base.clone();
         self.power = self.current.iter().map(|c| c.norm_sqr()).collect();
         self.block_peaks = (0..self.power.len().div_ceil(PEAK_BLOCK))
@@ -357,10 +386,9 @@ impl CoarseSpectrum {
         }
     }
 
-    /// Whether the spectrum looks like that of white noise
-    /// ([`crate::engine::polish::is_white_periodogram`]).
+    /// Whether the spectrum looks like that of white noise ([`is_white_periodogram`]).
     pub fn is_white(&self) -> bool {
-        crate::engine::polish::is_white_periodogram(&self.power)
+        is_white_periodogram(&self.power)
     }
 
     /// Whether some frequencies have been excluded from the peak search.
@@ -423,4 +451,90 @@ fn coefficients(c: &Component) -> (Complex64, f64) {
         Component::Exponential { a, .. } => (a, 0.0),
         Component::Sinusoid { alpha, beta, .. } => (Complex64::new(alpha, 0.0), beta),
     }
+}
+
+/// The amplitude spectrum of a series: the modulus of its windowed, zero-padded FFT with
+/// the engine's window and normalisation, so a line of amplitude `A` on a bin peaks at `A`
+/// (for real input the one-sided spectrum is doubled, except at 0 and Nyquist, where the
+/// one real function there holds the whole amplitude).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AmplitudeSpectrum {
+    /// Angular frequencies ω, rad per time unit, ascending (signed for complex input,
+    /// `0..=π/dt` for real input).
+    pub frequency: Vec<f64>,
+    /// Amplitude at each frequency.
+    pub amplitude: Vec<f64>,
+    /// Whether the input was complex.
+    pub complex: bool,
+}
+
+/// The amplitude spectrum of `series` under the engine's Hann^p window of order
+/// `window_order` ([`HannWindow`]: samples at the centres of their cells), zero-padded to
+/// the power of two at or above `padding·N`: `|Σ_n w_n f_n e^{−iω n}| / N` on the FFT grid
+/// (the weights have mean 1), the spectrum in which the term search finds its peaks.
+///
+/// Errors: [`Error::WindowTooLong`] when the series has fewer than `2p + 2` samples,
+/// [`Error::InvalidOption`] when `padding` is 0.
+///
+/// ```
+/// use naff::spectrum::amplitude_spectrum;
+/// let x: Vec<f64> = (0..64).map(|n| 3.0 * (std::f64::consts::TAU * 8.0 * n as f64 / 64.0).cos()).collect();
+/// let series = naff::SeriesRef::real(&x, 1.0, 0.0)?;
+/// let s = amplitude_spectrum(series, 1, 1)?;
+/// // Bin 8 of 64: exactly on the grid, the peak is the amplitude.
+/// assert!((s.amplitude[8] - 3.0).abs() < 1e-12);
+/// # Ok::<(), naff::Error>(())
+/// ```
+pub fn amplitude_spectrum<'a>(
+    series: impl Into<SeriesRef<'a>>,
+    window_order: u32,
+    padding: usize,
+) -> Result<AmplitudeSpectrum> {
+    let series = series.into();
+    let n = series.len();
+    let window_min = 2 * window_order as usize + 2;
+    if n < window_min {
+        return Err(Error::WindowTooLong {
+            order: window_order,
+            len: n,
+            min: window_min,
+        });
+    }
+    if padding == 0 {
+        return Err(Error::InvalidOption {
+            name: "padding",
+            value: "0".into(),
+            reason: "must be at least 1",
+        });
+    }
+    let window = HannWindow::new(window_order, n);
+    let plan = SpectrumPlan::new(n, padding);
+    let complex = !series.is_real();
+    let spectrum = plan.transform(!complex, &weighted_samples(&window, series.samples()));
+    let m = plan.fft_len;
+    let step = TAU / (m as f64 * series.dt());
+    let (mut frequency, mut amplitude) = (Vec::new(), Vec::new());
+    if complex {
+        // Ascending frequency: bins m/2+1..m are the negative ones.
+        for k in (m / 2 + 1..m).chain(0..=m / 2) {
+            let signed = if k > m / 2 {
+                k as f64 - m as f64
+            } else {
+                k as f64
+            };
+            frequency.push(signed * step);
+            amplitude.push(spectrum[k].norm());
+        }
+    } else {
+        for (k, s) in spectrum.iter().enumerate() {
+            frequency.push(k as f64 * step);
+            let one_sided = if k == 0 || k == m / 2 { 1.0 } else { 2.0 };
+            amplitude.push(one_sided * s.norm());
+        }
+    }
+    Ok(AmplitudeSpectrum {
+        frequency,
+        amplitude,
+        complex,
+    })
 }
