@@ -24,6 +24,13 @@
 //!
 //! None is on by default. `serde` derives `Serialize`/`Deserialize` on the data model;
 //! `parallel` runs [`Naff::decompose_batch`] on rayon's pool.
+//!
+//! # Environment
+//!
+//! On x86-64 the data sums of the frequency refinement run an AVX2/FMA kernel when the CPU
+//! has both. `NAFF_FORCE_PORTABLE=1` (read once, at the first decomposition) forces the
+//! portable kernel instead; FMA rounds once where the portable kernel rounds twice, so the
+//! two agree to rounding, not bit for bit.
 
 pub mod alias;
 pub mod engine;

@@ -328,3 +328,151 @@ fn noisy_real_line_reaches_the_cramer_rao_bound() {
     assert!(rms / crb < 1.2, "RMS {:.3} × CRB", rms / crb);
     assert!((0.5..2.0).contains(&sigma_ratio));
 }
+
+/// Bit for bit: `{:?}` of f64 round-trips, so equal strings mean equal bits (up to NaN
+/// payloads, which a decomposition never holds).
+fn bits(d: &naff::Decomposition) -> String {
+    format!("{d:?}")
+}
+
+#[test]
+fn borrowed_samples_give_bit_identical_decompositions() {
+    let len = 1000;
+    let lines = ten_terms();
+    let z = complex_signal(&lines, len);
+    let mut rng = SplitMix(4);
+    let x: Vec<f64> = z.iter().map(|z| z.re + 1e-3 * rng.normal()).collect();
+    let (dt, t0) = (0.3, -2.0);
+    for builder in [
+        Naff::builder(),
+        Naff::builder().stability(naff::Stability::Halves),
+        Naff::builder()
+            .stability(naff::Stability::Window)
+            .polish(naff::Polish::On),
+        Naff::builder().max_terms(5).phase_origin(10.0),
+    ] {
+        let naff = builder.clone().build(len).unwrap();
+        let owned_real = naff
+            .decompose(&Series::real(x.clone(), dt, t0).unwrap())
+            .unwrap();
+        let owned_complex = naff
+            .decompose(&Series::complex(z.clone(), dt, t0).unwrap())
+            .unwrap();
+        let view = naff::SeriesRef::real(&x, dt, t0).unwrap();
+        for borrowed in [
+            naff.decompose_real(&x, dt, t0).unwrap(),
+            naff.decompose_ref(view).unwrap(),
+            naff::decompose_real(&x, dt, t0, builder.clone()).unwrap(),
+        ] {
+            assert_eq!(bits(&owned_real), bits(&borrowed));
+        }
+        for borrowed in [
+            naff.decompose_complex(&z, dt, t0).unwrap(),
+            naff::decompose_complex(&z, dt, t0, builder.clone()).unwrap(),
+        ] {
+            assert_eq!(bits(&owned_complex), bits(&borrowed));
+        }
+    }
+}
+
+#[test]
+fn borrowed_samples_are_validated_as_a_series_is() {
+    let naff = Naff::builder().build(32).unwrap();
+    let mut x = vec![1.0; 32];
+    x[5] = f64::NAN;
+    let z = vec![naff::Complex64::new(0.0, f64::INFINITY); 32];
+    let cases_real = [
+        (x.clone(), 1.0, 0.0),
+        (vec![1.0; 32], 0.0, 0.0),
+        (vec![1.0; 32], f64::NAN, 0.0),
+        (vec![1.0; 32], 1.0, f64::INFINITY),
+        (vec![1.0; 3], 1.0, 0.0),
+    ];
+    // Compared as text: an error may carry a NaN, which equals nothing.
+    let text = |e: naff::Error| format!("{e:?}");
+    for (x, dt, t0) in cases_real {
+        let owned = text(Series::real(x.clone(), dt, t0).unwrap_err());
+        assert_eq!(text(naff.decompose_real(&x, dt, t0).unwrap_err()), owned);
+        assert_eq!(
+            text(naff::decompose_real(&x, dt, t0, Naff::builder()).unwrap_err()),
+            owned
+        );
+    }
+    let owned = text(Series::complex(z.clone(), 1.0, 0.0).unwrap_err());
+    assert_eq!(
+        text(naff.decompose_complex(&z, 1.0, 0.0).unwrap_err()),
+        owned
+    );
+    let wrong_length = naff.decompose_real(&[1.0; 40], 1.0, 0.0).unwrap_err();
+    assert!(matches!(
+        wrong_length,
+        naff::Error::LengthMismatch {
+            planned: 32,
+            len: 40
+        }
+    ));
+}
+
+#[test]
+fn options_read_back_and_rebuild_the_same_plan() {
+    let builder = Naff::builder()
+        .window_order(2)
+        .max_terms(7)
+        .min_relative_amplitude(1e-8)
+        .duplicate_tolerance(0.2)
+        .max_refinement_iterations(9)
+        .refinement_tolerance(1e-10)
+        .phase_origin(3.0)
+        .padding(4)
+        .polish(naff::Polish::Off)
+        .min_signal_to_noise(4.0)
+        .min_separation(2.5)
+        .stability(naff::Stability::Halves);
+    let o = builder.clone().options().unwrap();
+    assert_eq!(o.window_order(), 2);
+    assert_eq!(o.max_terms(), 7);
+    assert!(o.max_terms_is_explicit());
+    assert_eq!(o.min_relative_amplitude(), 1e-8);
+    assert_eq!(o.duplicate_tolerance(), 0.2);
+    assert_eq!(o.max_refinement_iterations(), 9);
+    assert_eq!(o.refinement_tolerance(), 1e-10);
+    assert_eq!(o.phase_origin(), Some(3.0));
+    assert_eq!(o.padding(), 4);
+    assert_eq!(o.polish(), naff::Polish::Off);
+    assert_eq!(o.min_signal_to_noise(), Some(4.0));
+    assert_eq!(o.min_signal_to_noise_for(1024), 4.0);
+    assert_eq!(o.min_separation(), Some(2.5));
+    assert_eq!(o.min_separation_in_bins(), 2.5);
+    assert_eq!(o.stability(), naff::Stability::Halves);
+
+    let defaults = naff::NaffOptions::default();
+    assert_eq!(defaults.min_signal_to_noise(), None);
+    assert_eq!(
+        defaults.min_signal_to_noise_for(1024),
+        naff::default_min_signal_to_noise(1024)
+    );
+    assert_eq!(defaults.min_separation(), None);
+    assert!(!defaults.max_terms_is_explicit());
+
+    let len = 512;
+    let series = Series::complex(complex_signal(&ten_terms(), len), 1.0, 0.0).unwrap();
+    let naff = builder.build(len).unwrap();
+    let again = naff::NaffBuilder::from_options(naff.options().clone())
+        .build(len)
+        .unwrap();
+    assert_eq!(naff.options(), again.options());
+    assert_eq!(
+        bits(&naff.decompose(&series).unwrap()),
+        bits(&again.decompose(&series).unwrap())
+    );
+    // Options given to a builder are validated again when built.
+    assert!(matches!(
+        naff::NaffBuilder::from_options(naff::NaffOptions::default())
+            .padding(0)
+            .build(len),
+        Err(naff::Error::InvalidOption {
+            name: "padding",
+            ..
+        })
+    ));
+}

@@ -31,7 +31,8 @@ pub fn default_min_separation_bins(window_order: u32) -> f64 {
     window_order as f64 + 1.0
 }
 
-/// When to apply the final least-squares polish (see [`NaffBuilder::polish`](crate::NaffBuilder::polish)).
+/// When to apply the final least-squares polish (see
+/// [`NaffBuilder::polish`](crate::NaffBuilder::polish)).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Polish {
     /// Never.
@@ -42,10 +43,15 @@ pub enum Polish {
     On,
 }
 
-/// Options of the engine: made by a [`NaffBuilder`](crate::NaffBuilder) (its setters say what each means and
-/// its default), validated by [`NaffBuilder::build`](crate::NaffBuilder::build) or [`NaffBuilder::options`](crate::NaffBuilder::options), read back
-/// with the getters below, and turned into a builder again by
-/// [`NaffBuilder::from_options`](crate::NaffBuilder::from_options).
+/// Options of the engine: made by a [`NaffBuilder`], whose setter of the same name as each
+/// getter below says what the option means and its default; validated by
+/// [`NaffBuilder::build`] or [`NaffBuilder::options`]; made a builder again by
+/// [`NaffBuilder::from_options`].
+///
+/// [`NaffBuilder`]: crate::NaffBuilder
+/// [`NaffBuilder::build`]: crate::NaffBuilder::build
+/// [`NaffBuilder::options`]: crate::NaffBuilder::options
+/// [`NaffBuilder::from_options`]: crate::NaffBuilder::from_options
 #[derive(Debug, Clone, PartialEq)]
 pub struct NaffOptions {
     pub(crate) window_order: u32,
@@ -79,13 +85,13 @@ impl NaffOptions {
             .unwrap_or_else(|| default_min_separation_bins(self.window_order))
     }
 
-    /// The Hann order `p` of the window ([`NaffBuilder::window_order`](crate::NaffBuilder::window_order)).
+    /// The Hann order `p` of the window.
     pub fn window_order(&self) -> u32 {
         self.window_order
     }
-    /// The most terms to extract ([`NaffBuilder::max_terms`](crate::NaffBuilder::max_terms)). In the options of a plan
-    /// ([`Naff::options`](crate::Naff::options)) the default is already clamped to what the planned length
-    /// supports.
+    /// The most terms to extract. In the options of a plan
+    /// ([`Naff::options`](crate::Naff::options)) the default is already clamped to what
+    /// the planned length supports.
     pub fn max_terms(&self) -> usize {
         self.max_terms
     }
@@ -94,52 +100,52 @@ impl NaffOptions {
     pub fn max_terms_is_explicit(&self) -> bool {
         self.max_terms_explicit
     }
-    /// The relative amplitude floor ([`NaffBuilder::min_relative_amplitude`](crate::NaffBuilder::min_relative_amplitude)).
+    /// The relative amplitude floor.
     pub fn min_relative_amplitude(&self) -> f64 {
         self.min_relative_amplitude
     }
-    /// The duplicate tolerance, in resolution bins `2π/T` ([`NaffBuilder::duplicate_tolerance`](crate::NaffBuilder::duplicate_tolerance)).
+    /// The duplicate tolerance, in resolution bins `2π/T`.
     pub fn duplicate_tolerance(&self) -> f64 {
         self.duplicate_tolerance
     }
-    /// The cap on re-refinement passes; 0 is off ([`NaffBuilder::max_refinement_iterations`](crate::NaffBuilder::max_refinement_iterations)).
+    /// The cap on re-refinement passes; 0 is off.
     pub fn max_refinement_iterations(&self) -> usize {
         self.max_refinement_iterations
     }
-    /// The re-refinement tolerance, in resolution bins ([`NaffBuilder::refinement_tolerance`](crate::NaffBuilder::refinement_tolerance)).
+    /// The re-refinement tolerance, in resolution bins.
     pub fn refinement_tolerance(&self) -> f64 {
         self.refinement_tolerance
     }
-    /// The phase origin; `None` is t = 0 ([`NaffBuilder::phase_origin`](crate::NaffBuilder::phase_origin)).
+    /// The phase origin; `None` is t = 0.
     pub fn phase_origin(&self) -> Option<f64> {
         self.phase_origin
     }
-    /// The zero-padding factor of the coarse FFT ([`NaffBuilder::padding`](crate::NaffBuilder::padding)).
+    /// The zero-padding factor of the coarse FFT.
     pub fn padding(&self) -> usize {
         self.padding
     }
-    /// When the final least-squares polish applies ([`NaffBuilder::polish`](crate::NaffBuilder::polish)).
+    /// When the final least-squares polish applies.
     pub fn polish(&self) -> Polish {
         self.polish
     }
     /// The significance floor as set; `None` is [`default_min_signal_to_noise`] of the
-    /// length ([`NaffBuilder::min_signal_to_noise`](crate::NaffBuilder::min_signal_to_noise); the value in force:
+    /// length (the value in force:
     /// [`min_signal_to_noise_for`](Self::min_signal_to_noise_for)).
     pub fn min_signal_to_noise(&self) -> Option<f64> {
         self.min_signal_to_noise
     }
     /// The resolution rule as set, in bins; `None` is [`default_min_separation_bins`]
-    /// ([`NaffBuilder::min_separation`](crate::NaffBuilder::min_separation); the value in force:
-    /// [`min_separation_in_bins`](Self::min_separation_in_bins)).
+    /// (the value in force: [`min_separation_in_bins`](Self::min_separation_in_bins)).
     pub fn min_separation(&self) -> Option<f64> {
         self.min_separation_bins
     }
-    /// The stability test ([`NaffBuilder::stability`](crate::NaffBuilder::stability)).
+    /// The stability test.
     pub fn stability(&self) -> Stability {
         self.stability
     }
 
-    /// Checks every option against its valid range (see the setters of [`NaffBuilder`](crate::NaffBuilder)).
+    /// Checks every option against its valid range (see the setters of
+    /// [`NaffBuilder`](crate::NaffBuilder)).
     pub(crate) fn validate(self) -> Result<NaffOptions> {
         let o = self;
         let invalid = |name, value: String, reason| Error::InvalidOption {

@@ -288,3 +288,167 @@ fn columns(a: Complex64) -> [(Complex64, u32); 3] {
         (Complex64::new(0.0, 1.0) * a, 1),
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// SplitMix64 with Box–Muller: deterministic Gaussian noise without an RNG crate.
+    struct SplitMix(u64);
+    impl SplitMix {
+        fn uniform(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn normal(&mut self) -> f64 {
+            let u1 = self.uniform().max(1e-300);
+            (-2.0 * u1.ln()).sqrt() * (TAU * self.uniform()).cos()
+        }
+    }
+
+    /// Unweighted least squares of `Σ a_j e^{iω_j n_c}` to `z`, by Gauss–Newton on the
+    /// full `2N × 3K` real Jacobian (solved by SVD), from `start` until the steps stop
+    /// shrinking: an independent solve, with no closed-form kernel.
+    fn direct_fit(z: &[Complex64], start: &[(f64, Complex64)]) -> Vec<(f64, Complex64)> {
+        let len = z.len();
+        let half = 0.5 * (len as f64 - 1.0);
+        let k = start.len();
+        let mut p = start.to_vec();
+        for _ in 0..50 {
+            let mut jac = DMatrix::<f64>::zeros(2 * len, 3 * k);
+            let mut r = DVector::<f64>::zeros(2 * len);
+            for n in 0..len {
+                let x = n as f64 - half;
+                let mut model = Complex64::new(0.0, 0.0);
+                for (j, &(w, a)) in p.iter().enumerate() {
+                    let e = Complex64::from_polar(1.0, w * x);
+                    model += a * e;
+                    let columns = [
+                        e,
+                        Complex64::new(0.0, 1.0) * e,
+                        Complex64::new(0.0, x) * a * e,
+                    ];
+                    for (c, v) in columns.iter().enumerate() {
+                        jac[(2 * n, 3 * j + c)] = v.re;
+                        jac[(2 * n + 1, 3 * j + c)] = v.im;
+                    }
+                }
+                let d = z[n] - model;
+                r[2 * n] = d.re;
+                r[2 * n + 1] = d.im;
+            }
+            let step = jac.svd(true, true).solve(&r, 1e-14).expect("an SVD");
+            for (j, t) in p.iter_mut().enumerate() {
+                t.1 += Complex64::new(step[3 * j], step[3 * j + 1]);
+                t.0 += step[3 * j + 2];
+            }
+            if step.iter().skip(2).step_by(3).all(|dw| dw.abs() < 1e-15) {
+                break;
+            }
+        }
+        p
+    }
+
+    #[test]
+    fn polish_reaches_the_direct_least_squares_solution() {
+        let len = 512;
+        let bin = TAU / len as f64;
+        let sigma = 1e-3;
+        let truth = [
+            (0.61, Complex64::from_polar(1.0, 0.4)),
+            (0.61 + 4.3 * bin, Complex64::from_polar(0.5, -2.0)),
+            (-1.7, Complex64::from_polar(0.2, 1.0)),
+        ];
+        let half = 0.5 * (len as f64 - 1.0);
+        let mut rng = SplitMix(99);
+        let z: Vec<Complex64> = (0..len)
+            .map(|n| {
+                let x = n as f64 - half;
+                let noise = Complex64::new(rng.normal(), rng.normal()) * (sigma / 2f64.sqrt());
+                truth
+                    .iter()
+                    .map(|(w, a)| a * Complex64::from_polar(1.0, w * x))
+                    .sum::<Complex64>()
+                    + noise
+            })
+            .collect();
+        // A start a few hundredths of a bin off, as the windowed estimate leaves it.
+        let start: Vec<Component> = truth
+            .iter()
+            .enumerate()
+            .map(|(j, &(omega, a))| Component::Exponential {
+                omega: omega + 0.03 * (j as f64 - 1.0) * bin,
+                a: a * 0.999,
+            })
+            .collect();
+        let series = SeriesRef::complex(&z, 1.0, 0.0).unwrap();
+        let polished =
+            least_squares(series, &start, &PolishPlan::new(len)).expect("a converged polish");
+        let direct = direct_fit(&z, &truth);
+        for (c, &(w, a)) in polished.iter().zip(&direct) {
+            let Component::Exponential { omega, a: got } = *c else {
+                panic!("complex input gives exponentials");
+            };
+            // The polish stops when every frequency step is below 1e-4 of its Cramér–Rao
+            // σ_ω = √(6σ²/(|a|² N³)) (Gauss–Newton on a noisy residual converges
+            // linearly); 1e-3 σ_ω is ten times that. The amplitudes move with the
+            // frequencies by at most a comparable fraction of their σ_a = σ/√N.
+            let sigma_omega = frequency_sigma(sigma * sigma, a.norm(), len);
+            let sigma_a = sigma / (len as f64).sqrt();
+            assert!(
+                (omega - w).abs() <= 1e-3 * sigma_omega,
+                "{omega} vs {w}: σ_ω {sigma_omega:e}"
+            );
+            assert!((got - a).norm() <= 1e-2 * sigma_a, "{got} vs {a}");
+        }
+    }
+
+    #[test]
+    fn polish_of_exact_data_is_exact() {
+        let len = 256;
+        let bin = TAU / len as f64;
+        let truth = [
+            (0.3, Complex64::from_polar(2.0, 1.0)),
+            (2.2, Complex64::from_polar(0.7, -0.5)),
+        ];
+        let half = 0.5 * (len as f64 - 1.0);
+        let z: Vec<Complex64> = (0..len)
+            .map(|n| {
+                let x = n as f64 - half;
+                truth
+                    .iter()
+                    .map(|(w, a)| a * Complex64::from_polar(1.0, w * x))
+                    .sum()
+            })
+            .collect();
+        let start: Vec<Component> = truth
+            .iter()
+            .map(|&(omega, a)| Component::Exponential {
+                omega: omega + 0.01 * bin,
+                a,
+            })
+            .collect();
+        let polished = least_squares(
+            SeriesRef::complex(&z, 1.0, 0.0).unwrap(),
+            &start,
+            &PolishPlan::new(len),
+        )
+        .expect("a converged polish");
+        for (c, &(w, a)) in polished.iter().zip(&truth) {
+            let Component::Exponential { omega, a: got } = *c else {
+                panic!("complex input gives exponentials");
+            };
+            // Without noise the lines' own σ is zero: the polish stops at its floor
+            // of 1e-10 bins, and the data (N-term sums of e^{iωn_c}) hold the
+            // amplitudes to N ε.
+            assert!((omega - w).abs() <= 1e-10 * bin, "{omega} vs {w}");
+            assert!(
+                (got - a).norm() <= 4.0 * len as f64 * f64::EPSILON * a.norm(),
+                "{got} vs {a}"
+            );
+        }
+    }
+}

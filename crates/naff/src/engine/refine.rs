@@ -406,3 +406,264 @@ pub(crate) fn maximize(
         sharpness: e.d2 / e.v,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::window::HannWindow;
+
+    /// SplitMix64: deterministic inputs without an RNG crate.
+    struct SplitMix(u64);
+    impl SplitMix {
+        fn next(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        }
+        /// Uniform in [−1, 1).
+        fn signed(&mut self) -> f64 {
+            2.0 * self.next() - 1.0
+        }
+    }
+
+    /// `Σ_n |n_c|^k (|g_re| + |g_im|) (|a_re| + |a_im|) (|t_re| + |t_im|)` for k = 0, 1, 2:
+    /// the sum of the moduli bound of the terms of each accumulated sum.
+    fn term_bounds(
+        anchor: (f64, f64),
+        first: f64,
+        tr: &[f64],
+        ti: &[f64],
+        gr: &[f64],
+        gi: Option<&[f64]>,
+    ) -> [f64; 3] {
+        let a = anchor.0.abs() + anchor.1.abs();
+        let mut out = [0.0; 3];
+        for j in 0..tr.len() {
+            let x = (first + j as f64).abs();
+            let b =
+                (gr[j].abs() + gi.map_or(0.0, |g| g[j].abs())) * a * (tr[j].abs() + ti[j].abs());
+            out[0] += b;
+            out[1] += x * b;
+            out[2] += x * x * b;
+        }
+        out
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx2_fma_kernel_matches_its_portable_twin() {
+        if !(std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma"))
+        {
+            eprintln!("skipped: this CPU has no AVX2/FMA");
+            return;
+        }
+        let mut rng = SplitMix(7);
+        for &n in &[1usize, 3, 4, 5, 16, 63, 64, 257, 1000, 4096] {
+            for complex in [false, true] {
+                let angle = std::f64::consts::TAU * rng.next();
+                let anchor = (angle.cos(), -angle.sin());
+                let first = -0.5 * (n as f64 - 1.0) + (8.0 * rng.signed()).round();
+                let (tr, ti): (Vec<f64>, Vec<f64>) = (0..n)
+                    .map(|_| {
+                        let a = std::f64::consts::TAU * rng.next();
+                        (a.cos(), -a.sin())
+                    })
+                    .unzip();
+                let gr: Vec<f64> = (0..n).map(|_| rng.signed()).collect();
+                let gi: Option<Vec<f64>> = complex.then(|| (0..n).map(|_| rng.signed()).collect());
+                let gi = gi.as_deref();
+                let portable = accumulate_body(anchor, first, &tr, &ti, &gr, gi);
+                // SAFETY: AVX2 and FMA are present (checked above).
+                let simd = unsafe { accumulate_avx2_fma(anchor, first, &tr, &ti, &gr, gi) };
+                // Both kernels form the same products in the same order into the same four
+                // lanes; they differ only where FMA rounds once instead of twice. Each term
+                // then differs by a few ulps of its bound b_n, and each lane's running sum
+                // by at most γ_m Σ b (Higham, Accuracy and Stability of Numerical
+                // Algorithms, 2nd ed., §4.2: recursive summation), m = n/4 + 3 additions per
+                // lane (plus the tail and the lane reduction): |Δ| ≤ (2m + 8) ε Σ b.
+                let bounds = term_bounds(anchor, first, &tr, &ti, &gr, gi);
+                let m = (n / 4 + 3) as f64;
+                for k in 0..3 {
+                    let tolerance = (2.0 * m + 8.0) * f64::EPSILON * bounds[k];
+                    for part in 0..2 {
+                        let d = (simd[k][part] - portable[k][part]).abs();
+                        assert!(
+                            d <= tolerance,
+                            "n={n} complex={complex} k={k} part={part}: |Δ| = {d:e} > {tolerance:e}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// `(1/N) Σ w_n f_n (−i n_c)^k e^{−iω n_c}`, k = 0, 1, 2, summed directly.
+    fn direct_projection(weights: &[f64], z: &[Complex64], omega: f64) -> [Complex64; 3] {
+        let len = z.len();
+        let half = 0.5 * (len as f64 - 1.0);
+        let mut s = [Complex64::new(0.0, 0.0); 3];
+        for (n, (w, z)) in weights.iter().zip(z).enumerate() {
+            let x = n as f64 - half;
+            let e = z * *w * Complex64::from_polar(1.0, -omega * x) / len as f64;
+            let minus_i_x = Complex64::new(0.0, -x);
+            s[0] += e;
+            s[1] += e * minus_i_x;
+            s[2] += e * minus_i_x * minus_i_x;
+        }
+        s
+    }
+
+    #[test]
+    fn projector_matches_the_direct_sums() {
+        let mut rng = SplitMix(11);
+        for &(order, len) in &[(1u32, 100usize), (2, 1024), (0, 333)] {
+            let window = HannWindow::new(order, len);
+            let z: Vec<Complex64> = (0..len)
+                .map(|_| Complex64::new(rng.signed(), rng.signed()))
+                .collect();
+            let x: Vec<f64> = z.iter().map(|z| z.re).collect();
+            let as_complex: Vec<Complex64> = x.iter().map(|&x| Complex64::new(x, 0.0)).collect();
+            for (samples, data) in [
+                (SamplesRef::Complex(&z), &z),
+                (SamplesRef::Real(&x), &as_complex),
+            ] {
+                let projector = Projector::new(window.weights(), samples);
+                for _ in 0..5 {
+                    let omega = std::f64::consts::PI * rng.signed();
+                    let jet = projector.project(omega);
+                    let direct = direct_projection(window.weights(), data, omega);
+                    let got = [
+                        jet.value(),
+                        Complex64::new(jet.re.d1, jet.im.d1),
+                        Complex64::new(jet.re.d2, jet.im.d2),
+                    ];
+                    // Sums of N terms of modulus ≤ |n_c|^k |w f| / N, each phasor off by
+                    // at most |ω n_c| ε ≤ π N ε / 2 in angle: both sides are within
+                    // 2 N ε Σ|term| of the exact sum.
+                    let half = 0.5 * (len as f64 - 1.0);
+                    for (k, (g, d)) in got.iter().zip(direct).enumerate() {
+                        let scale: f64 = (0..len)
+                            .map(|n| {
+                                (n as f64 - half).abs().powi(k as i32)
+                                    * window.weights()[n]
+                                    * data[n].norm()
+                            })
+                            .sum::<f64>()
+                            / len as f64;
+                        let tolerance = 4.0 * len as f64 * f64::EPSILON * scale;
+                        assert!((g - d).norm() <= tolerance, "len={len} k={k}: {g} vs {d}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// `a e^{iω n_c}` (complex) or `Re(a e^{iω n_c})` (real) on `len` samples.
+    fn line(len: usize, omega: f64, a: Complex64) -> Vec<Complex64> {
+        let half = 0.5 * (len as f64 - 1.0);
+        (0..len)
+            .map(|n| a * Complex64::from_polar(1.0, omega * (n as f64 - half)))
+            .collect()
+    }
+
+    #[test]
+    fn newton_finds_an_analytic_line_and_its_amplitude() {
+        let len = 1024;
+        let bin = std::f64::consts::TAU / len as f64;
+        let window = HannWindow::new(1, len);
+        let accept_bins = 1e-10;
+        for &(omega0, a) in &[
+            (0.7312, Complex64::from_polar(0.8, 1.1)),
+            (-2.05, Complex64::from_polar(3.0, -2.5)),
+        ] {
+            let z = line(len, omega0, a);
+            let projector = Projector::new(window.weights(), SamplesRef::Complex(&z));
+            let r = maximize(
+                &projector,
+                &window,
+                &[],
+                false,
+                Bracket {
+                    start: omega0 + 0.4 * bin,
+                    lower: omega0 - 1.5 * bin,
+                    upper: omega0 + 1.5 * bin,
+                    accept_bins,
+                },
+            );
+            // |φ|² of a lone line peaks exactly at its frequency (G is even with its maximum
+            // at 0). Newton stops after a step below accept_bins, and converges
+            // quadratically, so the error left is below that step.
+            assert!(
+                (r.omega - omega0).abs() <= accept_bins * bin,
+                "{} vs {omega0}",
+                r.omega
+            );
+            // φ(ω0) = a G(0) = a; a sum of N terms: N ε relative.
+            let tolerance = 4.0 * len as f64 * f64::EPSILON * a.norm();
+            assert!(
+                (r.data_projection - a).norm() <= tolerance,
+                "{}",
+                r.data_projection
+            );
+            assert!((r.energy - a.norm_sqr()).abs() <= 2.0 * tolerance * a.norm());
+        }
+    }
+
+    #[test]
+    fn newton_finds_a_real_line_next_to_a_known_one() {
+        // x = α1 cos(ω1 n_c) + β1 sin(ω1 n_c) + α2 cos(ω2 n_c) + β2 sin(ω2 n_c), the lines
+        // 3 bins apart; the first is removed by its closed-form projection.
+        let len = 2048;
+        let bin = std::f64::consts::TAU / len as f64;
+        let window = HannWindow::new(1, len);
+        let (w1, alpha1, beta1) = (0.9, 1.0, -0.4);
+        let (w2, alpha2, beta2) = (0.9 + 3.0 * bin + 0.123 * bin, 0.3, 0.2);
+        let half = 0.5 * (len as f64 - 1.0);
+        let x: Vec<f64> = (0..len)
+            .map(|n| {
+                let t = n as f64 - half;
+                alpha1 * (w1 * t).cos()
+                    + beta1 * (w1 * t).sin()
+                    + alpha2 * (w2 * t).cos()
+                    + beta2 * (w2 * t).sin()
+            })
+            .collect();
+        let projector = Projector::new(window.weights(), SamplesRef::Real(&x));
+        let known = Component::Sinusoid {
+            omega: w1,
+            alpha: alpha1,
+            beta: beta1,
+        };
+        let accept_bins = 1e-10;
+        let r = maximize(
+            &projector,
+            &window,
+            &[known],
+            true,
+            Bracket {
+                start: w2 - 0.3 * bin,
+                lower: w2 - bin,
+                upper: w2 + bin,
+                accept_bins,
+            },
+        );
+        assert!(
+            (r.omega - w2).abs() <= accept_bins * bin,
+            "{} vs {w2}",
+            r.omega
+        );
+        // At ω2 the residual is the lone sinusoid: E = α²C + β²S with the closed-form
+        // norms C, S = (1 ± G(2ω2))/2 of the windowed cosine and sine.
+        let g2 = window.overlap(2.0 * w2);
+        let expected = alpha2 * alpha2 * 0.5 * (1.0 + g2) + beta2 * beta2 * 0.5 * (1.0 - g2);
+        let tolerance = 8.0 * len as f64 * f64::EPSILON * expected;
+        assert!(
+            (r.energy - expected).abs() <= tolerance,
+            "{} vs {expected}",
+            r.energy
+        );
+    }
+}

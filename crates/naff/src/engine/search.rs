@@ -1156,3 +1156,166 @@ fn should_polish(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::NaffBuilder;
+
+    fn plan(builder: NaffBuilder, len: usize) -> Plan {
+        Plan::new(builder.options().expect("valid options"), len).expect("a plan")
+    }
+
+    /// The refined frequencies stop moving by more than the refinement tolerance (1e-11
+    /// bins); with well-separated lines the fixed-point iteration contracts fast, so ten
+    /// times that bounds the error left.
+    const FREQUENCY_TOLERANCE_BINS: f64 = 1e-10;
+
+    #[test]
+    fn exact_sum_of_exponentials_is_recovered() {
+        let len = 1024;
+        let dt = 0.25;
+        let bin = TAU / len as f64;
+        // (rad per time unit, amplitude, phase at t = 0)
+        let lines = [(1.3, 1.0, 0.2), (-4.1, 0.3, -1.0), (7.7, 1e-3, 2.5)];
+        let z: Vec<Complex64> = (0..len)
+            .map(|n| {
+                let t = n as f64 * dt;
+                lines
+                    .iter()
+                    .map(|&(f, a, p)| Complex64::from_polar(a, f * t + p))
+                    .sum()
+            })
+            .collect();
+        let series = SeriesRef::complex(&z, dt, 0.0).unwrap();
+        let d = run(&plan(NaffBuilder::default().max_terms(3), len), series, 3).unwrap();
+        assert_eq!(d.terms.len(), 3, "{:?}", d.stop_reason);
+        assert_eq!(d.stop_reason, StopReason::MaxTerms);
+        for (term, &(f, a, p)) in d.terms.iter().zip(&lines) {
+            let omega_error = (term.frequency - f).abs() * dt;
+            assert!(
+                omega_error <= FREQUENCY_TOLERANCE_BINS * bin,
+                "{} vs {f}",
+                term.frequency
+            );
+            // A frequency error δ shifts the phase at t = 0, (N−1)/2 samples from the centre
+            // the phases are fitted at, by (N/2)·δ. Through the overlaps it leaks into the
+            // other amplitudes by at most |G'|·δ·A_max with |G'| ≤ mean(|n_c|) = N/4.
+            let delta = FREQUENCY_TOLERANCE_BINS * bin;
+            let largest = 1.0;
+            let leak = (0.25 * len as f64 * delta + 4.0 * len as f64 * f64::EPSILON) * largest;
+            assert!(
+                (term.amplitude - a).abs() <= leak,
+                "{} vs {a}",
+                term.amplitude
+            );
+            let phase_tolerance = 0.5 * len as f64 * delta + leak / a;
+            assert!(
+                wrap_phase(term.phase - p).abs() <= phase_tolerance,
+                "{} vs {p}",
+                term.phase
+            );
+        }
+    }
+
+    #[test]
+    fn real_series_with_a_constant_is_fitted_with_the_edge_function() {
+        let len = 512;
+        let bin = TAU / len as f64;
+        let lines = [(0.9, 2.0, 0.7), (2.3, 0.5, -2.0)];
+        let offset = -0.75;
+        let x: Vec<f64> = (0..len)
+            .map(|n| {
+                let t = n as f64;
+                offset
+                    + lines
+                        .iter()
+                        .map(|&(f, a, p)| a * (f * t + p).cos())
+                        .sum::<f64>()
+            })
+            .collect();
+        let series = SeriesRef::real(&x, 1.0, 0.0).unwrap();
+        let d = run(&plan(NaffBuilder::default().max_terms(3), len), series, 3).unwrap();
+        assert_eq!(d.terms.len(), 3, "{:?}", d.stop_reason);
+        let constant = d
+            .terms
+            .iter()
+            .find(|t| t.frequency == 0.0)
+            .expect("an edge term at 0");
+        // As in the complex case: a frequency error δ leaks into the other amplitudes by at
+        // most (N/4)·δ·A_max, plus N ε of rounding.
+        let delta = FREQUENCY_TOLERANCE_BINS * bin;
+        let largest = 2.0;
+        let leak = (0.25 * len as f64 * delta + 4.0 * len as f64 * f64::EPSILON) * largest;
+        // The constant is the one basis function at 0: amplitude |c|, and phase π for c < 0
+        // (no sine is fitted there, so it is ±π up to the wrapping arithmetic).
+        assert!(
+            (constant.amplitude - offset.abs()).abs() <= leak,
+            "{}",
+            constant.amplitude
+        );
+        assert!(
+            (constant.phase.abs() - PI).abs() <= 4.0 * f64::EPSILON,
+            "{}",
+            constant.phase
+        );
+        for &(f, a, p) in &lines {
+            let t = d
+                .terms
+                .iter()
+                .find(|t| (t.frequency - f).abs() < bin)
+                .expect("the line");
+            assert!((t.frequency - f).abs() <= delta, "{}", t.frequency);
+            assert!((t.amplitude - a).abs() <= leak, "{}", t.amplitude);
+            let phase_tolerance = 0.5 * len as f64 * delta + leak / a;
+            assert!(
+                wrap_phase(t.phase - p).abs() <= phase_tolerance,
+                "{}",
+                t.phase
+            );
+        }
+    }
+
+    #[test]
+    fn white_noise_alone_gives_no_term() {
+        // The default floor has a false-alarm probability of 1e-3 per decomposition
+        // (`default_min_signal_to_noise`): this seeded draw fails with that probability,
+        // and always when the floor or the noise estimate is wrong.
+        let len = 2048;
+        let mut state = 5u64;
+        let mut uniform = || {
+            state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = state;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let x: Vec<f64> = (0..len)
+            .map(|_| {
+                let u1: f64 = uniform().max(1e-300);
+                (-2.0 * u1.ln()).sqrt() * (TAU * uniform()).cos()
+            })
+            .collect();
+        let series = SeriesRef::real(&x, 1.0, 0.0).unwrap();
+        let d = run(&plan(NaffBuilder::default(), len), series, 20).unwrap();
+        assert!(d.terms.is_empty(), "{:?}", d.terms);
+        assert!(
+            matches!(d.stop_reason, StopReason::NoiseFloor { .. }),
+            "{:?}",
+            d.stop_reason
+        );
+    }
+
+    #[test]
+    fn a_zero_series_stops_at_once() {
+        let x = vec![0.0; 64];
+        let d = run(
+            &plan(NaffBuilder::default(), 64),
+            SeriesRef::real(&x, 1.0, 0.0).unwrap(),
+            5,
+        )
+        .unwrap();
+        assert!(d.terms.is_empty());
+        assert_eq!(d.stop_reason, StopReason::ZeroSeries);
+    }
+}

@@ -478,7 +478,8 @@ pub struct AmplitudeSpectrum {
 ///
 /// ```
 /// use naff::spectrum::amplitude_spectrum;
-/// let x: Vec<f64> = (0..64).map(|n| 3.0 * (std::f64::consts::TAU * 8.0 * n as f64 / 64.0).cos()).collect();
+/// use std::f64::consts::TAU;
+/// let x: Vec<f64> = (0..64).map(|n| 3.0 * (TAU * 8.0 * n as f64 / 64.0).cos()).collect();
 /// let series = naff::SeriesRef::real(&x, 1.0, 0.0)?;
 /// let s = amplitude_spectrum(series, 1, 1)?;
 /// // Bin 8 of 64: exactly on the grid, the peak is the amplitude.
@@ -537,4 +538,177 @@ pub fn amplitude_spectrum<'a>(
         amplitude,
         complex,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::model::synthesize;
+    use crate::series::SeriesRef;
+
+    /// SplitMix64: deterministic inputs without an RNG crate; uniform in [−1, 1).
+    struct SplitMix(u64);
+    impl SplitMix {
+        fn signed(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            2.0 * (((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64) - 1.0
+        }
+    }
+
+    /// `Σ_n g_n e^{−2πi m n / M}` summed directly, the angle reduced exactly in integers.
+    fn brute_force_dft(g: &[Complex64], m: usize, fft_len: usize) -> Complex64 {
+        g.iter()
+            .enumerate()
+            .map(|(n, g)| {
+                let k = (m * n) % fft_len;
+                g * Complex64::from_polar(1.0, -TAU * k as f64 / fft_len as f64)
+            })
+            .sum()
+    }
+
+    #[test]
+    fn coarse_spectrum_is_the_dft_of_the_weighted_samples() {
+        let mut rng = SplitMix(3);
+        for &(order, len, padding) in &[(1u32, 200usize, 2usize), (2, 64, 1), (0, 100, 3)] {
+            let window = HannWindow::new(order, len);
+            let plan = SpectrumPlan::new(len, padding);
+            let z: Vec<Complex64> = (0..len)
+                .map(|_| Complex64::new(rng.signed(), rng.signed()))
+                .collect();
+            let x: Vec<f64> = z.iter().map(|z| z.re).collect();
+            for samples in [SamplesRef::Complex(&z), SamplesRef::Real(&x)] {
+                let spectrum = CoarseSpectrum::new(&plan, &window, samples);
+                let g = weighted_samples(&window, samples);
+                let scale: f64 = g.iter().map(|g| g.norm()).sum();
+                for m in [0, 1, 7, plan.fft_len / 4 + 3, plan.fft_len / 2] {
+                    let exact = brute_force_dft(&g, m, plan.fft_len);
+                    // Each DFT term has a phasor within a few ε of exact (integer-reduced
+                    // angle) and the FFT's error is O(ε log M) relative to Σ|g| (Higham,
+                    // 2nd ed., §24.1): 4(N + log2 M) ε Σ|g| bounds both.
+                    let tolerance =
+                        4.0 * (len as f64 + (plan.fft_len as f64).log2()) * f64::EPSILON * scale;
+                    let d = (spectrum.current[m] - exact).norm();
+                    assert!(d <= tolerance, "order={order} len={len} m={m}: {d:e}");
+                    assert_eq!(spectrum.power[m], spectrum.current[m].norm_sqr());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_line_on_the_grid_has_the_closed_form_spectrum_of_the_window() {
+        // A unit-grid exponential A e^{iω_m n} with ω_m = 2πm/M: bin m + j of the spectrum is
+        // A G(2πj/M) in modulus (G the window's closed-form overlap, G(0) = 1).
+        let (len, padding, m) = (256usize, 2usize, 100usize);
+        let fft_len = (len * padding).next_power_of_two();
+        let amplitude = 1.7;
+        let omega = TAU * m as f64 / fft_len as f64;
+        let z: Vec<Complex64> = (0..len)
+            .map(|n| Complex64::from_polar(amplitude, omega * n as f64 + 0.4))
+            .collect();
+        let x: Vec<f64> = z.iter().map(|z| z.re).collect();
+        let window = HannWindow::new(1, len);
+        let s = amplitude_spectrum(SeriesRef::complex(&z, 1.0, 0.0).unwrap(), 1, padding).unwrap();
+        let r = amplitude_spectrum(SeriesRef::real(&x, 1.0, 0.0).unwrap(), 1, padding).unwrap();
+        // N-term sums: 4 N ε relative to the amplitude.
+        let tolerance = 4.0 * len as f64 * f64::EPSILON * amplitude;
+        for j in [0i64, 1, 2, -3] {
+            let expected = amplitude * window.overlap(TAU * j as f64 / fft_len as f64).abs();
+            // Complex spectra are in ascending frequency: bin 0 sits at index M/2 − 1.
+            let k = (fft_len / 2 - 1) as i64 + m as i64 + j;
+            let got = s.amplitude[k as usize];
+            assert!(
+                (got - expected).abs() <= tolerance,
+                "j={j}: {got} vs {expected}"
+            );
+            assert!(
+                (s.frequency[k as usize] - TAU * (m as i64 + j) as f64 / fft_len as f64).abs()
+                    < 1e-15
+            );
+            // The real cosine: doubled one-sided spectrum, plus its mirror's tail at −ω,
+            // G(2ω + 2πj/M), which the closed form also gives.
+            let mirror = window.overlap(2.0 * omega + TAU * j as f64 / fft_len as f64);
+            let bin = (m as i64 + j) as usize;
+            let bound = amplitude * mirror.abs();
+            let got = r.amplitude[bin];
+            assert!(
+                (got - expected).abs() <= bound + 2.0 * tolerance,
+                "real j={j}: {got} vs {expected}"
+            );
+        }
+    }
+
+    #[test]
+    fn local_updates_agree_with_a_spectrum_rebuilt_from_the_residual() {
+        let len = 512;
+        let window = HannWindow::new(1, len);
+        let plan = SpectrumPlan::new(len, 2);
+        let components = [
+            Component::Exponential {
+                omega: 0.8123,
+                a: Complex64::from_polar(1.0, 0.3),
+            },
+            Component::Exponential {
+                omega: -1.9,
+                a: Complex64::from_polar(0.25, -1.0),
+            },
+        ];
+        let (re, im) = synthesize(&components, len);
+        let z: Vec<Complex64> = re
+            .iter()
+            .zip(&im)
+            .map(|(r, i)| Complex64::new(*r, *i))
+            .collect();
+        let mut updated = CoarseSpectrum::new(&plan, &window, SamplesRef::Complex(&z));
+        // The model slightly off the data, so the residual is not zero.
+        let fitted: Vec<Component> = components
+            .iter()
+            .map(|c| match *c {
+                Component::Exponential { omega, a } => {
+                    Component::Exponential { omega, a: a * 0.99 }
+                }
+                other => other,
+            })
+            .collect();
+        for c in &fitted {
+            updated.add_component(&window, c);
+        }
+        let leak = updated.update(&fitted);
+        let (mr, mi) = synthesize(&fitted, len);
+        let residual: Vec<Complex64> = z
+            .iter()
+            .zip(mr.iter().zip(&mi))
+            .map(|(z, (r, i))| z - Complex64::new(*r, *i))
+            .collect();
+        let mut rebuilt = CoarseSpectrum::new(&plan, &window, SamplesRef::Complex(&z));
+        rebuilt.rebuild(&plan, &window, &residual);
+        // Inside the local windows the update is exact up to rounding (N ε of the unit
+        // amplitudes); outside it neglects at most `leak` per bin.
+        let tolerance = 8.0 * len as f64 * f64::EPSILON;
+        for m in 0..plan.fft_len {
+            let d = (updated.current[m] - rebuilt.current[m]).norm();
+            assert!(d <= leak + tolerance, "bin {m}: {d:e} (leak {leak:e})");
+        }
+        // Near the lines the residual's spectrum is 1 % of theirs, not zero.
+        let (peak_bin, peak) = updated.peak();
+        assert!((peak - 0.01).abs() < 1e-3, "{peak} at {peak_bin}");
+    }
+
+    #[test]
+    fn whiteness_test_follows_its_threshold() {
+        let m = 1000usize;
+        let threshold = (m as f64).ln() + 12.0;
+        let mut power = vec![1.0; m];
+        assert!(is_white_periodogram(&power));
+        // A spike of height h over a floor of 1: max/mean = h / (1 + (h − 1)/M).
+        let spike = |ratio: f64| ratio * (m as f64 - 1.0) / (m as f64 - ratio);
+        power[17] = spike(0.99 * threshold);
+        assert!(is_white_periodogram(&power));
+        power[17] = spike(1.01 * threshold);
+        assert!(!is_white_periodogram(&power));
+        assert!(!is_white_periodogram(&[0.0; 8]));
+    }
 }
