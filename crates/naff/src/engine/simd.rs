@@ -15,3 +15,15 @@ pub(crate) fn simd_allowed() -> bool {
     static ALLOWED: OnceLock<bool> = OnceLock::new();
     *ALLOWED.get_or_init(|| std::env::var_os(FORCE_PORTABLE_VAR).is_none_or(|v| v != "1"))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_switch_follows_the_environment() {
+        // The variable is read once; this process's value decides both sides.
+        let forced = std::env::var_os(FORCE_PORTABLE_VAR).is_some_and(|v| v == "1");
+        assert_eq!(simd_allowed(), !forced);
+    }
+}

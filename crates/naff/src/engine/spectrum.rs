@@ -469,9 +469,10 @@ pub struct AmplitudeSpectrum {
 }
 
 /// The amplitude spectrum of `series` under the engine's Hann^p window of order
-/// `window_order` ([`HannWindow`]: samples at the centres of their cells), zero-padded to
-/// the power of two at or above `padding·N`: `|Σ_n w_n f_n e^{−iω n}| / N` on the FFT grid
-/// (the weights have mean 1), the spectrum in which the term search finds its peaks.
+/// `window_order` (Laskar's χ_p, [`HannWindow`]: samples at the centres of their cells),
+/// zero-padded to the power of two at or above `padding·N`: `|Σ_n w_n f_n e^{−iω n}| / N`
+/// on the FFT grid (the weights have mean 1; Laskar 1993), the spectrum in which the term
+/// search finds its peaks.
 ///
 /// Errors: [`Error::WindowTooLong`] when the series has fewer than `2p + 2` samples,
 /// [`Error::InvalidOption`] when `padding` is 0.
