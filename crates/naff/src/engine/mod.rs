@@ -160,7 +160,7 @@ pub struct Naff {
     plan: Plan,
     /// The plan of the stability test: window order `p + 1` on `N` samples, or order `p`
     /// on `⌊N/2⌋` samples.
-    stability_plan: Option<Box<Plan>>,
+    stability_plan: Option<Plan>,
 }
 
 impl Naff {
@@ -189,7 +189,7 @@ impl Naff {
                     .max_terms
                     .min(max_supported_terms(n_samples, o.window_order));
                 o.max_terms_explicit = false;
-                Some(Box::new(Plan::new(o, n_samples)?))
+                Some(Plan::new(o, n_samples)?)
             }
             Stability::Halves => {
                 let half = n_samples / 2;
@@ -204,7 +204,7 @@ impl Naff {
                 o.stability = Stability::Off;
                 o.max_terms = o.max_terms.min(max_supported_terms(half, o.window_order));
                 o.max_terms_explicit = false;
-                Some(Box::new(Plan::new(o, half)?))
+                Some(Plan::new(o, half)?)
             }
         };
         Ok(Naff {

@@ -146,3 +146,68 @@ pub(crate) fn synthesize(components: &[Component], len: usize) -> (Vec<f64>, Vec
     }
     (out_re, out_im)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn synthesis_and_closed_form_projections_match_direct_sums() {
+        let len = 300;
+        let half = 0.5 * (len as f64 - 1.0);
+        let window = HannWindow::new(2, len);
+        let components = [
+            Component::Exponential {
+                omega: 0.37,
+                a: Complex64::from_polar(1.2, -0.8),
+            },
+            Component::Sinusoid {
+                omega: 2.9,
+                alpha: 0.4,
+                beta: -0.25,
+            },
+        ];
+        for c in &components {
+            let (re, im) = synthesize(std::slice::from_ref(c), len);
+            let samples: Vec<Complex64> = (0..len)
+                .map(|n| {
+                    let x = n as f64 - half;
+                    match *c {
+                        Component::Exponential { omega, a } => {
+                            a * Complex64::from_polar(1.0, omega * x)
+                        }
+                        Component::Sinusoid { omega, alpha, beta } => Complex64::new(
+                            alpha * (omega * x).cos() + beta * (omega * x).sin(),
+                            0.0,
+                        ),
+                    }
+                })
+                .collect();
+            // Each sample is a product of two phasors from sin_cos (a few ε each) against
+            // one from an angle |ω n_c| ≤ π N/2 rounded once: N ε bounds the difference.
+            let sample_tolerance = len as f64 * f64::EPSILON * 2.0;
+            for (n, s) in samples.iter().enumerate() {
+                let got = Complex64::new(re[n], im[n]);
+                assert!((got - s).norm() <= sample_tolerance, "n={n}: {got} vs {s}");
+            }
+            for nu in [0.37, 0.5, -2.9, 2.9, 1.0] {
+                let direct: Complex64 = samples
+                    .iter()
+                    .zip(window.weights())
+                    .enumerate()
+                    .map(|(n, (s, w))| s * *w * Complex64::from_polar(1.0, -nu * (n as f64 - half)))
+                    .sum::<Complex64>()
+                    / len as f64;
+                let closed = c.projection_value(&window, nu);
+                let jet = c.projection(&window, nu);
+                // The direct sum: N terms with phasor angles rounded to N ε.
+                let tolerance = 4.0 * len as f64 * f64::EPSILON;
+                assert!(
+                    (closed - direct).norm() <= tolerance,
+                    "ν={nu}: {closed} vs {direct}"
+                );
+                assert!((jet.value() - closed).norm() <= 4.0 * f64::EPSILON);
+            }
+        }
+    }
+}
