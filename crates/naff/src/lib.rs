@@ -24,6 +24,13 @@
 //!
 //! None is on by default. `serde` derives `Serialize`/`Deserialize` on the data model;
 //! `parallel` runs [`Naff::decompose_batch`] on rayon's pool.
+//!
+//! # Environment
+//!
+//! On x86-64 the data sums of the frequency refinement run an AVX2/FMA kernel when the CPU
+//! has both. `NAFF_FORCE_PORTABLE=1` (read once, at the first decomposition) forces the
+//! portable kernel instead; FMA rounds once where the portable kernel rounds twice, so the
+//! two agree to rounding, not bit for bit.
 
 pub mod alias;
 pub mod engine;
@@ -33,14 +40,14 @@ pub mod series;
 pub mod term;
 
 pub use engine::{
-    decompose, default_min_separation_bins, default_min_signal_to_noise, Naff, NaffBuilder,
-    NaffOptions, Polish,
+    decompose, decompose_complex, decompose_real, default_min_separation_bins,
+    default_min_signal_to_noise, Naff, NaffBuilder, NaffOptions, Polish,
 };
-pub use engine::{stability, window};
+pub use engine::{spectrum, stability, window};
 pub use error::{Error, Result};
 pub use identify::JULIAN_YEAR_DAYS;
 pub use num_complex::Complex64;
-pub use series::{Samples, Series};
+pub use series::{Samples, SamplesRef, Series, SeriesRef};
 pub use stability::Stability;
 pub use term::{
     Decomposition, RefinementReport, RefinementStop, SeriesForm, SignalKind, StopReason, Term,

@@ -9,15 +9,16 @@
 //! `D` and its derivatives (`Σ_n n_c^m e^{iΔ n_c} = N (−i)^m D^{(m)}(Δ)`), so each
 //! iteration costs one O(N) data projection per term.
 //!
-//! It is applied automatically only when the residual is white (see [`is_white_periodogram`]) and above
+//! It is applied automatically only when the residual is white (see [`crate::engine::spectrum::is_white_periodogram`]) and above
 //! round-off: with unmodelled lines left in the data, a rectangular fit would let their
 //! leakage bias the result, and the windowed estimate is the better one. It applies to
 //! complex input, and to real input as conjugate pairs of exponentials.
 
 use crate::engine::jet::Jet;
-use crate::engine::refine::{Component, Projector};
+use crate::engine::model::{synthesize, ComplexJet, Component};
+use crate::engine::refine::Projector;
 use crate::engine::window::HannWindow;
-use crate::series::Series;
+use crate::series::{SamplesRef, SeriesRef};
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use std::f64::consts::{PI, TAU};
@@ -27,19 +28,6 @@ const MAX_ITERATIONS: usize = 40;
 /// Terms whose amplitude is below this multiple of its standard error keep their
 /// frequency: a line buried in the noise has no frequency to polish.
 const MIN_SIGNAL_TO_NOISE: f64 = 10.0;
-/// Margin above `ln M` for the largest normalised periodogram ordinate of white noise.
-const WHITENESS_MARGIN: f64 = 12.0;
-
-/// True when a periodogram of `M` ordinates has none that white noise would be unlikely
-/// to produce: the largest power over the mean is below `ln M + 12` (exponentially
-/// distributed ordinates: false alarm ≈ 6e-6). The power is the residual's windowed,
-/// zero-padded spectrum ([`crate::engine::spectrum::CoarseSpectrum::is_white`]).
-pub(crate) fn is_white_periodogram(power: &[f64]) -> bool {
-    let mean = power.iter().sum::<f64>() / power.len() as f64;
-    let max = power.iter().cloned().fold(0.0, f64::max);
-    mean > 0.0 && max / mean < (power.len() as f64).ln() + WHITENESS_MARGIN
-}
-
 /// The rectangular window of the polish, made once per plan.
 pub(crate) struct PolishPlan {
     rectangular: HannWindow,
@@ -63,7 +51,7 @@ struct Unknowns {
 /// Jointly refits all complex terms by unweighted least squares; `None` when the fit does
 /// not converge or would move a frequency by more than half a resolution bin.
 pub(crate) fn least_squares(
-    series: &Series,
+    series: SeriesRef<'_>,
     components: &[Component],
     plan: &PolishPlan,
 ) -> Option<Vec<Component>> {
@@ -77,7 +65,7 @@ pub(crate) fn least_squares(
 /// frequencies: its fixed point is the NAFF fixed point, and it converges quadratically
 /// where term-by-term re-refinement of strongly overlapping lines converges slowly.
 pub(crate) fn weighted_least_squares(
-    series: &Series,
+    series: SeriesRef<'_>,
     components: &[Component],
     window: &HannWindow,
     projector: &Projector,
@@ -130,16 +118,16 @@ pub(crate) fn weighted_least_squares(
 
     // Noise level from the windowed fit's residual, for the significance of each line.
     let residual_var = {
-        let (re, im) = crate::engine::refine::synthesize(components, len);
+        let (re, im) = synthesize(components, len);
         match series.samples() {
-            crate::series::Samples::Complex(z) => {
+            SamplesRef::Complex(z) => {
                 z.iter()
                     .zip(re.iter().zip(&im))
                     .map(|(z, (r, i))| (z.re - r).powi(2) + (z.im - i).powi(2))
                     .sum::<f64>()
                     / len as f64
             }
-            crate::series::Samples::Real(x) => {
+            SamplesRef::Real(x) => {
                 x.iter().zip(&re).map(|(x, r)| (x - r).powi(2)).sum::<f64>() / len as f64
             }
         }
@@ -158,8 +146,7 @@ pub(crate) fn weighted_least_squares(
 
     for _ in 0..MAX_ITERATIONS {
         // Right-hand side: J^H r / N, with r = f − model.
-        let data: Vec<crate::engine::refine::ComplexJet> =
-            terms.iter().map(|t| projector.project(t.0)).collect();
+        let data: Vec<ComplexJet> = terms.iter().map(|t| projector.project(t.0)).collect();
         let mut normal = DMatrix::<f64>::zeros(unknowns, unknowns);
         let mut rhs = DVector::<f64>::zeros(unknowns);
         for (j, &(wj, aj)) in terms.iter().enumerate() {
@@ -300,4 +287,168 @@ fn columns(a: Complex64) -> [(Complex64, u32); 3] {
         (Complex64::new(0.0, 1.0), 0),
         (Complex64::new(0.0, 1.0) * a, 1),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// SplitMix64 with Box–Muller: deterministic Gaussian noise without an RNG crate.
+    struct SplitMix(u64);
+    impl SplitMix {
+        fn uniform(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn normal(&mut self) -> f64 {
+            let u1 = self.uniform().max(1e-300);
+            (-2.0 * u1.ln()).sqrt() * (TAU * self.uniform()).cos()
+        }
+    }
+
+    /// Unweighted least squares of `Σ a_j e^{iω_j n_c}` to `z`, by Gauss–Newton on the
+    /// full `2N × 3K` real Jacobian (solved by SVD), from `start` until the steps stop
+    /// shrinking: an independent solve, with no closed-form kernel.
+    fn direct_fit(z: &[Complex64], start: &[(f64, Complex64)]) -> Vec<(f64, Complex64)> {
+        let len = z.len();
+        let half = 0.5 * (len as f64 - 1.0);
+        let k = start.len();
+        let mut p = start.to_vec();
+        for _ in 0..50 {
+            let mut jac = DMatrix::<f64>::zeros(2 * len, 3 * k);
+            let mut r = DVector::<f64>::zeros(2 * len);
+            for n in 0..len {
+                let x = n as f64 - half;
+                let mut model = Complex64::new(0.0, 0.0);
+                for (j, &(w, a)) in p.iter().enumerate() {
+                    let e = Complex64::from_polar(1.0, w * x);
+                    model += a * e;
+                    let columns = [
+                        e,
+                        Complex64::new(0.0, 1.0) * e,
+                        Complex64::new(0.0, x) * a * e,
+                    ];
+                    for (c, v) in columns.iter().enumerate() {
+                        jac[(2 * n, 3 * j + c)] = v.re;
+                        jac[(2 * n + 1, 3 * j + c)] = v.im;
+                    }
+                }
+                let d = z[n] - model;
+                r[2 * n] = d.re;
+                r[2 * n + 1] = d.im;
+            }
+            let step = jac.svd(true, true).solve(&r, 1e-14).expect("an SVD");
+            for (j, t) in p.iter_mut().enumerate() {
+                t.1 += Complex64::new(step[3 * j], step[3 * j + 1]);
+                t.0 += step[3 * j + 2];
+            }
+            if step.iter().skip(2).step_by(3).all(|dw| dw.abs() < 1e-15) {
+                break;
+            }
+        }
+        p
+    }
+
+    #[test]
+    fn polish_reaches_the_direct_least_squares_solution() {
+        let len = 512;
+        let bin = TAU / len as f64;
+        let sigma = 1e-3;
+        let truth = [
+            (0.61, Complex64::from_polar(1.0, 0.4)),
+            (0.61 + 4.3 * bin, Complex64::from_polar(0.5, -2.0)),
+            (-1.7, Complex64::from_polar(0.2, 1.0)),
+        ];
+        let half = 0.5 * (len as f64 - 1.0);
+        let mut rng = SplitMix(99);
+        let z: Vec<Complex64> = (0..len)
+            .map(|n| {
+                let x = n as f64 - half;
+                let noise = Complex64::new(rng.normal(), rng.normal()) * (sigma / 2f64.sqrt());
+                truth
+                    .iter()
+                    .map(|(w, a)| a * Complex64::from_polar(1.0, w * x))
+                    .sum::<Complex64>()
+                    + noise
+            })
+            .collect();
+        // A start a few hundredths of a bin off, as the windowed estimate leaves it.
+        let start: Vec<Component> = truth
+            .iter()
+            .enumerate()
+            .map(|(j, &(omega, a))| Component::Exponential {
+                omega: omega + 0.03 * (j as f64 - 1.0) * bin,
+                a: a * 0.999,
+            })
+            .collect();
+        let series = SeriesRef::complex(&z, 1.0, 0.0).unwrap();
+        let polished =
+            least_squares(series, &start, &PolishPlan::new(len)).expect("a converged polish");
+        let direct = direct_fit(&z, &truth);
+        for (c, &(w, a)) in polished.iter().zip(&direct) {
+            let Component::Exponential { omega, a: got } = *c else {
+                panic!("complex input gives exponentials");
+            };
+            // The polish stops when every frequency step is below 1e-4 of its Cramér–Rao
+            // σ_ω = √(6σ²/(|a|² N³)) (Gauss–Newton on a noisy residual converges
+            // linearly); 1e-3 σ_ω is ten times that. The amplitudes move with the
+            // frequencies by at most a comparable fraction of their σ_a = σ/√N.
+            let sigma_omega = frequency_sigma(sigma * sigma, a.norm(), len);
+            let sigma_a = sigma / (len as f64).sqrt();
+            assert!(
+                (omega - w).abs() <= 1e-3 * sigma_omega,
+                "{omega} vs {w}: σ_ω {sigma_omega:e}"
+            );
+            assert!((got - a).norm() <= 1e-2 * sigma_a, "{got} vs {a}");
+        }
+    }
+
+    #[test]
+    fn polish_of_exact_data_is_exact() {
+        let len = 256;
+        let bin = TAU / len as f64;
+        let truth = [
+            (0.3, Complex64::from_polar(2.0, 1.0)),
+            (2.2, Complex64::from_polar(0.7, -0.5)),
+        ];
+        let half = 0.5 * (len as f64 - 1.0);
+        let z: Vec<Complex64> = (0..len)
+            .map(|n| {
+                let x = n as f64 - half;
+                truth
+                    .iter()
+                    .map(|(w, a)| a * Complex64::from_polar(1.0, w * x))
+                    .sum()
+            })
+            .collect();
+        let start: Vec<Component> = truth
+            .iter()
+            .map(|&(omega, a)| Component::Exponential {
+                omega: omega + 0.01 * bin,
+                a,
+            })
+            .collect();
+        let polished = least_squares(
+            SeriesRef::complex(&z, 1.0, 0.0).unwrap(),
+            &start,
+            &PolishPlan::new(len),
+        )
+        .expect("a converged polish");
+        for (c, &(w, a)) in polished.iter().zip(&truth) {
+            let Component::Exponential { omega, a: got } = *c else {
+                panic!("complex input gives exponentials");
+            };
+            // Without noise the lines' own σ is zero: the polish stops at its floor
+            // of 1e-10 bins, and the data (N-term sums of e^{iωn_c}) hold the
+            // amplitudes to N ε.
+            assert!((omega - w).abs() <= 1e-10 * bin, "{omega} vs {w}");
+            assert!(
+                (got - a).norm() <= 4.0 * len as f64 * f64::EPSILON * a.norm(),
+                "{got} vs {a}"
+            );
+        }
+    }
 }

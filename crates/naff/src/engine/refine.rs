@@ -13,31 +13,12 @@
 //! because `E` is flat to second order at its peak; its derivative is not.
 
 use crate::engine::jet::Jet;
+use crate::engine::model::{model_projection, ComplexJet, Component};
 use crate::engine::window::HannWindow;
-use crate::series::Samples;
+use crate::series::SamplesRef;
 use crate::term::phase_advance;
 use num_complex::Complex64;
 use std::f64::consts::TAU;
-
-/// A complex value with its first two derivatives.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct ComplexJet {
-    pub re: Jet,
-    pub im: Jet,
-}
-
-impl ComplexJet {
-    pub fn value(&self) -> Complex64 {
-        Complex64::new(self.re.v, self.im.v)
-    }
-    /// The value at `x + h` from the second-order Taylor series at `x`.
-    pub fn taylor(&self, h: f64) -> Complex64 {
-        Complex64::new(
-            self.re.v + h * (self.re.d1 + 0.5 * h * self.re.d2),
-            self.im.v + h * (self.im.d1 + 0.5 * h * self.im.d2),
-        )
-    }
-}
 
 /// The windowed projections of one series, `φ(ω) = (1/N) Σ w_n f_n e^{−iω n_c}` with its
 /// first two derivatives in ω (rad per sample).
@@ -53,16 +34,16 @@ pub(crate) struct Projector {
 
 impl Projector {
     /// Projector of `samples` weighted by `weights` (which must have the same length).
-    pub fn new(weights: &[f64], samples: &Samples) -> Self {
+    pub fn new(weights: &[f64], samples: SamplesRef<'_>) -> Self {
         let len = weights.len();
         let half = 0.5 * (len as f64 - 1.0);
         let inv = 1.0 / len as f64;
         let (re, im) = match samples {
-            Samples::Real(x) => (
+            SamplesRef::Real(x) => (
                 x.iter().zip(weights).map(|(x, w)| x * w * inv).collect(),
                 None,
             ),
-            Samples::Complex(z) => (
+            SamplesRef::Complex(z) => (
                 z.iter().zip(weights).map(|(z, w)| z.re * w * inv).collect(),
                 Some(z.iter().zip(weights).map(|(z, w)| z.im * w * inv).collect()),
             ),
@@ -292,7 +273,8 @@ unsafe fn accumulate_avx2_fma(
     out
 }
 
-/// Dispatches to the widest kernel the CPU supports (checked once, then cached by std).
+/// Dispatches to the widest kernel the CPU supports (checked once, then cached by std),
+/// unless `NAFF_FORCE_PORTABLE=1` ([`crate::engine::simd`]).
 fn accumulate(
     anchor: (f64, f64),
     first_index: f64,
@@ -302,77 +284,14 @@ fn accumulate(
     gi: Option<&[f64]>,
 ) -> [[f64; 2]; 3] {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+    if crate::engine::simd::simd_allowed()
+        && std::arch::is_x86_feature_detected!("avx2")
+        && std::arch::is_x86_feature_detected!("fma")
+    {
         // SAFETY: the CPU supports AVX2 and FMA (checked just above).
         return unsafe { accumulate_avx2_fma(anchor, first_index, tr, ti, gr, gi) };
     }
     accumulate_body(anchor, first_index, tr, ti, gr, gi)
-}
-
-/// A term of the current model, in internal units (rad per sample, centred time).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Component {
-    /// `a · e^{iω n_c}`.
-    Exponential { omega: f64, a: Complex64 },
-    /// `α cos(ω n_c) + β sin(ω n_c)`.
-    Sinusoid { omega: f64, alpha: f64, beta: f64 },
-}
-
-impl Component {
-    pub fn omega(&self) -> f64 {
-        match *self {
-            Component::Exponential { omega, .. } | Component::Sinusoid { omega, .. } => omega,
-        }
-    }
-
-    /// `⟨component, e^{iνt}⟩_χ` at `ν`, closed form (value only).
-    pub fn projection_value(&self, window: &HannWindow, nu: f64) -> Complex64 {
-        match *self {
-            Component::Exponential { omega, a } => a * window.overlap(nu - omega),
-            Component::Sinusoid { omega, alpha, beta } => {
-                let minus = window.overlap(nu - omega);
-                let plus = window.overlap(nu + omega);
-                Complex64::new(0.5 * alpha * (minus + plus), -0.5 * beta * (minus - plus))
-            }
-        }
-    }
-
-    /// `⟨component, e^{iνt}⟩_χ` as a function of `ν` (with derivatives), closed form.
-    pub fn projection(&self, window: &HannWindow, nu: f64) -> ComplexJet {
-        match *self {
-            Component::Exponential { omega, a } => {
-                let g = window.overlap_jet(Jet::new(nu - omega, 1.0, 0.0));
-                ComplexJet {
-                    re: g.scale(a.re),
-                    im: g.scale(a.im),
-                }
-            }
-            Component::Sinusoid { omega, alpha, beta } => {
-                let minus = window.overlap_jet(Jet::new(nu - omega, 1.0, 0.0));
-                let plus = window.overlap_jet(Jet::new(nu + omega, 1.0, 0.0));
-                // cos → ½[G(ν−ω) + G(ν+ω)], sin → (1/2i)[G(ν−ω) − G(ν+ω)].
-                ComplexJet {
-                    re: (minus + plus).scale(0.5 * alpha),
-                    im: (minus - plus).scale(-0.5 * beta),
-                }
-            }
-        }
-    }
-}
-
-/// Sum of the closed-form projections of `components` at `nu`.
-pub(crate) fn model_projection(
-    window: &HannWindow,
-    components: &[Component],
-    nu: f64,
-) -> ComplexJet {
-    let mut acc = ComplexJet::default();
-    for c in components {
-        let p = c.projection(window, nu);
-        acc.re = acc.re + p.re;
-        acc.im = acc.im + p.im;
-    }
-    acc
 }
 
 /// Squared norm below which a real basis function counts as absent (at ν = 0 or π).
@@ -488,56 +407,263 @@ pub(crate) fn maximize(
     }
 }
 
-/// `Σ components(n)` at every sample, as (real parts, imaginary parts); for sinusoids
-/// only the real part is filled. Phasors are anchor × table, both from `sin_cos`, so the
-/// error does not grow with N.
-pub(crate) fn synthesize(components: &[Component], len: usize) -> (Vec<f64>, Vec<f64>) {
-    let half = 0.5 * (len as f64 - 1.0);
-    let block = ((len as f64).sqrt() as usize)
-        .next_power_of_two()
-        .clamp(16, 4096);
-    let mut out_re = vec![0.0; len];
-    let mut out_im = vec![0.0; len];
-    let mut table_re = vec![0.0; block];
-    let mut table_im = vec![0.0; block];
-    for c in components {
-        let (omega, coefficient, real) = match *c {
-            Component::Exponential { omega, a } => (omega, a, false),
-            // α cos + β sin = Re((α − iβ) e^{iω n_c}).
-            Component::Sinusoid { omega, alpha, beta } => {
-                (omega, Complex64::new(alpha, -beta), true)
-            }
-        };
-        for j in 0..block {
-            let (s, c) = phase_advance(omega, j as f64).sin_cos();
-            table_re[j] = c;
-            table_im[j] = s;
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::window::HannWindow;
+
+    /// SplitMix64: deterministic inputs without an RNG crate.
+    struct SplitMix(u64);
+    impl SplitMix {
+        fn next(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
         }
-        let mut start = 0;
-        while start < len {
-            let end = (start + block).min(len);
-            let a =
-                coefficient * Complex64::from_polar(1.0, phase_advance(omega, start as f64 - half));
-            let (ar, ai) = (a.re, a.im);
-            let m = end - start;
-            for ((o, tr), ti) in out_re[start..end]
-                .iter_mut()
-                .zip(&table_re[..m])
-                .zip(&table_im[..m])
-            {
-                *o += ar * tr - ai * ti;
-            }
-            if !real {
-                for ((o, tr), ti) in out_im[start..end]
-                    .iter_mut()
-                    .zip(&table_re[..m])
-                    .zip(&table_im[..m])
-                {
-                    *o += ar * ti + ai * tr;
-                }
-            }
-            start = end;
+        /// Uniform in [−1, 1).
+        fn signed(&mut self) -> f64 {
+            2.0 * self.next() - 1.0
         }
     }
-    (out_re, out_im)
+
+    /// `Σ_n |n_c|^k (|g_re| + |g_im|) (|a_re| + |a_im|) (|t_re| + |t_im|)` for k = 0, 1, 2:
+    /// the sum of the moduli bound of the terms of each accumulated sum.
+    fn term_bounds(
+        anchor: (f64, f64),
+        first: f64,
+        tr: &[f64],
+        ti: &[f64],
+        gr: &[f64],
+        gi: Option<&[f64]>,
+    ) -> [f64; 3] {
+        let a = anchor.0.abs() + anchor.1.abs();
+        let mut out = [0.0; 3];
+        for j in 0..tr.len() {
+            let x = (first + j as f64).abs();
+            let b =
+                (gr[j].abs() + gi.map_or(0.0, |g| g[j].abs())) * a * (tr[j].abs() + ti[j].abs());
+            out[0] += b;
+            out[1] += x * b;
+            out[2] += x * x * b;
+        }
+        out
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx2_fma_kernel_matches_its_portable_twin() {
+        if !(std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma"))
+        {
+            eprintln!("skipped: this CPU has no AVX2/FMA");
+            return;
+        }
+        let mut rng = SplitMix(7);
+        for &n in &[1usize, 3, 4, 5, 16, 63, 64, 257, 1000, 4096] {
+            for complex in [false, true] {
+                let angle = std::f64::consts::TAU * rng.next();
+                let anchor = (angle.cos(), -angle.sin());
+                let first = -0.5 * (n as f64 - 1.0) + (8.0 * rng.signed()).round();
+                let (tr, ti): (Vec<f64>, Vec<f64>) = (0..n)
+                    .map(|_| {
+                        let a = std::f64::consts::TAU * rng.next();
+                        (a.cos(), -a.sin())
+                    })
+                    .unzip();
+                let gr: Vec<f64> = (0..n).map(|_| rng.signed()).collect();
+                let gi: Option<Vec<f64>> = complex.then(|| (0..n).map(|_| rng.signed()).collect());
+                let gi = gi.as_deref();
+                let portable = accumulate_body(anchor, first, &tr, &ti, &gr, gi);
+                // SAFETY: AVX2 and FMA are present (checked above).
+                let simd = unsafe { accumulate_avx2_fma(anchor, first, &tr, &ti, &gr, gi) };
+                // Both kernels form the same products in the same order into the same four
+                // lanes; they differ only where FMA rounds once instead of twice. Each term
+                // then differs by a few ulps of its bound b_n, and each lane's running sum
+                // by at most γ_m Σ b (Higham, Accuracy and Stability of Numerical
+                // Algorithms, 2nd ed., §4.2: recursive summation), m = n/4 + 3 additions per
+                // lane (plus the tail and the lane reduction): |Δ| ≤ (2m + 8) ε Σ b.
+                let bounds = term_bounds(anchor, first, &tr, &ti, &gr, gi);
+                let m = (n / 4 + 3) as f64;
+                for k in 0..3 {
+                    let tolerance = (2.0 * m + 8.0) * f64::EPSILON * bounds[k];
+                    for part in 0..2 {
+                        let d = (simd[k][part] - portable[k][part]).abs();
+                        assert!(
+                            d <= tolerance,
+                            "n={n} complex={complex} k={k} part={part}: |Δ| = {d:e} > {tolerance:e}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// `(1/N) Σ w_n f_n (−i n_c)^k e^{−iω n_c}`, k = 0, 1, 2, summed directly.
+    fn direct_projection(weights: &[f64], z: &[Complex64], omega: f64) -> [Complex64; 3] {
+        let len = z.len();
+        let half = 0.5 * (len as f64 - 1.0);
+        let mut s = [Complex64::new(0.0, 0.0); 3];
+        for (n, (w, z)) in weights.iter().zip(z).enumerate() {
+            let x = n as f64 - half;
+            let e = z * *w * Complex64::from_polar(1.0, -omega * x) / len as f64;
+            let minus_i_x = Complex64::new(0.0, -x);
+            s[0] += e;
+            s[1] += e * minus_i_x;
+            s[2] += e * minus_i_x * minus_i_x;
+        }
+        s
+    }
+
+    #[test]
+    fn projector_matches_the_direct_sums() {
+        let mut rng = SplitMix(11);
+        for &(order, len) in &[(1u32, 100usize), (2, 1024), (0, 333)] {
+            let window = HannWindow::new(order, len);
+            let z: Vec<Complex64> = (0..len)
+                .map(|_| Complex64::new(rng.signed(), rng.signed()))
+                .collect();
+            let x: Vec<f64> = z.iter().map(|z| z.re).collect();
+            let as_complex: Vec<Complex64> = x.iter().map(|&x| Complex64::new(x, 0.0)).collect();
+            for (samples, data) in [
+                (SamplesRef::Complex(&z), &z),
+                (SamplesRef::Real(&x), &as_complex),
+            ] {
+                let projector = Projector::new(window.weights(), samples);
+                for _ in 0..5 {
+                    let omega = std::f64::consts::PI * rng.signed();
+                    let jet = projector.project(omega);
+                    let direct = direct_projection(window.weights(), data, omega);
+                    let got = [
+                        jet.value(),
+                        Complex64::new(jet.re.d1, jet.im.d1),
+                        Complex64::new(jet.re.d2, jet.im.d2),
+                    ];
+                    // Sums of N terms of modulus ≤ |n_c|^k |w f| / N, each phasor off by
+                    // at most |ω n_c| ε ≤ π N ε / 2 in angle: both sides are within
+                    // 2 N ε Σ|term| of the exact sum.
+                    let half = 0.5 * (len as f64 - 1.0);
+                    for (k, (g, d)) in got.iter().zip(direct).enumerate() {
+                        let scale: f64 = (0..len)
+                            .map(|n| {
+                                (n as f64 - half).abs().powi(k as i32)
+                                    * window.weights()[n]
+                                    * data[n].norm()
+                            })
+                            .sum::<f64>()
+                            / len as f64;
+                        let tolerance = 4.0 * len as f64 * f64::EPSILON * scale;
+                        assert!((g - d).norm() <= tolerance, "len={len} k={k}: {g} vs {d}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// `a e^{iω n_c}` (complex) or `Re(a e^{iω n_c})` (real) on `len` samples.
+    fn line(len: usize, omega: f64, a: Complex64) -> Vec<Complex64> {
+        let half = 0.5 * (len as f64 - 1.0);
+        (0..len)
+            .map(|n| a * Complex64::from_polar(1.0, omega * (n as f64 - half)))
+            .collect()
+    }
+
+    #[test]
+    fn newton_finds_an_analytic_line_and_its_amplitude() {
+        let len = 1024;
+        let bin = std::f64::consts::TAU / len as f64;
+        let window = HannWindow::new(1, len);
+        let accept_bins = 1e-10;
+        for &(omega0, a) in &[
+            (0.7312, Complex64::from_polar(0.8, 1.1)),
+            (-2.05, Complex64::from_polar(3.0, -2.5)),
+        ] {
+            let z = line(len, omega0, a);
+            let projector = Projector::new(window.weights(), SamplesRef::Complex(&z));
+            let r = maximize(
+                &projector,
+                &window,
+                &[],
+                false,
+                Bracket {
+                    start: omega0 + 0.4 * bin,
+                    lower: omega0 - 1.5 * bin,
+                    upper: omega0 + 1.5 * bin,
+                    accept_bins,
+                },
+            );
+            // |φ|² of a lone line peaks exactly at its frequency (G is even with its maximum
+            // at 0). Newton stops after a step below accept_bins, and converges
+            // quadratically, so the error left is below that step.
+            assert!(
+                (r.omega - omega0).abs() <= accept_bins * bin,
+                "{} vs {omega0}",
+                r.omega
+            );
+            // φ(ω0) = a G(0) = a; a sum of N terms: N ε relative.
+            let tolerance = 4.0 * len as f64 * f64::EPSILON * a.norm();
+            assert!(
+                (r.data_projection - a).norm() <= tolerance,
+                "{}",
+                r.data_projection
+            );
+            assert!((r.energy - a.norm_sqr()).abs() <= 2.0 * tolerance * a.norm());
+        }
+    }
+
+    #[test]
+    fn newton_finds_a_real_line_next_to_a_known_one() {
+        // x = α1 cos(ω1 n_c) + β1 sin(ω1 n_c) + α2 cos(ω2 n_c) + β2 sin(ω2 n_c), the lines
+        // 3 bins apart; the first is removed by its closed-form projection.
+        let len = 2048;
+        let bin = std::f64::consts::TAU / len as f64;
+        let window = HannWindow::new(1, len);
+        let (w1, alpha1, beta1) = (0.9, 1.0, -0.4);
+        let (w2, alpha2, beta2) = (0.9 + 3.0 * bin + 0.123 * bin, 0.3, 0.2);
+        let half = 0.5 * (len as f64 - 1.0);
+        let x: Vec<f64> = (0..len)
+            .map(|n| {
+                let t = n as f64 - half;
+                alpha1 * (w1 * t).cos()
+                    + beta1 * (w1 * t).sin()
+                    + alpha2 * (w2 * t).cos()
+                    + beta2 * (w2 * t).sin()
+            })
+            .collect();
+        let projector = Projector::new(window.weights(), SamplesRef::Real(&x));
+        let known = Component::Sinusoid {
+            omega: w1,
+            alpha: alpha1,
+            beta: beta1,
+        };
+        let accept_bins = 1e-10;
+        let r = maximize(
+            &projector,
+            &window,
+            &[known],
+            true,
+            Bracket {
+                start: w2 - 0.3 * bin,
+                lower: w2 - bin,
+                upper: w2 + bin,
+                accept_bins,
+            },
+        );
+        assert!(
+            (r.omega - w2).abs() <= accept_bins * bin,
+            "{} vs {w2}",
+            r.omega
+        );
+        // At ω2 the residual is the lone sinusoid: E = α²C + β²S with the closed-form
+        // norms C, S = (1 ± G(2ω2))/2 of the windowed cosine and sine.
+        let g2 = window.overlap(2.0 * w2);
+        let expected = alpha2 * alpha2 * 0.5 * (1.0 + g2) + beta2 * beta2 * 0.5 * (1.0 - g2);
+        let tolerance = 8.0 * len as f64 * f64::EPSILON * expected;
+        assert!(
+            (r.energy - expected).abs() <= tolerance,
+            "{} vs {expected}",
+            r.energy
+        );
+    }
 }

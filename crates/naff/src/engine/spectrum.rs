@@ -1,15 +1,18 @@
-//! The coarse search: the strongest peak of the residual's windowed, zero-padded FFT.
+//! The windowed, zero-padded FFT: the coarse search of the term loop and the public
+//! [`amplitude_spectrum`].
 //!
-//! The FFT of the windowed data is taken once (realfft for real input, rustfft for complex
-//! input). When terms are found, the residual spectrum is updated exactly near each term,
-//! by subtracting the closed-form spectra of the terms ([`HannWindow::overlap`]), instead
-//! of redoing the FFT. Far from a term its kernel is below `~1e-6` (see
-//! [`local_update_half_width_bins`]) and is neglected; when a peak is so weak that this
-//! truncation could matter, the spectrum is rebuilt from an FFT of the true residual.
+//! The term search takes the strongest peak of the residual's spectrum. The FFT of the
+//! windowed data is taken once (realfft for real input, rustfft for complex input). When
+//! terms are found, the residual spectrum is updated exactly near each term, by
+//! subtracting the closed-form spectra of the terms ([`HannWindow::overlap`]), instead of
+//! redoing the FFT. Far from a term its kernel is below `~1e-6` (the half-width of
+//! `window::local_update_half_width_bins`) and is neglected; when a peak is so weak that
+//! this truncation could matter, the spectrum is rebuilt from an FFT of the true residual.
 
-use crate::engine::refine::Component;
+use crate::engine::model::Component;
 use crate::engine::window::{local_update_half_width_bins, HannWindow};
-use crate::series::Samples;
+use crate::error::{Error, Result};
+use crate::series::{SamplesRef, SeriesRef};
 use num_complex::Complex64;
 use realfft::{RealFftPlanner, RealToComplex};
 use rustfft::{Fft, FftPlanner};
@@ -41,6 +44,45 @@ impl SpectrumPlan {
     fn complex(&self) -> &Arc<dyn Fft<f64>> {
         self.complex
             .get_or_init(|| FftPlanner::<f64>::new().plan_fft_forward(self.fft_len))
+    }
+
+    /// The uncentred spectrum `Σ_n g_n e^{−iω_m n}` of `weighted` (zero-padded), on bins
+    /// `0..=fft_len/2` for real input (imaginary parts ignored), on all bins otherwise.
+    fn transform(&self, real: bool, weighted: &[Complex64]) -> Vec<Complex64> {
+        if real {
+            let mut input = vec![0.0; self.fft_len];
+            for (i, v) in weighted.iter().enumerate() {
+                input[i] = v.re;
+            }
+            let fft = self.real();
+            let mut output = fft.make_output_vec();
+            fft.process(&mut input, &mut output)
+                .expect("FFT buffers sized by the plan");
+            output
+        } else {
+            let mut buffer = vec![Complex64::new(0.0, 0.0); self.fft_len];
+            buffer[..weighted.len()].copy_from_slice(weighted);
+            self.complex().process(&mut buffer);
+            buffer
+        }
+    }
+}
+
+/// `w_n f_n / N`: the samples weighted by the window, with the engine's normalisation
+/// (mean weight 1, so a unit exponential on a bin has spectrum 1).
+fn weighted_samples(window: &HannWindow, samples: SamplesRef<'_>) -> Vec<Complex64> {
+    let len = window.len();
+    match samples {
+        SamplesRef::Real(x) => x
+            .iter()
+            .zip(window.weights())
+            .map(|(x, w)| Complex64::new(x * w / len as f64, 0.0))
+            .collect(),
+        SamplesRef::Complex(z) => z
+            .iter()
+            .zip(window.weights())
+            .map(|(z, w)| z * (w / len as f64))
+            .collect(),
     }
 }
 
@@ -82,11 +124,24 @@ const PEAK_BLOCK: usize = 256;
 /// Bins sampled for the noise estimate.
 const NOISE_SAMPLE_BINS: usize = 4096;
 
+/// Margin above `ln M` for the largest normalised periodogram ordinate of white noise.
+const WHITENESS_MARGIN: f64 = 12.0;
+
+/// True when a periodogram of `M` ordinates has none that white noise would be unlikely
+/// to produce: the largest power over the mean is below `ln M + 12` (exponentially
+/// distributed ordinates: false alarm ≈ 6e-6). The power is the residual's windowed,
+/// zero-padded spectrum ([`CoarseSpectrum::is_white`]).
+pub(crate) fn is_white_periodogram(power: &[f64]) -> bool {
+    let mean = power.iter().sum::<f64>() / power.len() as f64;
+    let max = power.iter().cloned().fold(0.0, f64::max);
+    mean > 0.0 && max / mean < (power.len() as f64).ln() + WHITENESS_MARGIN
+}
+
 impl CoarseSpectrum {
-    pub fn new(plan: &SpectrumPlan, window: &HannWindow, samples: &Samples) -> Self {
+    pub fn new(plan: &SpectrumPlan, window: &HannWindow, samples: SamplesRef<'_>) -> Self {
         let len = window.len();
         let fft_len = plan.fft_len;
-        let real = matches!(samples, Samples::Real(_));
+        let real = matches!(samples, SamplesRef::Real(_));
         // Never wider than half the spectrum: a local window that wraps around would
         // subtract a component twice (and cost O(fft_len) per component and update).
         let half_width = (local_update_half_width_bins(window.order())
@@ -111,18 +166,7 @@ impl CoarseSpectrum {
             masked: Vec::new(),
         };
         out.masked = vec![false; out.n_bins()];
-        let weighted: Vec<Complex64> = match samples {
-            Samples::Real(x) => x
-                .iter()
-                .zip(window.weights())
-                .map(|(x, w)| Complex64::new(x * w / len as f64, 0.0))
-                .collect(),
-            Samples::Complex(z) => z
-                .iter()
-                .zip(window.weights())
-                .map(|(z, w)| z * (w / len as f64))
-                .collect(),
-        };
+        let weighted = weighted_samples(window, samples);
         out.rebuild_from(plan, &weighted);
         out
     }
@@ -151,22 +195,7 @@ impl CoarseSpectrum {
     }
 
     fn rebuild_from(&mut self, plan: &SpectrumPlan, weighted: &[Complex64]) {
-        if self.real {
-            let mut input = vec![0.0; self.fft_len];
-            for (i, v) in weighted.iter().enumerate() {
-                input[i] = v.re;
-            }
-            let fft = plan.real();
-            let mut output = fft.make_output_vec();
-            fft.process(&mut input, &mut output)
-                .expect("FFT buffers sized by the plan");
-            self.base = output;
-        } else {
-            let mut buffer = vec![Complex64::new(0.0, 0.0); self.fft_len];
-            buffer[..weighted.len()].copy_from_slice(weighted);
-            plan.complex().process(&mut buffer);
-            self.base = buffer;
-        }
+        self.base = plan.transform(self.real, weighted);
         self.current = self.base.clone();
         self.power = self.current.iter().map(|c| c.norm_sqr()).collect();
         self.block_peaks = (0..self.power.len().div_ceil(PEAK_BLOCK))
@@ -357,10 +386,9 @@ impl CoarseSpectrum {
         }
     }
 
-    /// Whether the spectrum looks like that of white noise
-    /// ([`crate::engine::polish::is_white_periodogram`]).
+    /// Whether the spectrum looks like that of white noise ([`is_white_periodogram`]).
     pub fn is_white(&self) -> bool {
-        crate::engine::polish::is_white_periodogram(&self.power)
+        is_white_periodogram(&self.power)
     }
 
     /// Whether some frequencies have been excluded from the peak search.
@@ -422,5 +450,266 @@ fn coefficients(c: &Component) -> (Complex64, f64) {
     match *c {
         Component::Exponential { a, .. } => (a, 0.0),
         Component::Sinusoid { alpha, beta, .. } => (Complex64::new(alpha, 0.0), beta),
+    }
+}
+
+/// The amplitude spectrum of a series: the modulus of its windowed, zero-padded FFT with
+/// the engine's window and normalisation, so a line of amplitude `A` on a bin peaks at `A`
+/// (for real input the one-sided spectrum is doubled, except at 0 and Nyquist, where the
+/// one real function there holds the whole amplitude).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AmplitudeSpectrum {
+    /// Angular frequencies ω, rad per time unit, ascending (signed for complex input,
+    /// `0..=π/dt` for real input).
+    pub frequency: Vec<f64>,
+    /// Amplitude at each frequency.
+    pub amplitude: Vec<f64>,
+    /// Whether the input was complex.
+    pub complex: bool,
+}
+
+/// The amplitude spectrum of `series` under the engine's Hann^p window of order
+/// `window_order` (Laskar's χ_p, [`HannWindow`]: samples at the centres of their cells),
+/// zero-padded to the power of two at or above `padding·N`: `|Σ_n w_n f_n e^{−iω n}| / N`
+/// on the FFT grid (the weights have mean 1; Laskar 1993), the spectrum in which the term
+/// search finds its peaks.
+///
+/// Errors: [`Error::WindowTooLong`] when the series has fewer than `2p + 2` samples,
+/// [`Error::InvalidOption`] when `padding` is 0.
+///
+/// ```
+/// use naff::spectrum::amplitude_spectrum;
+/// use std::f64::consts::TAU;
+/// let x: Vec<f64> = (0..64).map(|n| 3.0 * (TAU * 8.0 * n as f64 / 64.0).cos()).collect();
+/// let series = naff::SeriesRef::real(&x, 1.0, 0.0)?;
+/// let s = amplitude_spectrum(series, 1, 1)?;
+/// // Bin 8 of 64: exactly on the grid, the peak is the amplitude.
+/// assert!((s.amplitude[8] - 3.0).abs() < 1e-12);
+/// # Ok::<(), naff::Error>(())
+/// ```
+pub fn amplitude_spectrum<'a>(
+    series: impl Into<SeriesRef<'a>>,
+    window_order: u32,
+    padding: usize,
+) -> Result<AmplitudeSpectrum> {
+    let series = series.into();
+    let n = series.len();
+    let window_min = 2 * window_order as usize + 2;
+    if n < window_min {
+        return Err(Error::WindowTooLong {
+            order: window_order,
+            len: n,
+            min: window_min,
+        });
+    }
+    if padding == 0 {
+        return Err(Error::InvalidOption {
+            name: "padding",
+            value: "0".into(),
+            reason: "must be at least 1",
+        });
+    }
+    let window = HannWindow::new(window_order, n);
+    let plan = SpectrumPlan::new(n, padding);
+    let complex = !series.is_real();
+    let spectrum = plan.transform(!complex, &weighted_samples(&window, series.samples()));
+    let m = plan.fft_len;
+    let step = TAU / (m as f64 * series.dt());
+    let (mut frequency, mut amplitude) = (Vec::new(), Vec::new());
+    if complex {
+        // Ascending frequency: bins m/2+1..m are the negative ones.
+        for k in (m / 2 + 1..m).chain(0..=m / 2) {
+            let signed = if k > m / 2 {
+                k as f64 - m as f64
+            } else {
+                k as f64
+            };
+            frequency.push(signed * step);
+            amplitude.push(spectrum[k].norm());
+        }
+    } else {
+        for (k, s) in spectrum.iter().enumerate() {
+            frequency.push(k as f64 * step);
+            let one_sided = if k == 0 || k == m / 2 { 1.0 } else { 2.0 };
+            amplitude.push(one_sided * s.norm());
+        }
+    }
+    Ok(AmplitudeSpectrum {
+        frequency,
+        amplitude,
+        complex,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::model::synthesize;
+    use crate::series::SeriesRef;
+
+    /// SplitMix64: deterministic inputs without an RNG crate; uniform in [−1, 1).
+    struct SplitMix(u64);
+    impl SplitMix {
+        fn signed(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            2.0 * (((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64) - 1.0
+        }
+    }
+
+    /// `Σ_n g_n e^{−2πi m n / M}` summed directly, the angle reduced exactly in integers.
+    fn brute_force_dft(g: &[Complex64], m: usize, fft_len: usize) -> Complex64 {
+        g.iter()
+            .enumerate()
+            .map(|(n, g)| {
+                let k = (m * n) % fft_len;
+                g * Complex64::from_polar(1.0, -TAU * k as f64 / fft_len as f64)
+            })
+            .sum()
+    }
+
+    #[test]
+    fn coarse_spectrum_is_the_dft_of_the_weighted_samples() {
+        let mut rng = SplitMix(3);
+        for &(order, len, padding) in &[(1u32, 200usize, 2usize), (2, 64, 1), (0, 100, 3)] {
+            let window = HannWindow::new(order, len);
+            let plan = SpectrumPlan::new(len, padding);
+            let z: Vec<Complex64> = (0..len)
+                .map(|_| Complex64::new(rng.signed(), rng.signed()))
+                .collect();
+            let x: Vec<f64> = z.iter().map(|z| z.re).collect();
+            for samples in [SamplesRef::Complex(&z), SamplesRef::Real(&x)] {
+                let spectrum = CoarseSpectrum::new(&plan, &window, samples);
+                let g = weighted_samples(&window, samples);
+                let scale: f64 = g.iter().map(|g| g.norm()).sum();
+                for m in [0, 1, 7, plan.fft_len / 4 + 3, plan.fft_len / 2] {
+                    let exact = brute_force_dft(&g, m, plan.fft_len);
+                    // Each DFT term has a phasor within a few ε of exact (integer-reduced
+                    // angle) and the FFT's error is O(ε log M) relative to Σ|g| (Higham,
+                    // 2nd ed., §24.1): 4(N + log2 M) ε Σ|g| bounds both.
+                    let tolerance =
+                        4.0 * (len as f64 + (plan.fft_len as f64).log2()) * f64::EPSILON * scale;
+                    let d = (spectrum.current[m] - exact).norm();
+                    assert!(d <= tolerance, "order={order} len={len} m={m}: {d:e}");
+                    assert_eq!(spectrum.power[m], spectrum.current[m].norm_sqr());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_line_on_the_grid_has_the_closed_form_spectrum_of_the_window() {
+        // A unit-grid exponential A e^{iω_m n} with ω_m = 2πm/M: bin m + j of the spectrum is
+        // A G(2πj/M) in modulus (G the window's closed-form overlap, G(0) = 1).
+        let (len, padding, m) = (256usize, 2usize, 100usize);
+        let fft_len = (len * padding).next_power_of_two();
+        let amplitude = 1.7;
+        let omega = TAU * m as f64 / fft_len as f64;
+        let z: Vec<Complex64> = (0..len)
+            .map(|n| Complex64::from_polar(amplitude, omega * n as f64 + 0.4))
+            .collect();
+        let x: Vec<f64> = z.iter().map(|z| z.re).collect();
+        let window = HannWindow::new(1, len);
+        let s = amplitude_spectrum(SeriesRef::complex(&z, 1.0, 0.0).unwrap(), 1, padding).unwrap();
+        let r = amplitude_spectrum(SeriesRef::real(&x, 1.0, 0.0).unwrap(), 1, padding).unwrap();
+        // N-term sums: 4 N ε relative to the amplitude.
+        let tolerance = 4.0 * len as f64 * f64::EPSILON * amplitude;
+        for j in [0i64, 1, 2, -3] {
+            let expected = amplitude * window.overlap(TAU * j as f64 / fft_len as f64).abs();
+            // Complex spectra are in ascending frequency: bin 0 sits at index M/2 − 1.
+            let k = (fft_len / 2 - 1) as i64 + m as i64 + j;
+            let got = s.amplitude[k as usize];
+            assert!(
+                (got - expected).abs() <= tolerance,
+                "j={j}: {got} vs {expected}"
+            );
+            assert!(
+                (s.frequency[k as usize] - TAU * (m as i64 + j) as f64 / fft_len as f64).abs()
+                    < 1e-15
+            );
+            // The real cosine: doubled one-sided spectrum, plus its mirror's tail at −ω,
+            // G(2ω + 2πj/M), which the closed form also gives.
+            let mirror = window.overlap(2.0 * omega + TAU * j as f64 / fft_len as f64);
+            let bin = (m as i64 + j) as usize;
+            let bound = amplitude * mirror.abs();
+            let got = r.amplitude[bin];
+            assert!(
+                (got - expected).abs() <= bound + 2.0 * tolerance,
+                "real j={j}: {got} vs {expected}"
+            );
+        }
+    }
+
+    #[test]
+    fn local_updates_agree_with_a_spectrum_rebuilt_from_the_residual() {
+        let len = 512;
+        let window = HannWindow::new(1, len);
+        let plan = SpectrumPlan::new(len, 2);
+        let components = [
+            Component::Exponential {
+                omega: 0.8123,
+                a: Complex64::from_polar(1.0, 0.3),
+            },
+            Component::Exponential {
+                omega: -1.9,
+                a: Complex64::from_polar(0.25, -1.0),
+            },
+        ];
+        let (re, im) = synthesize(&components, len);
+        let z: Vec<Complex64> = re
+            .iter()
+            .zip(&im)
+            .map(|(r, i)| Complex64::new(*r, *i))
+            .collect();
+        let mut updated = CoarseSpectrum::new(&plan, &window, SamplesRef::Complex(&z));
+        // The model slightly off the data, so the residual is not zero.
+        let fitted: Vec<Component> = components
+            .iter()
+            .map(|c| match *c {
+                Component::Exponential { omega, a } => {
+                    Component::Exponential { omega, a: a * 0.99 }
+                }
+                other => other,
+            })
+            .collect();
+        for c in &fitted {
+            updated.add_component(&window, c);
+        }
+        let leak = updated.update(&fitted);
+        let (mr, mi) = synthesize(&fitted, len);
+        let residual: Vec<Complex64> = z
+            .iter()
+            .zip(mr.iter().zip(&mi))
+            .map(|(z, (r, i))| z - Complex64::new(*r, *i))
+            .collect();
+        let mut rebuilt = CoarseSpectrum::new(&plan, &window, SamplesRef::Complex(&z));
+        rebuilt.rebuild(&plan, &window, &residual);
+        // Inside the local windows the update is exact up to rounding (N ε of the unit
+        // amplitudes); outside it neglects at most `leak` per bin.
+        let tolerance = 8.0 * len as f64 * f64::EPSILON;
+        for m in 0..plan.fft_len {
+            let d = (updated.current[m] - rebuilt.current[m]).norm();
+            assert!(d <= leak + tolerance, "bin {m}: {d:e} (leak {leak:e})");
+        }
+        // Near the lines the residual's spectrum is 1 % of theirs, not zero.
+        let (peak_bin, peak) = updated.peak();
+        assert!((peak - 0.01).abs() < 1e-3, "{peak} at {peak_bin}");
+    }
+
+    #[test]
+    fn whiteness_test_follows_its_threshold() {
+        let m = 1000usize;
+        let threshold = (m as f64).ln() + 12.0;
+        let mut power = vec![1.0; m];
+        assert!(is_white_periodogram(&power));
+        // A spike of height h over a floor of 1: max/mean = h / (1 + (h − 1)/M).
+        let spike = |ratio: f64| ratio * (m as f64 - 1.0) / (m as f64 - ratio);
+        power[17] = spike(0.99 * threshold);
+        assert!(is_white_periodogram(&power));
+        power[17] = spike(1.01 * threshold);
+        assert!(!is_white_periodogram(&power));
+        assert!(!is_white_periodogram(&[0.0; 8]));
     }
 }
