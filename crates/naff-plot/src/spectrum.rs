@@ -13,12 +13,13 @@ pub use naff::spectrum::AmplitudeSpectrum;
 /// The spectrum of `series` under the engine's Hann^p window, zero-padded to the power of
 /// two at or above `padding·N` (a `padding` of 0 counts as 1): the spectrum in which the
 /// engine finds its peaks ([`naff::spectrum::amplitude_spectrum`]).
-///
-/// # Panics
-/// If the series has fewer than `2p + 2` samples (the window would not fit).
-pub fn amplitude_spectrum(series: &Series, window_order: u32, padding: usize) -> AmplitudeSpectrum {
+/// Fails with [`naff::Error::WindowTooLong`] if the series has fewer than `2p + 2` samples.
+pub fn amplitude_spectrum(
+    series: &Series,
+    window_order: u32,
+    padding: usize,
+) -> naff::Result<AmplitudeSpectrum> {
     naff::spectrum::amplitude_spectrum(series, window_order, padding.max(1))
-        .expect("a window that fits in the series")
 }
 
 /// The series minus the decomposition's terms, sample by sample.
@@ -345,7 +346,7 @@ mod tests {
         let x: Vec<f64> = (0..n)
             .map(|k| 0.7 * (0.9 * 0.5 * k as f64 + 0.3).cos())
             .collect();
-        let s = amplitude_spectrum(&Series::real(x, 0.5, 0.0).unwrap(), 1, 8);
+        let s = amplitude_spectrum(&Series::real(x, 0.5, 0.0).unwrap(), 1, 8).unwrap();
         let (i, a) = peak(&s);
         let grid = s.frequency[1] - s.frequency[0];
         assert!((s.frequency[i] - 0.9).abs() <= grid, "{}", s.frequency[i]);
@@ -360,7 +361,7 @@ mod tests {
         let z: Vec<Complex64> = (0..n)
             .map(|k| Complex64::from_polar(2.0, -1.3 * k as f64))
             .collect();
-        let s = amplitude_spectrum(&Series::complex(z, 1.0, 0.0).unwrap(), 2, 4);
+        let s = amplitude_spectrum(&Series::complex(z, 1.0, 0.0).unwrap(), 2, 4).unwrap();
         assert!(s.frequency.windows(2).all(|w| w[0] < w[1]));
         let (i, a) = peak(&s);
         assert!((s.frequency[i] + 1.3).abs() < s.frequency[1] - s.frequency[0]);
@@ -384,7 +385,7 @@ mod tests {
             .map(|k| (0.9 * k as f64).cos() + 1e-3 * (2.1 * k as f64).cos())
             .collect();
         let series = Series::real(x, 1.0, 0.0).unwrap();
-        let s = amplitude_spectrum(&series, 1, 4);
+        let s = amplitude_spectrum(&series, 1, 4).unwrap();
         let lines = [
             LineMarker {
                 frequency: 0.9,

@@ -81,7 +81,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let series = &named.series;
     let window = args.analysis.window_order_or_default();
     let padding = args.analysis.padding.unwrap_or(4);
-    let spectrum = amplitude_spectrum(series, window, padding);
+    let spectrum_of = |s: &naff::Series| {
+        amplitude_spectrum(s, window, padding)
+            .map_err(|e| CliError::data(format!("{}: series {}: {e}", loaded.file, named.name)))
+    };
+    let spectrum = spectrum_of(series)?;
     let decomposition = if args.no_lines {
         None
     } else {
@@ -113,11 +117,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         })
         .collect();
     let residual = match (&decomposition, args.residual) {
-        (Some(d), true) => Some(amplitude_spectrum(
-            &residual_series(series, d),
-            window,
-            padding,
-        )),
+        (Some(d), true) => Some(spectrum_of(&residual_series(series, d))?),
         _ => None,
     };
     let mut panels = vec![SpectrumPanel {

@@ -277,7 +277,11 @@ pub fn spectrum_figure(
                 variable: variable.key(),
                 source,
             })?;
-    let spectrum = amplitude_spectrum(&series, 1, 1);
+    let spectrum = amplitude_spectrum(&series, 1, 1).map_err(|source| PipelineError::Engine {
+        stage: "figure spectrum",
+        variable: variable.key(),
+        source,
+    })?;
     let lines: Vec<LineMarker> = result.decompositions[1]
         .terms
         .iter()
