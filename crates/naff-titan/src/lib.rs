@@ -10,3 +10,4 @@ pub mod paper_results;
 pub mod pipeline;
 pub mod rotation;
 pub mod scalar;
+pub mod simd;

@@ -8,6 +8,7 @@
 
 use super::series::{SeriesEphemeris, SeriesTerm};
 use super::KM_PER_AU;
+use naff::identify::JULIAN_YEAR_DAYS;
 
 /// λ0, rad (TASS1.7, Titan's `lambda0_rad`).
 pub const LAMBDA0_RAD: f64 = 4.936792168079816;
@@ -61,15 +62,15 @@ pub const ZETA_TERMS: [(f64, f64, f64); 8] = [
     (1.105889373330841e-05, 3.817225181469991, -0.0068311878363),
 ];
 
-/// GM_Saturn·(1 + m_Titan/M_Saturn), AU³/yr² (GM_Saturn = GK²·365.25²/TAS, data README).
+/// GM_Saturn·(1 + m_Titan/M_Saturn), AU³/yr² (GM_Saturn = GK²·D²/TAS with D the days per Julian year, data README).
 pub fn gm_au3_per_year2() -> f64 {
-    GAUSS_K * GAUSS_K * 365.25 * 365.25 / SUN_OVER_SATURN_MASS
+    GAUSS_K * GAUSS_K * JULIAN_YEAR_DAYS * JULIAN_YEAR_DAYS / SUN_OVER_SATURN_MASS
         * (1.0 + 1.0 / SATURN_OVER_TITAN_MASS)
 }
 
 /// The `compact` ephemeris of Titan.
 pub fn compact() -> SeriesEphemeris {
-    let n0 = N0_RAD_PER_DAY * 365.25;
+    let n0 = N0_RAD_PER_DAY * JULIAN_YEAR_DAYS;
     let to_terms = |t: &[(f64, f64, f64)]| -> Vec<SeriesTerm> {
         t.iter()
             .map(|&(a, p, f)| SeriesTerm::plain(a, p, f))

@@ -64,17 +64,6 @@ pub fn stride_for(components: &[(f64, f64)], step_years: f64) -> i64 {
     stride
 }
 
-fn has_avx2_fma() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
-}
-
 /// Lagrange weights of the nodes at −(BEHIND − 1) … BEHIND for the point x.
 fn lagrange_weights(x: f64) -> [f64; NODES] {
     let position = |i: usize| i as f64 - (BEHIND - 1) as f64;
@@ -113,7 +102,7 @@ pub struct InterpolatedStepper<'a> {
     /// Weights per fraction j (entry 0 unused).
     weights: Vec<[f64; NODES]>,
     value: [f64; 4],
-    /// Whether the CPU has AVX2 and FMA (then the weighted sums use them).
+    /// Whether the weighted sums use AVX2 and FMA ([`crate::simd::use_avx2_fma`]).
     avx2_fma: bool,
 }
 
@@ -149,7 +138,7 @@ impl<'a> InterpolatedStepper<'a> {
             first: 0,
             weights,
             value: [0.0; 4],
-            avx2_fma: has_avx2_fma(),
+            avx2_fma: crate::simd::use_avx2_fma(),
         };
         s.seek(0);
         s
@@ -177,7 +166,7 @@ impl<'a> InterpolatedStepper<'a> {
             .expect("the window holds NODES nodes");
         #[cfg(target_arch = "x86_64")]
         if self.avx2_fma {
-            // SAFETY: the CPU supports AVX2 and FMA (detected in `new`).
+            // SAFETY: the CPU supports AVX2 and FMA (`use_avx2_fma`, asked in `new`).
             self.value = unsafe { weighted_sum_avx2_fma(w, nodes) };
             return;
         }
@@ -294,9 +283,14 @@ mod tests {
     use super::*;
 
     /// The weights reproduce polynomials of degree < NODES (here x³ − 2x), and the
-    /// portable and dispatched weighted sums agree.
+    /// AVX2/FMA weighted sum agrees with the portable one (compared only on CPUs with
+    /// AVX2 and FMA; elsewhere the test says so and checks the portable sum alone).
     #[test]
     fn weights_reproduce_low_degree_polynomials_on_both_paths() {
+        let simd = crate::simd::avx2_fma_detected();
+        if !simd {
+            println!("note: this CPU lacks AVX2/FMA; the fused weighted sum is not compared");
+        }
         let f = |x: f64| x * x * x - 2.0 * x;
         let nodes: [[f64; 4]; NODES] = std::array::from_fn(|i| {
             let x = i as f64 - (BEHIND - 1) as f64;
@@ -310,7 +304,7 @@ mod tests {
                 assert!((portable[0] - f(x)).abs() < 1e-10, "{x}: {}", portable[0]);
                 assert!((portable[3] - 1.0).abs() < 1e-12);
                 #[cfg(target_arch = "x86_64")]
-                if has_avx2_fma() {
+                if simd {
                     // SAFETY: the CPU supports AVX2 and FMA (checked just above).
                     let fused = unsafe { weighted_sum_avx2_fma(&w, &nodes) };
                     for c in 0..4 {

@@ -84,9 +84,8 @@ impl PhasorBank {
     #[inline]
     pub(super) fn advance_and_sum(&mut self, values: &[f64], rotate: bool) -> [Complex64; 4] {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+        if crate::simd::use_avx2_fma() {
+            // SAFETY: the CPU supports AVX2 and FMA (`use_avx2_fma` checks it).
             return unsafe { self.advance_and_sum_avx2_fma(values, rotate) };
         }
         self.advance_and_sum_portable(values, rotate)
@@ -128,6 +127,19 @@ impl PhasorBank {
         // The layout invariants are established in `new` (and the fields are private to
         // this module); only the caller's slice needs checking.
         assert!(values.len() >= self.values_len);
+        debug_assert!(self.ranges.iter().all(|&(start, end)| start % LANES == 0
+            && end % LANES == 0
+            && start <= end
+            && end <= self.re.len()));
+        debug_assert!([
+            self.im.len(),
+            self.rot_re.len(),
+            self.rot_im.len(),
+            self.eps_slot.len()
+        ]
+        .iter()
+        .all(|&n| n == self.re.len()));
+        debug_assert!(self.eps_slot.iter().all(|&slot| slot < self.values_len));
         let values_ptr = values.as_ptr();
         let mut sums = [Complex64::new(0.0, 0.0); 4];
         // SAFETY: every index below is < len (the ranges are multiples of LANES within
@@ -150,7 +162,11 @@ impl PhasorBank {
                     if rotate {
                         // Four scalar loads: the gather instruction is slow on CPUs with
                         // the Gather Data Sampling mitigation.
-                        let slot = |k: usize| *self.eps_slot.get_unchecked(i + k);
+                        // i + 3 < end ≤ len (asserted above).
+                        let slot = |k: usize| {
+                            debug_assert!(i + k < self.eps_slot.len());
+                            *self.eps_slot.get_unchecked(i + k)
+                        };
                         let e = _mm256_set_pd(
                             *values_ptr.add(slot(3)),
                             *values_ptr.add(slot(2)),
@@ -193,8 +209,10 @@ impl PhasorBank {
 mod tests {
     use super::*;
 
-    /// Padding keeps the element ranges in groups of four and adds nothing; both paths
-    /// agree with a direct complex product to rounding.
+    /// Padding keeps the element ranges in groups of four and adds nothing; the portable
+    /// path agrees with a direct complex product to rounding, and the AVX2/FMA path with
+    /// the portable one (compared only on CPUs with AVX2 and FMA; elsewhere the test
+    /// says so).
     #[test]
     fn both_paths_match_direct_rotation_and_sums() {
         let angle = |k: usize| 0.1 + 0.37 * k as f64;
@@ -231,7 +249,6 @@ mod tests {
         }
         let mut portable = bank.clone();
         let a = portable.advance_and_sum_portable(&values, true);
-        let b = bank.advance_and_sum(&values, true);
         for e in 0..4 {
             assert!(
                 (a[e] - expected[e]).norm() < 1e-13,
@@ -239,12 +256,35 @@ mod tests {
                 a[e],
                 expected[e]
             );
-            assert!((b[e] - a[e]).norm() < 1e-13, "{e}: {} {}", b[e], a[e]);
         }
         // Without rotation, only the sums.
-        let c = bank.advance_and_sum(&values, false);
+        let c = portable.advance_and_sum_portable(&values, false);
         for e in 0..4 {
-            assert!((c[e] - b[e]).norm() < 1e-13);
+            assert!((c[e] - a[e]).norm() < 1e-13);
+        }
+        if !crate::simd::avx2_fma_detected() {
+            println!("note: this CPU lacks AVX2/FMA; the fused phasor advance is not compared");
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
+        {
+            let mut fused = bank.clone();
+            // SAFETY: the CPU supports AVX2 and FMA (checked above).
+            let b = unsafe { fused.advance_and_sum_avx2_fma(&values, true) };
+            for e in 0..4 {
+                assert!((b[e] - a[e]).norm() < 1e-13, "{e}: {} {}", b[e], a[e]);
+            }
+            for (x, y) in fused.re.iter().zip(&portable.re) {
+                assert!((x - y).abs() < 1e-13, "{x} {y}");
+            }
+            for (x, y) in fused.im.iter().zip(&portable.im) {
+                assert!((x - y).abs() < 1e-13, "{x} {y}");
+            }
+            // SAFETY: as above.
+            let d = unsafe { fused.advance_and_sum_avx2_fma(&values, false) };
+            for e in 0..4 {
+                assert!((d[e] - b[e]).norm() < 1e-13);
+            }
         }
     }
 }

@@ -8,12 +8,8 @@
 
 use num_complex::Complex64;
 
-use super::interpolated::{self, InterpolatedStepper};
 use super::precise::{grid_time, reduced_angle};
-use super::stepper::SeriesStepper;
-use super::{
-    orbit_state_from_elements, Elements, Ephemeris, EphemerisError, EphemerisStepper, OrbitState,
-};
+use super::{orbit_state_from_elements, Elements, OrbitState};
 
 /// One term `A·f(φ + ν t + Σ_k m_k Δλ_k)`, with `f` = cos (dn), sin (λ) or exp(i·) (z, ζ).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -186,39 +182,19 @@ impl SeriesEphemeris {
         self.reference_semi_major_axis_km * (-2.0 / 3.0 * dn.ln_1p()).exp()
     }
 
+    /// The state at `t_hi + t_lo` by direct summation of every term (the ephemeris'
+    /// [`state_split`](super::Ephemeris::state_split)).
+    pub(crate) fn direct_state(&self, t_hi_years: f64, t_lo_years: f64) -> OrbitState {
+        let el = self.elements(t_hi_years, t_lo_years);
+        orbit_state_from_elements(&el, self.semi_major_axis_km(el.dn), 0.0)
+    }
+
     /// The satellite's position in the TASS frame, AU (= −Saturn-from-satellite).
     pub fn position_au(&self, t_hi_years: f64, t_lo_years: f64) -> [f64; 3] {
-        let s = self.state_split(t_hi_years, t_lo_years);
+        let s = self.direct_state(t_hi_years, t_lo_years);
         let f = -1.0 / super::KM_PER_AU;
         let v = s.saturn_from_satellite_km;
         [f * v[0], f * v[1], f * v[2]]
-    }
-
-    /// A fast stepper on the grid `t0 + n·h` (see the module docs).
-    pub fn series_stepper(
-        &self,
-        t0_years: f64,
-        step_years: f64,
-    ) -> Result<SeriesStepper<'_>, EphemerisError> {
-        SeriesStepper::new(self, t0_years, step_years)
-    }
-
-    /// The exact stepper on the coarse grid `t0 + m·(stride·h)`, interpolated onto the
-    /// grid `t0 + n·h` (see [`super::interpolated`]); `stride` must be a power of two.
-    pub fn interpolated_stepper(
-        &self,
-        t0_years: f64,
-        step_years: f64,
-        stride: i64,
-    ) -> Result<InterpolatedStepper<'_>, EphemerisError> {
-        let coarse = SeriesStepper::new(self, t0_years, stride as f64 * step_years)?;
-        Ok(InterpolatedStepper::new(
-            self,
-            Box::new(coarse),
-            t0_years,
-            step_years,
-            stride,
-        ))
     }
 
     /// An estimate of the spectrum of Saturn's vector seen from the satellite, relative to
@@ -264,36 +240,6 @@ impl SeriesEphemeris {
     /// time (for checking steppers).
     pub fn state_on_grid(&self, t0_years: f64, step_years: f64, n: i64) -> OrbitState {
         let (hi, lo) = grid_time(t0_years, step_years, n);
-        self.state_split(hi, lo)
-    }
-}
-
-impl Ephemeris for SeriesEphemeris {
-    fn name(&self) -> &str {
-        &self.name
-    }
-
-    fn state(&self, t_years: f64) -> OrbitState {
-        self.state_split(t_years, 0.0)
-    }
-
-    fn state_split(&self, t_hi_years: f64, t_lo_years: f64) -> OrbitState {
-        let el = self.elements(t_hi_years, t_lo_years);
-        orbit_state_from_elements(&el, self.semi_major_axis_km(el.dn), 0.0)
-    }
-
-    fn stepper(
-        &self,
-        t0_years: f64,
-        step_years: f64,
-    ) -> Result<Box<dyn EphemerisStepper + '_>, EphemerisError> {
-        let stride = interpolated::stride_for(&self.position_spectrum(), step_years);
-        if stride == 1 {
-            Ok(Box::new(SeriesStepper::new(self, t0_years, step_years)?))
-        } else {
-            Ok(Box::new(
-                self.interpolated_stepper(t0_years, step_years, stride)?,
-            ))
-        }
+        self.direct_state(hi, lo)
     }
 }

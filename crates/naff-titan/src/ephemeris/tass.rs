@@ -6,8 +6,9 @@
 //! (1997), A&A 324, 366 (Hyperion; together TASS1.7), as distributed by IMCCE. The
 //! evaluation follows the data README exactly: Δλ_s from the long-period λ terms, the
 //! multipliers added to every argument, n = n0(1 + dn), a from Kepler's third law with
-//! GM_Saturn = GK²·365.25²/TAS, and the TASS form of Kepler's equation.
+//! GM_Saturn = GK²·D²/TAS (D days per Julian year), and the TASS form of Kepler's equation.
 
+use naff::identify::JULIAN_YEAR_DAYS;
 use std::collections::HashMap;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -17,7 +18,6 @@ use super::series::{SeriesEphemeris, SeriesTerm};
 use super::{EphemerisError, KM_PER_AU};
 
 /// Days per Julian year (README, `JULIAN_YEAR`).
-const DAYS_PER_YEAR: f64 = 365.25;
 /// Hyperion's time origin JD 2451545.0 minus the J1980 origin JD 2444240.0, days.
 const HYPERION_EPOCH_OFFSET_DAYS: f64 = 7305.0;
 
@@ -173,8 +173,8 @@ impl TassTheory {
         };
         let gk = constant("GK")?;
         let tas = constant("TAS")?;
-        // README, "Time, frame, units": GM_Saturn = GK²·365.25²/TAS, AU³/yr².
-        let gm_saturn_au3_per_year2 = gk * gk * DAYS_PER_YEAR * DAYS_PER_YEAR / tas;
+        // README, "Time, frame, units": GM_Saturn = GK²·D²/TAS, D days per Julian year, AU³/yr².
+        let gm_saturn_au3_per_year2 = gk * gk * JULIAN_YEAR_DAYS * JULIAN_YEAR_DAYS / tas;
         let saturn_equator_inclination_deg = constant("AIA")?;
         let saturn_equator_node_deg = constant("OMA")?;
 
@@ -305,7 +305,7 @@ impl TassTheory {
         })
     }
 
-    /// GM_Saturn = GK²·365.25²/TAS, AU³/yr².
+    /// GM_Saturn = GK²·D²/TAS (D = [`JULIAN_YEAR_DAYS`]), AU³/yr².
     pub fn gm_saturn_au3_per_year2(&self) -> f64 {
         self.gm_saturn_au3_per_year2
     }
@@ -337,7 +337,7 @@ impl TassTheory {
                 satellite,
             }
         })?;
-        let n0_rad_per_year = row.n0_rad_per_day * DAYS_PER_YEAR;
+        let n0_rad_per_year = row.n0_rad_per_day * JULIAN_YEAR_DAYS;
         // README step 5: a = [GM_Saturn (1 + 1/inv_mass_ratio)/n²]^(1/3).
         let gm = self.gm_saturn_au3_per_year2 * (1.0 + 1.0 / row.inv_mass_ratio);
         let reference_semi_major_axis_km =
@@ -406,7 +406,7 @@ impl TassTheory {
     }
 
     /// Hyperion (README, last section): τ = JD − 2451545 in days, no multipliers; the
-    /// series are re-expressed in t years exactly: φ + ν τ = (φ − 7305 ν) + 365.25 ν t.
+    /// series are re-expressed in t years exactly: φ + ν τ = (φ − 7305 ν) + D ν t (D = [`JULIAN_YEAR_DAYS`]).
     fn fill_hyperion(
         &self,
         eph: &mut SeriesEphemeris,
@@ -423,7 +423,7 @@ impl TassTheory {
         let convert = |amplitude: f64, phase: f64, freq_per_day: f64| SeriesTerm {
             amplitude,
             phase_rad: reduced_angle(phase, freq_per_day, -HYPERION_EPOCH_OFFSET_DAYS, 0.0),
-            frequency_rad_per_year: freq_per_day * DAYS_PER_YEAR,
+            frequency_rad_per_year: freq_per_day * JULIAN_YEAR_DAYS,
             multipliers: [0; 8],
         };
         eph.lambda0_rad = reduced_angle(
@@ -432,7 +432,7 @@ impl TassTheory {
             -HYPERION_EPOCH_OFFSET_DAYS,
             0.0,
         );
-        eph.lambda_rate_rad_per_year = row.lambda_rate * DAYS_PER_YEAR;
+        eph.lambda_rate_rad_per_year = row.lambda_rate * JULIAN_YEAR_DAYS;
         eph.dn.push(SeriesTerm::plain(row.dn_constant, 0.0, 0.0));
         for &(element, a, p, f) in terms {
             let t = convert(a, p, f);

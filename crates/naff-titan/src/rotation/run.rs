@@ -1,4 +1,4 @@
-//! The numerical run of Sect. 4.1: initial conditions (Table "Initial conditions"),
+//! The numerical run of Sect. 4.1: initial conditions (Table 8 [tab:condini1]),
 //! constant-step ABM integration, decimated samples, CSV and a JSON manifest.
 //!
 //! See the module documentation of [`super`] for a complete call.
@@ -13,35 +13,35 @@ use serde::{Deserialize, Serialize};
 use std::io::{BufRead, BufWriter, Write};
 use std::path::Path;
 
-/// How K0 of Table "Initial conditions" is computed.
+/// How K0 of Table 8 [tab:condini1] is computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ObliquityFormula {
-    /// K0 = (δ1+δ2)/(δ1+δ2 − Ω̇60/n6) · I60, eq. (hs) of Henrard & Schwanen (2004) at the
-    /// initial epoch. The default. The printed eq. (kzero) lacks the factor I: it is a
+    /// K0 = (δ1+δ2)/(δ1+δ2 − Ω̇60/n6) · I60, eq. (38) [equ:hs] of Henrard & Schwanen (2004) at the
+    /// initial epoch. The default. The printed eq. (55) [equ:kzero] lacks the factor I: it is a
     /// ratio close to 1 (K0 ≈ 1 rad, 57°), not an obliquity near the Cassini state, and
-    /// the text says the equation "is very similar to (hs)" and is used "to be sure that
+    /// the text says the equation "is very similar to (hs)" (eq. (38)) and is used "to be sure that
     /// the system is near the equilibrium"; only the form with I does that.
     #[default]
     WithInclination,
-    /// K0 = (δ1+δ2)/(δ1+δ2 − Ω̇60/n6), eq. (kzero) as printed. Kept for variant runs.
+    /// K0 = (δ1+δ2)/(δ1+δ2 − Ω̇60/n6), eq. (55) [equ:kzero] as printed. Kept for variant runs.
     PrintedKzero,
 }
 
-/// The initial conditions of Table "Initial conditions" (`tab:condini1`), at t0:
+/// The initial conditions of Table 8 [tab:condini1] ("Initial conditions"), at t0:
 /// p0 = λ60 − π, r0 = −Ω60, ξ0, η0, P0 = 1 − (Ω̇60/n6)(1 − cos K0) + ΔP,
 /// R0 = f_R · P0 (1 − cos K0).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct InitialConditionSettings {
     /// By default, [`ObliquityFormula::WithInclination`].
     pub obliquity_formula: ObliquityFormula,
-    /// ξ0. By default, 1e-4 (Table condini1).
+    /// ξ0. By default, 1e-4 (Table 8 [tab:condini1]).
     pub xi_q: f64,
-    /// η0. By default, 1e-4 (Table condini1).
+    /// η0. By default, 1e-4 (Table 8 [tab:condini1]).
     pub eta_q: f64,
-    /// ΔP added to P0. By default, 1e-4 (Table condini1).
+    /// ΔP added to P0. By default, 1e-4 (Table 8 [tab:condini1]).
     pub big_p_offset: f64,
-    /// f_R in R0. By default, 1.0001 (Table condini1).
+    /// f_R in R0. By default, 1.0001 (Table 8 [tab:condini1]).
     pub big_r_factor: f64,
 }
 
@@ -66,7 +66,7 @@ pub struct InitialConditions {
     pub k0_rad: f64,
 }
 
-/// Table "Initial conditions" from the orbit at t0.
+/// Table 8 [tab:condini1] ("Initial conditions") from the orbit at t0.
 pub fn initial_conditions(
     coefficients: &HamiltonianCoefficients,
     orbit: &OrbitState,
@@ -644,11 +644,16 @@ fn sample<O: OrbitSource>(system: &mut RotationSystem<O>, t: f64, y: &[f64]) -> 
 /// loop by rounding only (~1e-16 per step).
 pub fn step_n<O: OrbitSource>(abm: &mut Abm<RotationSystem<O>>, n: u64) {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+    if crate::simd::use_avx2_fma() {
+        // SAFETY: the CPU supports AVX2 and FMA (`use_avx2_fma` checks it).
         unsafe { step_n_avx2_fma(abm, n) };
         return;
     }
+    step_n_portable(abm, n);
+}
+
+/// [`step_n`]'s portable loop (the reference for the AVX2/FMA one).
+pub fn step_n_portable<O: OrbitSource>(abm: &mut Abm<RotationSystem<O>>, n: u64) {
     for _ in 0..n {
         abm.step();
     }
@@ -661,7 +666,7 @@ pub fn step_n<O: OrbitSource>(abm: &mut Abm<RotationSystem<O>>, n: u64) {
 /// The CPU must support AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn step_n_avx2_fma<O: OrbitSource>(abm: &mut Abm<RotationSystem<O>>, n: u64) {
+pub unsafe fn step_n_avx2_fma<O: OrbitSource>(abm: &mut Abm<RotationSystem<O>>, n: u64) {
     for _ in 0..n {
         abm.step_fused();
     }

@@ -172,7 +172,7 @@ pub fn free_libration_frequencies<O: OrbitSource>(
             ),
         });
     }
-    // ω_u ≈ 3.0 > ω_v ≈ 0.0375 > ω_w ≈ 0.0205 rad/yr (paper, Table frek).
+    // ω_u ≈ 3.0 > ω_v ≈ 0.0375 > ω_w ≈ 0.0205 rad/yr (paper, Table 6 [tab:frek]).
     frequencies.sort_by(|a, b| b.total_cmp(a));
     Ok(FreeLibrations {
         u_rad_per_year: frequencies[0],

@@ -1,7 +1,7 @@
 //! The rotation model as an [`OdeSystem`]: Hamilton's equations of
 //! [`RotationModel::vector_field`] with Saturn's direction from an orbit source.
 
-use super::hamiltonian::{Angles, Forcing, RotationModel, STATE_DIMENSION};
+use super::hamiltonian::{spin_phase, Angles, Forcing, RotationModel, STATE_DIMENSION};
 use super::scalar::Dual6;
 use crate::ephemeris::{Ephemeris, EphemerisError, GridCursor, OrbitAngles, OrbitState};
 use crate::ode::OdeSystem;
@@ -212,16 +212,7 @@ impl SpinPhase {
     }
 }
 
-/// sin and cos of the exact product n·t (its rounding error, up to 6e-11 rad at 4500 yr,
-/// is recovered with a fused multiply-add and added to first order).
-pub fn spin_phase(n_rad_per_year: f64, t_years: f64) -> (f64, f64) {
-    let hi = n_rad_per_year * t_years;
-    let lo = n_rad_per_year.mul_add(t_years, -hi);
-    let (s, c) = hi.sin_cos();
-    (s + c * lo, c - s * lo)
-}
-
-/// Hamilton's equations of the rotation (eq. hamilton) for the state vector
+/// Hamilton's equations of the rotation (eq. (21) [equ:hamilton]) for the state vector
 /// `[p − n t, P, r, R, ξq, ηq]` (see [`super::hamiltonian`]), time in Julian years.
 ///
 /// Per distinct time it calls the orbit source once and evaluates sin, cos of n t once;

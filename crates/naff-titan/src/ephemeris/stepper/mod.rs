@@ -33,22 +33,31 @@
 
 use num_complex::Complex64;
 
+use super::interpolated::{self, InterpolatedStepper};
 use super::phasors::{lay_out, PhasorBank};
 use super::precise::{grid_time, reduced_angle, wrap};
 use super::series::{Element, SeriesEphemeris, SeriesTerm};
 use super::{
     kepler_newton_correction, orbit_state_from_elements, saturn_vector_over_a, solve_kepler,
-    turn_by_small_angle, Elements, EphemerisError, EphemerisStepper, OrbitAngles, OrbitState,
-    KEPLER_CONVERGED,
+    turn_by_small_angle, Elements, Ephemeris, EphemerisError, EphemerisStepper, OrbitAngles,
+    OrbitState, KEPLER_CONVERGED,
+};
+
+mod centre;
+mod horner;
+mod taylor;
+
+use centre::CentrePhasors;
+use horner::{evaluate_polynomials, group_degrees, horner_derivative, QCAP};
+use taylor::{
+    carrier_majorant, convolve, degree_for, element_weight, exp_series, factor_majorant,
+    increment_majorant, increment_weights, multiply, phase_majorant, times_i, Series, BOUND_DEGREE,
+    INVERSE_INTEGERS, MAX_DEGREE, TERMS, ZERO,
 };
 
 /// Terms at least this fast (rad/yr) are stepped as phasors; slower ones go into the
 /// node polynomials.
 pub const FAST_CUTOFF_RAD_PER_YEAR: f64 = 20.0;
-/// Highest Taylor degree of a node polynomial. 16 (rather than 12) lets the interpolated
-/// stepper's coarse grid (4h apart) keep node intervals of 512 of its steps instead of
-/// 256, which halves the node rebuilds (measured: ~2 % of a full TASS run).
-pub const MAX_DEGREE: usize = 16;
 /// Options of [`SeriesStepper`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepperOptions {
@@ -68,15 +77,6 @@ impl Default for StepperOptions {
         }
     }
 }
-const TERMS: usize = MAX_DEGREE + 1;
-/// Majorants are summed to this degree to bound the tail.
-const BOUND_DEGREE: usize = 40;
-
-type Series = [Complex64; TERMS];
-/// Capacity for polynomial quantities (6 + 2 per fast multiplier set).
-const QCAP: usize = 128; // a power of two (slots are masked with QCAP − 1)
-
-const ZERO: Complex64 = Complex64::new(0.0, 0.0);
 
 /// The fast cursor of a [`SeriesEphemeris`] (see the module docs).
 pub struct SeriesStepper<'a> {
@@ -149,233 +149,6 @@ pub struct SeriesStepper<'a> {
     distance_km: f64,
 }
 
-fn element_weight(e: Element) -> f64 {
-    match e {
-        Element::Dn => 1.0,
-        Element::Lambda => 1.0,
-        Element::Z | Element::Zeta => 2.0,
-    }
-}
-
-/// Majorant of the Taylor coefficients of `exp(i Σ_k m_k Δλ_k)`: [`phase_majorant`]
-/// composed through the exponential's power series (`g_n = (1/n) Σ_j j·u_j·g_{n−j}`).
-fn factor_majorant(eph: &SeriesEphemeris, m: &[i8; 8]) -> Vec<f64> {
-    let u = phase_majorant(eph, m);
-    let mut g = vec![0.0; BOUND_DEGREE + 1];
-    g[0] = 1.0;
-    for n in 1..=BOUND_DEGREE {
-        let mut s = 0.0;
-        for j in 1..=n {
-            s += j as f64 * u[j] * g[n - j];
-        }
-        g[n] = s / n as f64;
-    }
-    g
-}
-
-/// Majorant of the Taylor coefficients of u = Σ_k m_k Δλ_k (p ≥ 1; p = 0 set to 0).
-fn phase_majorant(eph: &SeriesEphemeris, m: &[i8; 8]) -> Vec<f64> {
-    let mut u = vec![0.0; BOUND_DEGREE + 1];
-    for (k, terms) in eph.delta_lambda.iter().enumerate() {
-        let mk = (m[k] as f64).abs();
-        if mk == 0.0 {
-            continue;
-        }
-        for t in terms {
-            let mut c = t.amplitude.abs();
-            for (p, up) in u.iter_mut().enumerate().skip(1) {
-                c *= t.frequency_rad_per_year.abs() / p as f64;
-                *up += mk * c;
-            }
-        }
-    }
-    u
-}
-
-/// Majorant of the coefficients of ε(τ) = u(τ) − u(τ − h):
-/// d_q ≤ Σ_{p>q} U_p C(p, q) h^(p−q).
-fn increment_majorant(u: &[f64], h: f64) -> Vec<f64> {
-    let n = u.len();
-    let mut d = vec![0.0; n];
-    for q in 0..n {
-        let mut binom = 1.0; // C(p, q) for p = q
-        let mut hp = 1.0;
-        for p in q + 1..n {
-            binom *= p as f64 / (p - q) as f64;
-            hp *= h;
-            d[q] += u[p] * binom * hp;
-        }
-    }
-    d
-}
-
-fn carrier_majorant(t: &SeriesTerm) -> Vec<f64> {
-    let mut c = vec![0.0; BOUND_DEGREE + 1];
-    c[0] = t.amplitude.abs();
-    for p in 1..=BOUND_DEGREE {
-        c[p] = c[p - 1] * t.frequency_rad_per_year.abs() / p as f64;
-    }
-    c
-}
-
-fn convolve(a: &[f64], b: &[f64]) -> Vec<f64> {
-    let mut c = vec![0.0; a.len()];
-    for i in 0..a.len() {
-        for j in 0..a.len() - i {
-            c[i + j] += a[i] * b[j];
-        }
-    }
-    c
-}
-
-/// 1/p for p < TERMS (entry 0 unused): the Taylor recurrences multiply by ν/p.
-const INVERSE_INTEGERS: [f64; TERMS] = {
-    let mut inverse = [0.0; TERMS];
-    let mut p = 1;
-    while p < TERMS {
-        inverse[p] = 1.0 / p as f64;
-        p += 1;
-    }
-    inverse
-};
-
-/// c·(i x), with two multiplications (the Taylor coefficients of A·exp(iνt) are
-/// c_p = c_{p−1}·iν/p).
-#[inline]
-fn times_i(c: Complex64, x: f64) -> Complex64 {
-    Complex64::new(-c.im * x, c.re * x)
-}
-
-/// The phasors A·exp(i(φ + ν t_c)) of a list of terms at the node centre t_c. Consecutive
-/// centres are K steps apart, so the next node's phasors are these times exp(iνKh), one
-/// complex multiplication per term instead of an exact angle reduction and a sine and a
-/// cosine; every [`CentrePhasors::EXACT_EVERY`] nodes, and after any other move, they are
-/// recomputed exactly (the rotations' rounding, ~1e-16 rad each, stays below 2e-15 rad).
-struct CentrePhasors {
-    /// (amplitude, phase, frequency) of each term.
-    terms: Vec<(f64, f64, f64)>,
-    values: Vec<Complex64>,
-    /// exp(iνKh) of each term.
-    rotations: Vec<Complex64>,
-    /// The grid index of the centre of `values`.
-    centre: Option<i64>,
-    node_steps: i64,
-    t0: f64,
-    h: f64,
-    rotated: u32,
-}
-
-impl CentrePhasors {
-    const EXACT_EVERY: u32 = 16;
-
-    fn new<'t>(
-        terms: impl Iterator<Item = &'t SeriesTerm>,
-        t0_years: f64,
-        step_years: f64,
-        node_steps: i64,
-    ) -> Self {
-        let terms: Vec<(f64, f64, f64)> = terms
-            .map(|t| (t.amplitude, t.phase_rad, t.frequency_rad_per_year))
-            .collect();
-        // K·h is exact (K is a power of two).
-        let span = node_steps as f64 * step_years;
-        let rotations = terms
-            .iter()
-            .map(|&(_, _, nu)| Complex64::from_polar(1.0, reduced_angle(0.0, nu, span, 0.0)))
-            .collect();
-        CentrePhasors {
-            values: vec![ZERO; terms.len()],
-            terms,
-            rotations,
-            centre: None,
-            node_steps,
-            t0: t0_years,
-            h: step_years,
-            rotated: 0,
-        }
-    }
-
-    /// The phasors at grid index `centre` (time `t_hi + t_lo`).
-    fn at(&mut self, centre: i64, (t_hi, t_lo): (f64, f64)) -> &[Complex64] {
-        debug_assert_eq!((t_hi, t_lo), grid_time(self.t0, self.h, centre));
-        let next = self.centre.is_some_and(|c| c + self.node_steps == centre);
-        if next && self.rotated + 1 < Self::EXACT_EVERY {
-            for (v, r) in self.values.iter_mut().zip(&self.rotations) {
-                *v *= r;
-            }
-            self.rotated += 1;
-        } else if self.centre != Some(centre) {
-            for (v, &(a, phase, nu)) in self.values.iter_mut().zip(&self.terms) {
-                *v = Complex64::from_polar(a, reduced_angle(phase, nu, t_hi, t_lo));
-            }
-            self.rotated = 0;
-        }
-        self.centre = Some(centre);
-        &self.values
-    }
-}
-
-/// C(p, q)·(−h)^(p−q) for p > q, by C(p, q) = C(p − 1, q)·p/(p − q) (see
-/// [`SeriesStepper::build_node`]).
-fn increment_weights(h: f64) -> [[f64; TERMS]; TERMS] {
-    let mut w = [[0.0; TERMS]; TERMS];
-    for (q, row) in w.iter_mut().enumerate() {
-        let mut binom = 1.0;
-        let mut hp = 1.0;
-        for p in q + 1..TERMS {
-            binom *= p as f64 / (p - q) as f64;
-            hp *= -h;
-            row[p] = binom * hp;
-        }
-    }
-    w
-}
-
-/// Smallest degree whose tail is below the tolerance, or `None`.
-fn degree_for(weight: f64, majorant: &[f64], tau: f64, tolerance: f64) -> Option<usize> {
-    let mut tail = 0.0;
-    let mut powers = vec![1.0; majorant.len()];
-    for p in 1..majorant.len() {
-        powers[p] = powers[p - 1] * tau;
-    }
-    // tail(P) = Σ_{p>P} w·B_p·τ^p; scan down from the top.
-    let mut best = None;
-    for degree in (0..majorant.len()).rev() {
-        if weight * tail <= tolerance {
-            best = Some(degree);
-        } else {
-            break;
-        }
-        tail += majorant[degree] * powers[degree];
-    }
-    best.filter(|&d| d <= MAX_DEGREE)
-}
-
-/// exp(i u(τ)) to `nt` terms: g_0 = exp(i u_0), g_n = (1/n) Σ_{j=1}^{n} j (i u_j) g_{n−j}.
-fn exp_series(u: &[f64; TERMS], nt: usize) -> Series {
-    let mut g = [ZERO; TERMS];
-    g[0] = Complex64::from_polar(1.0, u[0]);
-    for n in 1..nt {
-        let mut s = ZERO;
-        for j in 1..=n {
-            s += Complex64::new(0.0, j as f64 * u[j]) * g[n - j];
-        }
-        g[n] = s / n as f64;
-    }
-    g
-}
-
-/// Product of two series, to `nt` terms.
-fn multiply(a: &Series, b: &Series, nt: usize) -> Series {
-    let mut c = [ZERO; TERMS];
-    for i in 0..nt {
-        for j in 0..nt - i {
-            c[i + j] += a[i] * b[j];
-        }
-    }
-    c
-}
-
 /// sin and cos of |x| ≤ [`SMALL_ANGLE_RAD`] by their Taylor series to x¹³ and x¹⁴
 /// (truncation below 0.2¹⁵/15! = 3e-23; at Titan's 0.024 rad per step far below).
 /// A coarse grid (the interpolated stepper's nodes, 4 steps apart) moves F by ~0.1 rad.
@@ -398,133 +171,6 @@ fn small_sin_cos(x: f64) -> (f64, f64) {
 
 /// Largest argument of [`small_sin_cos`], rad.
 const SMALL_ANGLE_RAD: f64 = 0.2;
-
-/// The degree of each group of four quantities sorted by decreasing degree: that of
-/// its first member (the group is padded with zero coefficients above each member's own
-/// degree).
-fn group_degrees(sorted_degrees: &[usize]) -> Vec<usize> {
-    sorted_degrees.chunks(4).map(|g| g[0]).collect()
-}
-
-/// Evaluation of all node polynomials at `tau`, four quantities at a time (the sorted
-/// quantities come in lanes of four, padded with zero coefficients): Horner's scheme per
-/// lane group, to the group's degree, with the accumulators in registers. A separate
-/// function so that the slices are known not to alias (which lets the compiler
-/// vectorise); fixed-size rows drop the bounds checks.
-#[inline(never)]
-fn evaluate_polynomials(
-    vals: &mut [f64; QCAP],
-    rows: &[[f64; QCAP]; TERMS],
-    group_degrees: &[usize],
-    tau: f64,
-) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the CPU supports AVX2 and FMA (checked just above).
-        return unsafe { evaluate_polynomials_avx2_fma(vals, rows, group_degrees, tau) };
-    }
-    evaluate_polynomials_body(vals, rows, group_degrees, tau);
-}
-
-/// [`evaluate_polynomials`] with the four lanes of a group in one 256-bit register and
-/// fused multiply-adds (results differ from the portable path by rounding, ~1e-16).
-///
-/// # Safety
-/// The CPU must support AVX2 and FMA.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn evaluate_polynomials_avx2_fma(
-    vals: &mut [f64; QCAP],
-    rows: &[[f64; QCAP]; TERMS],
-    group_degrees: &[usize],
-    tau: f64,
-) {
-    use std::arch::x86_64::{
-        __m256d, _mm256_fmadd_pd, _mm256_loadu_pd, _mm256_set1_pd, _mm256_storeu_pd,
-    };
-    const LANES: usize = 4;
-    /// Horner's scheme to degree D on the lanes `base .. base + 4`, unrolled.
-    ///
-    /// # Safety
-    /// `base + 4 ≤ QCAP`, `D < TERMS`; AVX2 and FMA available.
-    #[inline(always)]
-    unsafe fn horner<const D: usize>(
-        rows: &[[f64; QCAP]; TERMS],
-        base: usize,
-        t: __m256d,
-    ) -> __m256d {
-        // SAFETY: the loads stay inside rows 0..=D (< TERMS), lanes base..base + 4
-        // (≤ QCAP), as the caller guarantees.
-        unsafe {
-            let mut acc = _mm256_loadu_pd(rows[D].as_ptr().add(base));
-            for p in (0..D).rev() {
-                acc = _mm256_fmadd_pd(acc, t, _mm256_loadu_pd(rows[p].as_ptr().add(base)));
-            }
-            acc
-        }
-    }
-    let t = _mm256_set1_pd(tau);
-    for (g, &degree) in group_degrees.iter().take(QCAP / LANES).enumerate() {
-        let base = g * LANES;
-        // SAFETY: base + 4 ≤ QCAP (at most QCAP/4 groups) and every degree below is
-        // < TERMS, so every load and the store stay inside their rows; AVX2 and FMA are
-        // enabled for this function.
-        unsafe {
-            let acc = match degree {
-                0 => horner::<0>(rows, base, t),
-                1 => horner::<1>(rows, base, t),
-                2 => horner::<2>(rows, base, t),
-                3 => horner::<3>(rows, base, t),
-                4 => horner::<4>(rows, base, t),
-                5 => horner::<5>(rows, base, t),
-                6 => horner::<6>(rows, base, t),
-                7 => horner::<7>(rows, base, t),
-                8 => horner::<8>(rows, base, t),
-                9 => horner::<9>(rows, base, t),
-                10 => horner::<10>(rows, base, t),
-                11 => horner::<11>(rows, base, t),
-                12 => horner::<12>(rows, base, t),
-                13 => horner::<13>(rows, base, t),
-                14 => horner::<14>(rows, base, t),
-                15 => horner::<15>(rows, base, t),
-                _ => horner::<MAX_DEGREE>(rows, base, t),
-            };
-            _mm256_storeu_pd(vals.as_mut_ptr().add(base), acc);
-        }
-    }
-}
-
-/// The portable form of [`evaluate_polynomials_avx2_fma`] (same scheme, unfused).
-#[inline(always)]
-fn evaluate_polynomials_body(
-    vals: &mut [f64; QCAP],
-    rows: &[[f64; QCAP]; TERMS],
-    group_degrees: &[usize],
-    tau: f64,
-) {
-    const LANES: usize = 4;
-    for (g, &degree) in group_degrees.iter().take(QCAP / LANES).enumerate() {
-        let base = g * LANES;
-        let degree = degree.min(TERMS - 1);
-        let mut acc: [f64; LANES] = std::array::from_fn(|l| rows[degree][base + l]);
-        for p in (0..degree).rev() {
-            let row = &rows[p];
-            for l in 0..LANES {
-                acc[l] = acc[l] * tau + row[base + l];
-            }
-        }
-        vals[base..base + LANES].copy_from_slice(&acc);
-    }
-}
-
-#[inline]
-fn horner_derivative(c: &[f64], degree: usize, x: f64) -> f64 {
-    let mut v = 0.0f64;
-    for k in (1..=degree).rev() {
-        v = v * x + k as f64 * c[k];
-    }
-    v
-}
 
 impl<'a> SeriesStepper<'a> {
     /// A cursor at index 0 of the grid `t0 + n·h`.
@@ -1139,76 +785,62 @@ impl EphemerisStepper for SeriesStepper<'_> {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Node after node, the rotated centre phasors stay within 2e-15 (relative) of the
-    /// exact ones, and a jump or the periodic re-anchoring gives the exact ones.
-    #[test]
-    fn centre_phasors_follow_the_exact_ones() {
-        let terms = [
-            SeriesTerm::plain(5.6e-3, 3.2, 0.0),
-            SeriesTerm::plain(2.8e-3, 6.2, -0.0089),
-            SeriesTerm::plain(1.2e-5, 1.28, 364.085),
-            SeriesTerm::plain(1.5e-6, 0.4, 1530.94),
-        ];
-        let (t0, h, k) = (-4500.0, 6.4e-4, 512);
-        let mut cp = CentrePhasors::new(terms.iter(), t0, h, k);
-        let exact = |centre: i64| -> Vec<Complex64> {
-            let (hi, lo) = grid_time(t0, h, centre);
-            terms
-                .iter()
-                .map(|t| {
-                    let theta = reduced_angle(t.phase_rad, t.frequency_rad_per_year, hi, lo);
-                    Complex64::from_polar(t.amplitude, theta)
-                })
-                .collect()
-        };
-        let mut worst: f64 = 0.0;
-        for node in 0..40 {
-            let centre = 256 + node * k;
-            let got = cp.at(centre, grid_time(t0, h, centre)).to_vec();
-            for (g, (e, t)) in got.iter().zip(exact(centre).iter().zip(&terms)) {
-                worst = worst.max((g - e).norm() / t.amplitude);
-            }
-            if node % CentrePhasors::EXACT_EVERY as i64 == 0 {
-                assert_eq!(got, exact(centre), "node {node} is exact");
-            }
-        }
-        assert!(worst < 2e-15, "{worst:e}");
-        assert!(worst > 0.0, "some nodes were rotated");
-        let jump = 256 + 1000 * k;
-        assert_eq!(cp.at(jump, grid_time(t0, h, jump)), &exact(jump)[..]);
+// The steppers of a series ephemeris, here rather than in `series.rs` so that the series
+// (data and direct evaluation) do not depend on their steppers.
+impl SeriesEphemeris {
+    /// A fast stepper on the grid `t0 + n·h` (see [`SeriesStepper`]).
+    pub fn series_stepper(
+        &self,
+        t0_years: f64,
+        step_years: f64,
+    ) -> Result<SeriesStepper<'_>, EphemerisError> {
+        SeriesStepper::new(self, t0_years, step_years)
     }
 
-    /// Degrees sorted downwards, padded lanes zero: both forms of the polynomial
-    /// evaluation agree with a plain Horner evaluation of each quantity.
-    #[test]
-    fn polynomial_evaluation_matches_horner_per_quantity() {
-        let degrees = [12, 12, 9, 7, 7, 5, 5, 3, 2, 1, 0];
-        let mut rows = Box::new([[0.0; QCAP]; TERMS]);
-        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
-        for (i, &d) in degrees.iter().enumerate() {
-            for row in rows.iter_mut().take(d + 1) {
-                seed ^= seed << 13;
-                seed ^= seed >> 7;
-                seed ^= seed << 17;
-                row[i] = (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
-            }
+    /// The exact stepper on the coarse grid `t0 + m·(stride·h)`, interpolated onto the
+    /// grid `t0 + n·h` (see [`super::interpolated`]); `stride` must be a power of two.
+    pub fn interpolated_stepper(
+        &self,
+        t0_years: f64,
+        step_years: f64,
+        stride: i64,
+    ) -> Result<InterpolatedStepper<'_>, EphemerisError> {
+        let coarse = SeriesStepper::new(self, t0_years, stride as f64 * step_years)?;
+        Ok(InterpolatedStepper::new(
+            self,
+            Box::new(coarse),
+            t0_years,
+            step_years,
+            stride,
+        ))
+    }
+}
+
+impl Ephemeris for SeriesEphemeris {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn state(&self, t_years: f64) -> OrbitState {
+        self.state_split(t_years, 0.0)
+    }
+
+    fn state_split(&self, t_hi_years: f64, t_lo_years: f64) -> OrbitState {
+        self.direct_state(t_hi_years, t_lo_years)
+    }
+
+    fn stepper(
+        &self,
+        t0_years: f64,
+        step_years: f64,
+    ) -> Result<Box<dyn EphemerisStepper + '_>, EphemerisError> {
+        let stride = interpolated::stride_for(&self.position_spectrum(), step_years);
+        if stride == 1 {
+            Ok(Box::new(SeriesStepper::new(self, t0_years, step_years)?))
+        } else {
+            Ok(Box::new(
+                self.interpolated_stepper(t0_years, step_years, stride)?,
+            ))
         }
-        let groups = group_degrees(&degrees);
-        assert_eq!(groups, [12, 7, 2]);
-        let tau = 0.37;
-        let mut portable = [0.0; QCAP];
-        evaluate_polynomials_body(&mut portable, &rows, &groups, tau);
-        let mut dispatched = [0.0; QCAP];
-        evaluate_polynomials(&mut dispatched, &rows, &groups, tau);
-        for (i, &d) in degrees.iter().enumerate() {
-            let horner = (0..=d).rev().fold(0.0, |v, p| v * tau + rows[p][i]);
-            assert!((portable[i] - horner).abs() <= 1e-15, "{i}");
-            assert!((dispatched[i] - horner).abs() <= 1e-15, "{i}");
-        }
-        assert!(portable[degrees.len()..].iter().all(|&v| v == 0.0));
     }
 }
