@@ -2,10 +2,12 @@
 //! A&A 478, 959), as `const` data: the comparison values of `naff titan run`'s report.
 //! They are never fed back as results.
 //!
-//! Amplitudes carry the table's scale factor already applied (Table R prints
+//! Amplitudes carry the table's scale factor already applied (Table 12 [tab:R] prints
 //! "Amp. ×10⁵", so 9.17912502 is stored as 9.17912502e-5). Periods are in years, or in
 //! days where the paper prints days ([`PaperTerm::period_in_days`]). Labels use the
 //! notation of [`naff::identify::Combination::parse`]; the paper's "unknown" is kept.
+
+use naff::identify::JULIAN_YEAR_DAYS;
 
 /// How a table's series is written.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -25,7 +27,7 @@ pub struct PaperTerm {
     pub number: u32,
     /// Amplitude, scale factor applied.
     pub amplitude: f64,
-    /// Phase, degrees, at J1980 (Table Ptits1: at the start of the analysis).
+    /// Phase, degrees, at J1980 (Table 9 [tab:Ptits1]: at the start of the analysis).
     pub phase_deg: f64,
     /// Period, years (or days when `period_in_days`).
     pub period: f64,
@@ -40,8 +42,10 @@ pub struct PaperTerm {
 /// One printed table.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PaperTable {
-    /// The LaTeX label, e.g. `tab:R`.
+    /// The LaTeX label, e.g. `tab:R` (with `(h1)` or `(h2)` for the halves of Table 9).
     pub key: &'static str,
+    /// The printed table number, e.g. 12 for `tab:R`.
+    pub number: u32,
     /// The caption (shortened).
     pub caption: &'static str,
     /// The scale factor of the printed amplitude column (1e5 for "Amp. ×10⁵").
@@ -52,11 +56,22 @@ pub struct PaperTable {
     pub terms: &'static [PaperTerm],
 }
 
+impl PaperTable {
+    /// How the report cites the table: its printed number and LaTeX label, e.g.
+    /// "Table 12 [tab:R]" or "Table 9 [tab:Ptits1] (h1)".
+    pub fn citation(&self) -> String {
+        match self.key.split_once(' ') {
+            Some((label, half)) => format!("Table {} [{label}] {half}", self.number),
+            None => format!("Table {} [{}]", self.number, self.key),
+        }
+    }
+}
+
 impl PaperTerm {
-    /// The period in years (days converted with 365.25 d/yr).
+    /// The period in years (days converted with [`JULIAN_YEAR_DAYS`] d/yr).
     pub fn period_years(&self) -> f64 {
         if self.period_in_days {
-            self.period / 365.25
+            self.period / JULIAN_YEAR_DAYS
         } else {
             self.period
         }
@@ -100,11 +115,12 @@ const fn d(
     }
 }
 
-/// Table `tab:Ptits1`, "Decomposition of the solution for P with the two timesteps",
+/// Table 9 [tab:Ptits1], "Decomposition of the solution for P with the two timesteps",
 /// left half: h1 = 49.55712 days (848 steps). Phases at the start of the analysis
 /// (4499.99344 yr before J1980). Term 3 is aliased (T printed 1.25952 y).
 pub const PTITS1_H1: PaperTable = PaperTable {
     key: "tab:Ptits1 (h1)",
+    number: 9,
     caption: "Decomposition of the solution for P with the two timesteps, h1 = 49.55712 days",
     printed_scale: 1.0,
     form: SeriesForm::Cosine,
@@ -115,10 +131,11 @@ pub const PTITS1_H1: PaperTable = PaperTable {
     ],
 };
 
-/// Table `tab:Ptits1`, right half: h2 = 50.49216 days (864 steps). Term 3 aliased to
+/// Table 9 [tab:Ptits1], right half: h2 = 50.49216 days (864 steps). Term 3 aliased to
 /// 0.83097 y.
 pub const PTITS1_H2: PaperTable = PaperTable {
     key: "tab:Ptits1 (h2)",
+    number: 9,
     caption: "Decomposition of the solution for P with the two timesteps, h2 = 50.49216 days",
     printed_scale: 1.0,
     form: SeriesForm::Cosine,
@@ -129,9 +146,10 @@ pub const PTITS1_H2: PaperTable = PaperTable {
     ],
 };
 
-/// Table `tab:P`, "Quasiperiodic decomposition of the variable P" (cosine, J1980).
+/// Table 11 [tab:P], "Quasiperiodic decomposition of the variable P" (cosine, J1980).
 pub const TABLE_P: PaperTable = PaperTable {
     key: "tab:P",
+    number: 11,
     caption: "Quasiperiodic decomposition of the variable P",
     printed_scale: 1.0,
     form: SeriesForm::Cosine,
@@ -142,9 +160,10 @@ pub const TABLE_P: PaperTable = PaperTable {
     ],
 };
 
-/// Table `tab:R`, "Quasiperiodic decomposition of the variable R" (cosine, Amp. ×10⁵).
+/// Table 12 [tab:R], "Quasiperiodic decomposition of the variable R" (cosine, Amp. ×10⁵).
 pub const TABLE_R: PaperTable = PaperTable {
     key: "tab:R",
+    number: 12,
     caption: "Quasiperiodic decomposition of the variable R",
     printed_scale: 1e5,
     form: SeriesForm::Cosine,
@@ -160,10 +179,11 @@ pub const TABLE_R: PaperTable = PaperTable {
     ],
 };
 
-/// Table `tab:etaxi`, "Quasiperiodic decomposition of the complex variable ηq + iξq"
+/// Table 13 [tab:etaxi], "Quasiperiodic decomposition of the complex variable ηq + iξq"
 /// (Amp. ×10⁴).
 pub const TABLE_ETAXI: PaperTable = PaperTable {
     key: "tab:etaxi",
+    number: 13,
     caption: "Quasiperiodic decomposition of the complex variable ηq + iξq",
     printed_scale: 1e4,
     form: SeriesForm::Complex,
@@ -177,9 +197,10 @@ pub const TABLE_ETAXI: PaperTable = PaperTable {
     ],
 };
 
-/// Table `tab:sig`, "Quasiperiodic decomposition of the variable σ" (sine, Amp. ×10³).
+/// Table 14 [tab:sig], "Quasiperiodic decomposition of the variable σ" (sine, Amp. ×10³).
 pub const TABLE_SIGMA: PaperTable = PaperTable {
     key: "tab:sig",
+    number: 14,
     caption: "Quasiperiodic decomposition of the variable σ",
     printed_scale: 1e3,
     form: SeriesForm::Sine,
@@ -196,13 +217,14 @@ pub const TABLE_SIGMA: PaperTable = PaperTable {
     ],
 };
 
-/// Table `tab:rho`, "Quasiperiodic decomposition of the variable ρ" (sine).
+/// Table 15 [tab:rho], "Quasiperiodic decomposition of the variable ρ" (sine).
 ///
 /// Paper typo kept as printed: rows 7 and 14 are both labelled φv − 3Φ6; row 14's
 /// period 61.71406 y is 2φv − 3Φ6 (2π/(2·0.0375145 + 3·0.0089312) = 61.707 y). The report
 /// compares the labels as printed and lists this row as a disagreement with its reason.
 pub const TABLE_RHO: PaperTable = PaperTable {
     key: "tab:rho",
+    number: 15,
     caption: "Quasiperiodic decomposition of the variable ρ",
     printed_scale: 1.0,
     form: SeriesForm::Sine,
@@ -254,9 +276,10 @@ pub const TABLE_RHO: PaperTable = PaperTable {
     ],
 };
 
-/// Table `tab:K`, "Quasiperiodic decomposition of K" (cosine, Amp. ×10² rad).
+/// Table 16 [tab:K], "Quasiperiodic decomposition of K" (cosine, Amp. ×10² rad).
 pub const TABLE_K: PaperTable = PaperTable {
     key: "tab:K",
+    number: 16,
     caption: "Quasiperiodic decomposition of K",
     printed_scale: 1e2,
     form: SeriesForm::Cosine,
@@ -269,7 +292,7 @@ pub const TABLE_K: PaperTable = PaperTable {
     ],
 };
 
-/// One row of Table `tab:propmodes`, "Proper modes of the system".
+/// One row of Table 10 [tab:propmodes], "Proper modes of the system".
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PaperMode {
     /// Name, e.g. `Φ6`.
@@ -294,7 +317,7 @@ const fn m(name: &'static str, f: f64, period: f64, days: bool, cause: &'static 
     }
 }
 
-/// Table `tab:propmodes` (λ5…λ9 from Vienne & Duriez 1995; φu, φv, φw from the
+/// Table 10 [tab:propmodes] (λ5…λ9 from Vienne & Duriez 1995; φu, φv, φw from the
 /// paper's own numerical integration).
 pub const PROPER_MODES: [PaperMode; 13] = [
     m("λ5", 508.00932017, 4.52, true, "Rhea"),
@@ -312,7 +335,7 @@ pub const PROPER_MODES: [PaperMode; 13] = [
     m("φw", 0.0205, 306.3360, false, "√W"),
 ];
 
-/// Table `tab:comptit` (C/MR² = 0.31) or `tab:comptitdr` (0.35): "Comparison between our
+/// Table 17 [tab:comptit] (C/MR² = 0.31) or Table 19 [tab:comptitdr] (0.35): "Comparison between our
 /// analytical and numerical results".
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PaperComparison {
@@ -335,7 +358,7 @@ pub struct PaperComparison {
     pub mean_inclination_analytical_rad: f64,
 }
 
-/// Table `tab:comptit` and the mean inclinations of Sect. 5.1 (1.12049e-2 analytical,
+/// Table 17 [tab:comptit] and the mean inclinations of Sect. 5.1 (1.12049e-2 analytical,
 /// 1.18985e-2 numerical).
 pub const COMPTIT: PaperComparison = PaperComparison {
     c_over_mr2: 0.31,
@@ -348,7 +371,7 @@ pub const COMPTIT: PaperComparison = PaperComparison {
     mean_inclination_analytical_rad: 1.12049e-2,
 };
 
-/// Table `tab:comptitdr` (C/MR² = 0.35); the analytical periods are Table `tab:frekdr`.
+/// Table 19 [tab:comptitdr] (C/MR² = 0.35); the analytical periods are Table 18 [tab:frekdr].
 /// The printed analytical K* equals the 0.31 value (1.1204859e-2), which is the mean
 /// inclination, not K* for 0.35: kept as printed.
 pub const COMPTITDR: PaperComparison = PaperComparison {
@@ -389,7 +412,7 @@ mod tests {
         for mode in &PROPER_MODES[..10] {
             let mut period = std::f64::consts::TAU / mode.frequency_rad_per_year.abs();
             if mode.period_in_days {
-                period *= 365.25;
+                period *= JULIAN_YEAR_DAYS;
             }
             assert!(
                 (period - mode.period).abs() < 0.006 * mode.period.max(1.0),

@@ -1,9 +1,10 @@
-//! The figures: Fig. "Numerical simulation of Titan's obliquity over 9000 years" (panels
-//! P and σ, ρ, J, K against time; Fig. titdr with C/MR² = 0.35) and one amplitude spectrum
+//! The figures: Fig. 2 [fig:tithr] ("Numerical simulation of Titan's obliquity over 9000 years"; panels
+//! P and σ, ρ, J, K against time; Fig. 3 [fig:titdr] with C/MR² = 0.35) and one amplitude spectrum
 //! per decomposed variable with the identified lines labelled.
 
 use super::{PipelineError, PipelineOutput, Variable};
 use crate::rotation::run::Column;
+use naff::identify::JULIAN_YEAR_DAYS;
 use naff_plot::{
     amplitude_spectrum, draw_spectrum, render_png, LineMarker, SpectrumFigure, SpectrumPanel, XAxis,
 };
@@ -299,7 +300,7 @@ pub fn spectrum_figure(
             title: format!(
                 "Amplitude spectrum of {} (h2 = {:.5} d) with the extracted lines",
                 variable.name(),
-                output.run.series[1].dt_years * 365.25
+                output.run.series[1].dt_years * JULIAN_YEAR_DAYS
             ),
             spectrum: &spectrum,
             lines: &lines,

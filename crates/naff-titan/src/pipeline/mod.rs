@@ -16,25 +16,28 @@
 //! with, never used as results.
 
 pub mod constant_distance;
+mod decompose;
 pub mod figures;
 pub mod modes;
 pub mod reliability;
 pub mod report;
+mod stages;
 pub mod variants;
+
+pub use decompose::{decompose_all, VariableDecompositions, MIN_SEPARATION_BINS};
 
 use crate::analytic::{AnalyticError, AnalyticTheory};
 use crate::constants::{HamiltonianCoefficients, ParametersError, SatelliteParameters};
-use crate::ephemeris::tass::TassTheory;
-use crate::ephemeris::{compact, EphemerisError, SeriesEphemeris};
+use crate::ephemeris::EphemerisError;
 use crate::paper_results::{self, PaperTable, SeriesForm};
-use crate::rotation::run::{integrate, Column, Progress, RunOutput, RunSettings, SampleSeries};
-use crate::rotation::{GridOrbit, ModelVariants, RotationError, RotationModel};
+use crate::rotation::run::{Column, Progress, RunOutput, RunSettings, SampleSeries};
+use crate::rotation::{ModelVariants, RotationError, RotationModel};
 use modes::ModeSource;
-use naff::alias::{recover, AliasOptions, AliasReport};
-use naff::identify::{Combination, Identification, Identifier, ModeSet};
+use naff::alias::AliasReport;
+use naff::identify::JULIAN_YEAR_DAYS;
+use naff::identify::{Identification, ModeSet};
 use naff::series::Series;
 use naff::term::{wrap_phase, Decomposition};
-use naff::Naff;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -229,20 +232,20 @@ impl PipelineSettings {
     }
 }
 
-/// The six variables of Tables P to K.
+/// The six variables of Tables 11 [tab:P] to 16 [tab:K].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
 pub enum Variable {
-    /// P = G/(nC), cosine series (Table P).
+    /// P = G/(nC), cosine series (Table 11 [tab:P]).
     BigP,
-    /// R, cosine series (Table R).
+    /// R, cosine series (Table 12 [tab:R]).
     BigR,
-    /// ηq + iξq, complex series (Table etaxi).
+    /// ηq + iξq, complex series (Table 13 [tab:etaxi]).
     EtaXi,
-    /// σ, sine series (Table sig).
+    /// σ, sine series (Table 14 [tab:sig]).
     Sigma,
-    /// ρ, sine series (Table rho).
+    /// ρ, sine series (Table 15 [tab:rho]).
     Rho,
-    /// K, cosine series (Table K).
+    /// K, cosine series (Table 16 [tab:K]).
     K,
 }
 
@@ -290,7 +293,7 @@ impl Variable {
         }
     }
     /// Terms extracted: more than the paper prints (so that the printed ones are all
-    /// there), 30 for ρ (Table rho prints 30 rows).
+    /// there), 30 for ρ (Table 15 [tab:rho] prints 30 rows).
     pub fn n_terms(self) -> usize {
         match self {
             Variable::BigP => 8,
@@ -319,12 +322,12 @@ impl Variable {
     }
 }
 
-/// A recovered short period (two-sample relations, paper eqs. nu1–k1).
+/// A recovered short period (two-sample relations, paper eqs. (56) [equ:nu1]–(61) [equ:k1]).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ShortPeriod {
     /// True period, days.
     pub period_days: f64,
-    /// The integers of eqs. (nu1), (nu2).
+    /// The integers of eqs. (56) [equ:nu1], (57) [equ:nu2].
     pub k1: i64,
     pub k2: i64,
     /// k1, k2 as computed minus their nearest integers.
@@ -412,7 +415,7 @@ pub struct VariableResult {
     pub terms: Vec<TermResult>,
 }
 
-/// The comparison table (`tab:comptit`) of this run.
+/// The comparison table (Table 17 [tab:comptit]) of this run.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Comparison {
     /// K*: the constant term of K, rad.
@@ -497,252 +500,6 @@ fn io_error(path: &Path, e: impl std::fmt::Display) -> PipelineError {
     }
 }
 
-/// The Titan orbit and, for the full theory, Rhea and Iapetus (for their modes).
-fn load_ephemerides(
-    choice: &EphemerisChoice,
-) -> Result<
-    (
-        SeriesEphemeris,
-        Option<SeriesEphemeris>,
-        Option<SeriesEphemeris>,
-    ),
-    PipelineError,
-> {
-    match choice {
-        EphemerisChoice::Compact => Ok((compact::compact(), None, None)),
-        EphemerisChoice::Tass(dir) => {
-            let theory = TassTheory::load(dir)?;
-            Ok((
-                theory.titan()?,
-                Some(theory.satellite(5)?),
-                Some(theory.satellite(8)?),
-            ))
-        }
-    }
-}
-
-/// Reads `manifest.json` and the samples of an earlier `naff titan integrate` run.
-fn read_run_directory(dir: &Path, model: &RotationModel) -> Result<RunOutput, PipelineError> {
-    let bad = |reason: String| PipelineError::BadRunDirectory {
-        path: dir.display().to_string(),
-        reason,
-    };
-    let manifest_path = dir.join("manifest.json");
-    let text = std::fs::read_to_string(&manifest_path).map_err(|e| io_error(&manifest_path, e))?;
-    let manifest: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| bad(format!("manifest.json: {e}")))?;
-    let settings: RunSettings = serde_json::from_value(manifest["settings"].clone())
-        .map_err(|e| bad(format!("manifest.json settings: {e}")))?;
-    let initial = serde_json::from_value(manifest["initial"].clone())
-        .map_err(|e| bad(format!("manifest.json initial: {e}")))?;
-    // The run must have been made with this C/MR² (γ1 = J2·MR²/C, eq. gamma1): compare
-    // the manifest's γ1 with the model's.
-    let gamma1 = manifest["coefficients"]["gamma1"]
-        .as_f64()
-        .unwrap_or(f64::NAN);
-    let expected = model.coefficients().gamma1;
-    if (gamma1 - expected).abs() > 1e-12 * expected.abs() {
-        return Err(bad(format!(
-            "manifest.json: coefficients.gamma1 = {gamma1} but C/MR² of this run gives {expected}: the run was made with another C/MR²"
-        )));
-    }
-    let variants = serde_json::from_value(manifest["variants"].clone())
-        .map_err(|e| bad(format!("manifest.json variants: {e}")))?;
-    let files = manifest["files"]
-        .as_array()
-        .ok_or_else(|| bad("manifest.json has no `files` list".into()))?;
-    let mut series = Vec::new();
-    for f in files {
-        let name = f["file"].as_str().unwrap_or_default();
-        let decimation = f["decimation"].as_u64().unwrap_or(0) as usize;
-        let dt_years = f["dt_years"].as_f64().unwrap_or(f64::NAN);
-        if name.is_empty() || decimation == 0 || !dt_years.is_finite() {
-            return Err(bad(format!("manifest.json: bad file entry {f}")));
-        }
-        series.push(SampleSeries::read_csv(
-            &dir.join(name),
-            decimation,
-            dt_years,
-        )?);
-    }
-    if series.len() != 2 {
-        return Err(bad(format!(
-            "{} sample files; the two-sample method needs exactly two",
-            series.len()
-        )));
-    }
-    Ok(RunOutput {
-        settings,
-        coefficients: *model.coefficients(),
-        variants,
-        ephemeris: manifest["ephemeris"]
-            .as_str()
-            .unwrap_or("unknown")
-            .to_string(),
-        initial,
-        steps: manifest["steps"].as_u64().unwrap_or(0),
-        series,
-        elapsed_seconds: manifest["elapsed_seconds"].as_f64().unwrap_or(0.0),
-    })
-}
-
-/// The decompositions of one variable: the two samples with the default window, and the
-/// second (864-step) sample again with the window of order
-/// [`reliability::ALTERNATE_WINDOW_ORDER`], for the reliability test.
-#[derive(Debug, Clone, PartialEq)]
-pub struct VariableDecompositions {
-    /// The 848- and 864-step samples, window order 1.
-    pub samples: [Decomposition; 2],
-    /// The 864-step sample, window order [`reliability::ALTERNATE_WINDOW_ORDER`].
-    pub alternate_window: Decomposition,
-}
-
-/// The resolution rule of the Titan decompositions, in bins `2π/T`: super-resolution
-/// (the engine's default is the main-lobe half-width, `p + 1`), as in the NAFF of the
-/// paper (Sect. 4.2). The integration is quasi-periodic to round-off, so close lines can
-/// be split; the reliability test ([`reliability`]) then judges each free mode by its
-/// stability under a change of window. With the default rule, a run shorter than about
-/// 2400 years merges φw with the forced line φ6 − Φ6 (0.46 bins apart over 1130 years)
-/// into one blended term, and T_w is pulled by 2.4 % with a window shift of only 0.1 %;
-/// over the full 9059.6 years the two are 3.9 bins apart and either rule gives the same
-/// periods.
-pub const MIN_SEPARATION_BINS: f64 = 0.25;
-
-/// Decomposes the six variables in both samples, and the second sample once more with the
-/// alternate window (eighteen decompositions, in parallel). Phases are at J1980 (the
-/// engine's default origin).
-pub fn decompose_all(run: &RunOutput) -> Result<Vec<VariableDecompositions>, PipelineError> {
-    use rayon::prelude::*;
-    let engine_error = |stage, variable: Variable| {
-        move |source| PipelineError::Engine {
-            stage,
-            variable: variable.key(),
-            source,
-        }
-    };
-    let alternate = reliability::ALTERNATE_WINDOW_ORDER;
-    let jobs: Vec<(Variable, usize, u32)> = Variable::ALL
-        .iter()
-        .flat_map(|&v| [(v, 0, 1), (v, 1, 1), (v, 1, alternate)])
-        .collect();
-    let results: Vec<Result<Decomposition, PipelineError>> = jobs
-        .par_iter()
-        .map(|&(v, sample, window_order)| {
-            let samples = &run.series[sample];
-            let series = v.series(samples).map_err(engine_error("series", v))?;
-            let n_terms = v.n_terms().min(naff::engine::max_supported_terms(
-                series.len(),
-                window_order,
-            ));
-            // A plan per (length, term count): cheap next to the decomposition itself.
-            let plan = Naff::builder()
-                .max_terms(n_terms)
-                .window_order(window_order)
-                .min_separation(MIN_SEPARATION_BINS)
-                .build(series.len())
-                .map_err(engine_error("plan", v))?;
-            plan.decompose(&series)
-                .map_err(engine_error("decomposition", v))
-        })
-        .collect();
-    let mut out = Vec::new();
-    let mut it = results.into_iter();
-    while let (Some(a), Some(b), Some(c)) = (it.next(), it.next(), it.next()) {
-        out.push(VariableDecompositions {
-            samples: [a?, b?],
-            alternate_window: c?,
-        });
-    }
-    Ok(out)
-}
-
-/// Highest total order |k|₁ of a combination: 9, the highest in the paper's tables
-/// (`2φv − 7Φ6`, Table ρ).
-const MAX_ORDER: u32 = 9;
-
-/// Accepted combinations kept after the best class: enough for the report to tell
-/// whether the paper's combination was accepted at all.
-const MAX_RUNNERS_UP: usize = 20;
-
-/// Identifies a long-period term in two steps.
-///
-/// 1. `strict`: the σ-based tolerance (the term's uncertainty and the modes', no floor
-///    beyond the settings'), ranked by total order |k|₁, then number of modes, then fit.
-/// 2. `blend`: the same with the floor `equivalence` (a fraction of the resolution): two
-///    frequencies closer than that are one line for this run. Its best is kept instead
-///    when it has a lower order and lies within `equivalence` of the strict best (so
-///    `−Φ8` rather than `3φ6 + 3Φ6 − Φ8`: 3(φ6 + Φ6) = 7.9e-6 rad/yr is unresolvable),
-///    or when nothing fits within σ.
-///
-/// The note says which rule applied; the alternatives of both searches are kept.
-fn identify_long_period(
-    strict: &Identifier,
-    blend: &Identifier,
-    frequency: f64,
-    uncertainty: f64,
-    real: bool,
-    equivalence: f64,
-) -> naff::Result<(Identification, Option<String>, Vec<Combination>)> {
-    let s = strict.identify_frequency(frequency, uncertainty, real)?;
-    let within_sigma: Vec<Combination> = std::iter::once(&s.best)
-        .flatten()
-        .chain(&s.equally_good)
-        .chain(&s.runners_up)
-        .map(|c| c.combination.clone())
-        .collect();
-    let b = blend.identify_frequency(frequency, uncertainty, real)?;
-    let merge = |mut chosen: Identification, other: &Identification| {
-        let known: Vec<_> = std::iter::once(&chosen.best)
-            .flatten()
-            .chain(&chosen.equally_good)
-            .chain(&chosen.runners_up)
-            .map(|c| c.combination.clone())
-            .collect();
-        let extra: Vec<_> = std::iter::once(&other.best)
-            .flatten()
-            .chain(&other.equally_good)
-            .chain(&other.runners_up)
-            .filter(|c| !known.contains(&c.combination))
-            .cloned()
-            .collect();
-        chosen.runners_up.extend(extra);
-        chosen
-    };
-    match (&s.best, &b.best) {
-        (Some(sb), Some(bb))
-            if bb.combination.order() < sb.combination.order()
-                && (bb.frequency - sb.frequency).abs() <= equivalence =>
-        {
-            let note = format!(
-                "{} fits within σ ({:.1e} rad/yr) but is {:.1e} rad/yr from the simpler {}, closer than the run resolves ({:.1e}): the simpler is kept",
-                sb.label,
-                sb.residual,
-                (bb.frequency - sb.frequency).abs(),
-                bb.label,
-                equivalence
-            );
-            Ok((merge(b.clone(), &s), Some(note), within_sigma))
-        }
-        (None, Some(bb)) => {
-            let note = format!(
-                "no combination within 3σ ({:.1e} rad/yr); {} accepted within the resolution floor {:.1e} rad/yr",
-                3.0 * uncertainty,
-                bb.label,
-                equivalence
-            );
-            Ok((b.clone(), Some(note), within_sigma))
-        }
-        _ => Ok((merge(s, &b), None, within_sigma)),
-    }
-}
-
-/// The uncertainty of a long-period term's frequency for the identification: the formal
-/// standard error and the window shift in quadrature; a term the second window does not
-/// confirm gets a quarter bin (the engine's minimum separation of two lines) instead.
-fn term_uncertainty(formal_sigma: f64, window_shift: Option<f64>, resolution: f64) -> f64 {
-    formal_sigma.hypot(window_shift.unwrap_or(0.25 * resolution))
-}
-
 fn to_deg(rad: f64) -> f64 {
     rad.to_degrees()
 }
@@ -797,6 +554,19 @@ fn label_of(identification: &Identification, modes: &ModeSet) -> TermLabel {
     }
 }
 
+/// Emits `StageStarted(name)`, runs `stage` (which may emit events of its own) and
+/// returns its output with its duration, seconds.
+fn timed_stage<T>(
+    name: &'static str,
+    events: &mut dyn FnMut(PipelineEvent),
+    stage: impl FnOnce(&mut dyn FnMut(PipelineEvent)) -> Result<T, PipelineError>,
+) -> Result<(T, f64), PipelineError> {
+    events(PipelineEvent::StageStarted(name));
+    let started = Instant::now();
+    let output = stage(events)?;
+    Ok((output, started.elapsed().as_secs_f64()))
+}
+
 /// Runs the whole pipeline. `events` hears the stages and the integration's progress.
 pub fn run(
     settings: &PipelineSettings,
@@ -805,499 +575,184 @@ pub fn run(
     settings.validate()?;
     let started = Instant::now();
     let mut timings = Timings::default();
-    let stage = |name: &'static str, events: &mut dyn FnMut(PipelineEvent)| {
-        events(PipelineEvent::StageStarted(name));
-        Instant::now()
+    let finished = |events: &mut dyn FnMut(PipelineEvent), stage, seconds, summary| {
+        events(PipelineEvent::StageFinished {
+            stage,
+            seconds,
+            summary,
+        })
     };
 
     // 1. Analytical theory.
-    let t = stage("analytic", events);
     let parameters = SatelliteParameters::titan_2008().with_c_over_mr2(settings.c_over_mr2);
-    let analytic = AnalyticTheory::new(&parameters)?;
-    timings.analytic = t.elapsed().as_secs_f64();
-    events(PipelineEvent::StageFinished {
-        stage: "analytic",
-        seconds: timings.analytic,
-        summary: format!(
-            "K* = {:.7e} rad; T_u, T_v, T_w = {:.6}, {:.5}, {:.5} yr (Appendix B as printed), {:.6}, {:.5}, {:.5} yr (exact)",
-            analytic.equilibrium.k_star_rad,
-            analytic.paper_formulas.periods_years.u,
-            analytic.paper_formulas.periods_years.v,
-            analytic.paper_formulas.periods_years.w,
-            analytic.exact.periods_years.u,
-            analytic.exact.periods_years.v,
-            analytic.exact.periods_years.w,
-        ),
-    });
+    let (analytic, seconds) = timed_stage("analytic", events, |_| {
+        Ok(AnalyticTheory::new(&parameters)?)
+    })?;
+    timings.analytic = seconds;
+    finished(events, "analytic", seconds, analytic_summary(&analytic));
 
     // 2. Integration (or read back).
-    let t = stage("integrate", events);
-    let coefficients = HamiltonianCoefficients::new(&parameters)?;
-    let model = RotationModel::new(coefficients, settings.variants);
-    let (titan, rhea, iapetus) = load_ephemerides(&settings.ephemeris)?;
-    let run = match &settings.from_dir {
-        Some(dir) => {
-            let run = read_run_directory(dir, &model)?;
-            // The orbit source's name records d = d0 (see [`constant_distance`]).
-            let held = run.ephemeris.ends_with(constant_distance::NAME_SUFFIX);
-            if held != settings.constant_distance {
-                return Err(PipelineError::BadRunDirectory {
-                    path: dir.display().to_string(),
-                    reason: format!(
-                        "the run was integrated on `{}`, {} the distance held at d0, but this run asks {}",
-                        run.ephemeris,
-                        if held { "with" } else { "without" },
-                        if settings.constant_distance { "for d = d0" } else { "for the true distance" }
-                    ),
-                });
-            }
-            run
-        }
-        None => {
-            let source = GridOrbit::new(&titan, settings.run.start_years, settings.run.step_years)?;
-            let mut progress = |p| events(PipelineEvent::Integration(p));
-            let output = if settings.constant_distance {
-                let d0_km = model.coefficients().d0_km;
-                let source = constant_distance::ConstantDistance::new(source, d0_km);
-                integrate(model, source, &settings.run, &mut progress)?
-            } else {
-                integrate(model, source, &settings.run, &mut progress)?
-            };
-            if let Some(out) = &settings.out_dir {
-                output.write_to_dir(out.join("integration"))?;
-            }
-            output
-        }
-    };
-    timings.integrate = t.elapsed().as_secs_f64();
-    events(PipelineEvent::StageFinished {
-        stage: "integrate",
-        seconds: timings.integrate,
-        summary: format!(
+    let ((run, (titan, rhea, iapetus)), seconds) = timed_stage("integrate", events, |events| {
+        let coefficients = HamiltonianCoefficients::new(&parameters)?;
+        let model = RotationModel::new(coefficients, settings.variants);
+        let ephemerides = stages::load_ephemerides(&settings.ephemeris)?;
+        let run = stages::integrate_or_read(settings, model, &ephemerides.0, events)?;
+        Ok((run, ephemerides))
+    })?;
+    timings.integrate = seconds;
+    finished(
+        events,
+        "integrate",
+        seconds,
+        format!(
             "{} steps on `{}`, {} + {} samples (dt = {:.5} and {:.5} d)",
             run.steps,
             run.ephemeris,
             run.series[0].samples.len(),
             run.series[1].samples.len(),
-            run.series[0].dt_years * 365.25,
-            run.series[1].dt_years * 365.25
+            run.series[0].dt_years * JULIAN_YEAR_DAYS,
+            run.series[1].dt_years * JULIAN_YEAR_DAYS
         ),
-    });
+    );
 
     // 3. Decompositions.
-    let t = stage("decompose", events);
-    let decompositions = decompose_all(&run)?;
-    timings.decompose = t.elapsed().as_secs_f64();
-    events(PipelineEvent::StageFinished {
-        stage: "decompose",
-        seconds: timings.decompose,
-        summary: format!(
-            "18 decompositions: 2 samples × 6 variables, and the 864-step sample with window order {} ({} terms in all)",
-            reliability::ALTERNATE_WINDOW_ORDER,
-            decompositions
-                .iter()
-                .map(|d| d.samples[0].terms.len() + d.samples[1].terms.len() + d.alternate_window.terms.len())
-                .sum::<usize>()
-        ),
-    });
+    let (decompositions, seconds) = timed_stage("decompose", events, |_| decompose_all(&run))?;
+    timings.decompose = seconds;
+    finished(events, "decompose", seconds, format!(
+        "18 decompositions: 2 samples × 6 variables, and the 864-step sample with window order {} ({} terms in all)",
+        reliability::ALTERNATE_WINDOW_ORDER,
+        stages::term_count(&decompositions)
+    ));
 
     // 4. Two-sample recovery.
-    let t = stage("recover", events);
-    let alias_options = AliasOptions::builder()
-        .phase_origin(0.0)
-        .build()
-        .map_err(|source| PipelineError::Engine {
-            stage: "alias options",
-            variable: "-",
-            source,
-        })?;
-    let mut aliases = Vec::new();
-    for (v, d) in Variable::ALL.iter().zip(&decompositions) {
-        aliases.push(
-            recover(&d.samples[0], &d.samples[1], &alias_options).map_err(|source| {
-                PipelineError::Engine {
-                    stage: "two-sample recovery",
-                    variable: v.key(),
-                    source,
-                }
-            })?,
-        );
-    }
+    let (aliases, seconds) = timed_stage("recover", events, |_| {
+        stages::recover_short_periods(&decompositions)
+    })?;
+    timings.recover = seconds;
     let n_short: usize = aliases
         .iter()
         .map(|a| a.lines.iter().filter(|l| l.aliased).count())
         .sum();
-    timings.recover = t.elapsed().as_secs_f64();
-    events(PipelineEvent::StageFinished {
-        stage: "recover",
-        seconds: timings.recover,
-        summary: format!(
+    finished(
+        events,
+        "recover",
+        seconds,
+        format!(
             "{n_short} short-period terms recovered (shortest recoverable period {:.2} d)",
-            aliases[0].shortest_period * 365.25
+            aliases[0].shortest_period * JULIAN_YEAR_DAYS
         ),
-    });
+    );
 
-    // 5. Identification.
-    let t = stage("identify", events);
-    let mut modes = modes::orbital_modes(&titan, rhea.as_ref(), iapetus.as_ref());
-    let index = |v: Variable| Variable::ALL.iter().position(|&x| x == v).unwrap_or(0);
-    let analytic_frequencies = analytic.exact.frequencies_rad_per_year;
-    let free = [
-        ("φu", Variable::BigP, analytic_frequencies.u),
-        ("φv", Variable::Rho, analytic_frequencies.v),
-        ("φw", Variable::EtaXi, analytic_frequencies.w),
-    ];
-    // φu, φv, φw: Laskar's reliability test (see [`reliability`]): the member of the
-    // free term that is stable under a change of window order.
-    let mut measured = [0.0; 3];
-    let mut free_modes = Vec::new();
-    for (slot, &(name, v, f_analytic)) in free.iter().enumerate() {
-        let i = index(v);
-        let d = &decompositions[i];
-        let excluded: Vec<usize> = aliases[i]
-            .lines
-            .iter()
-            .filter(|l| l.aliased)
-            .map(|l| l.second_index)
-            .collect();
-        let measurement = reliability::measure_free_mode(
-            &d.samples[1],
-            &d.alternate_window,
-            &excluded,
-            f_analytic.abs(),
-            d.samples[1].resolution(),
-        );
-        // No silent NaN: a run too short to resolve a free mode cannot give its period.
-        let m = measurement.ok_or_else(|| PipelineError::FreeModeNotMeasured {
-            mode: name,
-            variable: v.name(),
-            analytical_period_years: std::f64::consts::TAU / f_analytic.abs(),
-            span_years: std::f64::consts::TAU / d.samples[1].resolution(),
-            excluded_short_periods: excluded.len(),
+    // 5. Identification: the orbital modes of the ephemeris, φu, φv, φw measured here.
+    let ((modes, free_modes, variables), seconds) = timed_stage("identify", events, |_| {
+        let mut modes = modes::orbital_modes(&titan, rhea.as_ref(), iapetus.as_ref());
+        let free = stages::measure_free_modes(&analytic, &decompositions, &aliases)?;
+        modes.extend(free.modes.iter().cloned());
+        let mode_set = modes::mode_set(&modes).map_err(|source| PipelineError::Engine {
+            stage: "mode set",
+            variable: "-",
+            source,
         })?;
-        let (frequency, sigma, source) = {
-            {
-                let member = m.member();
-                let others: Vec<String> = m
-                    .members
-                    .iter()
-                    .enumerate()
-                    .filter(|&(j, _)| j != m.chosen)
-                    .map(|(_, o)| {
-                        format!(
-                            "{} member {:.5} yr moves by {}",
-                            if o.frequency > 0.0 { "+" } else { "−" },
-                            std::f64::consts::TAU / o.frequency.abs(),
-                            o.window_shift
-                                .map_or("(no counterpart)".to_string(), |x| format!("{x:.1e}"))
-                        )
-                    })
-                    .collect();
-                (
-                    m.frequency_rad_per_year,
-                    m.uncertainty_rad_per_year,
-                    format!(
-                        "measured: the {}term of {} within 10% of the analytical {:.4} yr most stable under window order 1 → {} (shift {} rad/yr){}",
-                        if m.members.len() > 1 {
-                            if member.frequency > 0.0 { "+ " } else { "− " }
-                        } else {
-                            ""
-                        },
-                        v.name(),
-                        std::f64::consts::TAU / f_analytic.abs(),
-                        reliability::ALTERNATE_WINDOW_ORDER,
-                        member
-                            .window_shift
-                            .map_or("none: no counterpart".to_string(), |x| format!("{x:.1e}")),
-                        if others.is_empty() {
-                            String::new()
-                        } else {
-                            format!("; {}", others.join("; "))
-                        }
-                    ),
-                )
-            }
-        };
-        measured[slot] = frequency;
-        free_modes.push(m);
-        modes.push(ModeSource {
-            name: name.to_string(),
-            frequency_rad_per_year: frequency,
-            sigma_rad_per_year: sigma,
-            source,
-            fallback: false,
-        });
-    }
-    let mode_set = modes::mode_set(&modes).map_err(|source| PipelineError::Engine {
-        stage: "mode set",
-        variable: "-",
-        source,
+        let resolution_of_run = decompositions[0].samples[1].resolution();
+        let identifiers = stages::Identifiers::new(&mode_set, settings, resolution_of_run)?;
+        let variables =
+            stages::identify_variables(&identifiers, &mode_set, decompositions, aliases)?;
+        Ok((modes, free, variables))
     })?;
-    let engine_err = |stage, v: Variable| {
-        move |source| PipelineError::Engine {
-            stage,
-            variable: v.key(),
-            source,
-        }
-    };
-    let long = Identifier::builder(mode_set.clone())
-        .max_order(MAX_ORDER)
-        .max_runners_up(MAX_RUNNERS_UP)
-        .tolerance(settings.identify_tolerance_rad_per_year)
-        .build()
-        .map_err(engine_err("identifier", Variable::BigP))?;
-    let resolution_of_run = decompositions[0].samples[1].resolution();
-    let equivalence_rad_per_year = settings.resolution_equivalence_fraction * resolution_of_run;
-    let long_blend = Identifier::builder(mode_set.clone())
-        .max_order(MAX_ORDER)
-        .max_runners_up(MAX_RUNNERS_UP)
-        .tolerance(equivalence_rad_per_year.max(settings.identify_tolerance_rad_per_year))
-        .build()
-        .map_err(engine_err("identifier", Variable::BigP))?;
-    let short = Identifier::builder(mode_set.clone())
-        .tolerance(settings.short_period_tolerance_rad_per_year)
-        .build()
-        .map_err(engine_err("identifier", Variable::BigP))?;
-    let mut variables = Vec::new();
-    for ((&v, d), alias) in Variable::ALL.iter().zip(decompositions).zip(aliases) {
-        let form = v.paper_table().form;
-        let real = form != SeriesForm::Complex;
-        let mut terms = Vec::new();
-        let resolution = d.samples[1].resolution();
-        for (j, term) in d.samples[1].terms.iter().enumerate() {
-            let line = alias
-                .lines
-                .iter()
-                .find(|l| l.second_index == j && l.aliased);
-            let result = match line {
-                Some(l) => {
-                    let f = l.solution.frequency;
-                    let id = short
-                        .identify_frequency(f, l.frequency_sigma, real)
-                        .map_err(engine_err("identification", v))?;
-                    let h1_term = &d.samples[0].terms[l.first_index];
-                    TermResult {
-                        frequency: f,
-                        frequency_sigma: l.frequency_sigma,
-                        window_shift_rad_per_year: None,
-                        period_years: std::f64::consts::TAU / f,
-                        amplitude: term.amplitude,
-                        phase_deg: to_deg(table_phase(form, l.phase)),
-                        short_period: Some(ShortPeriod {
-                            period_days: std::f64::consts::TAU / f * 365.25,
-                            k1: l.solution.k1,
-                            k2: l.solution.k2,
-                            k1_residual: l.solution.k1_residual,
-                            k2_residual: l.solution.k2_residual,
-                            detected_period_h1_years: h1_term.period(),
-                            detected_period_h2_years: term.period(),
-                        }),
-                        identification: label_of(&id, &mode_set),
-                    }
-                }
-                None => {
-                    let shift = reliability::window_shift(term, &d.alternate_window, resolution);
-                    let uncertainty = term_uncertainty(term.frequency_sigma, shift, resolution);
-                    let (id, note, within_sigma) = identify_long_period(
-                        &long,
-                        &long_blend,
-                        term.frequency,
-                        uncertainty,
-                        real,
-                        equivalence_rad_per_year,
-                    )
-                    .map_err(engine_err("identification", v))?;
-                    TermResult {
-                        frequency: term.frequency,
-                        frequency_sigma: term.frequency_sigma,
-                        window_shift_rad_per_year: shift,
-                        period_years: term.period(),
-                        amplitude: term.amplitude,
-                        phase_deg: to_deg(table_phase(form, term.phase)),
-                        short_period: None,
-                        identification: {
-                            let mut label = label_of(&id, &mode_set);
-                            label.note = note;
-                            for (a, c) in label
-                                .alternatives
-                                .iter_mut()
-                                .zip(id.equally_good.iter().chain(&id.runners_up))
-                            {
-                                a.within_sigma = within_sigma.contains(&c.combination);
-                            }
-                            label
-                        },
-                    }
-                }
-            };
-            terms.push(result);
-        }
-        variables.push(VariableResult {
-            variable: v,
-            decompositions: d.samples,
-            alternate_window: d.alternate_window,
-            alias,
-            terms,
-        });
-    }
-    timings.identify = t.elapsed().as_secs_f64();
+    timings.identify = seconds;
+    let measured = free_modes.frequencies();
     let identified: usize = variables
         .iter()
         .flat_map(|v| &v.terms)
         .filter(|t| t.identification.status != "unidentified")
         .count();
     let total: usize = variables.iter().map(|v| v.terms.len()).sum();
-    events(PipelineEvent::StageFinished {
-        stage: "identify",
-        seconds: timings.identify,
-        summary: format!(
+    finished(
+        events,
+        "identify",
+        seconds,
+        format!(
             "{identified}/{total} terms named; φu, φv, φw measured at {:.5}, {:.5}, {:.5} yr",
             std::f64::consts::TAU / measured[0],
             std::f64::consts::TAU / measured[1],
             std::f64::consts::TAU / measured[2]
         ),
-    });
+    );
 
-    // 6. Comparison, tables, report, summary.
-    let t = stage("tables", events);
-    let k = &variables[index(Variable::K)];
-    // K*: the zero-frequency term of K (by frequency, not by label: the label depends on
-    // the identification's tolerance).
-    let k_resolution = k.decompositions[1].resolution();
-    let k_star_rad = k
-        .terms
-        .iter()
-        .filter(|t| t.short_period.is_none() && t.frequency.abs() < 0.5 * k_resolution)
-        .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
-        .map(|t| t.amplitude * t.phase_deg.to_radians().cos())
-        .ok_or(PipelineError::NoConstantTerm { variable: "K" })?;
-    let inclination = run.series[1].column(Column::I6);
-    let mean_inclination_rad = inclination.iter().sum::<f64>() / inclination.len().max(1) as f64;
-    let comparison = Comparison {
-        k_star_rad,
-        epsilon_arcmin: (k_star_rad - mean_inclination_rad).to_degrees() * 60.0,
-        t_u_years: std::f64::consts::TAU / measured[0],
-        t_v_years: std::f64::consts::TAU / measured[1],
-        t_w_years: std::f64::consts::TAU / measured[2],
-        mean_inclination_rad,
-        k_star_analytical_rad: analytic.equilibrium.k_star_rad,
-        periods_paper_formulas_years: analytic.paper_formulas.periods_years.to_array(),
-        periods_exact_years: analytic.exact.periods_years.to_array(),
-    };
-    let mut output = PipelineOutput {
-        settings: settings.clone(),
-        analytic,
-        run,
-        modes,
-        free_modes,
-        variables,
-        comparison,
-        tables_text: String::new(),
-        report_markdown: String::new(),
-        summary_json: String::new(),
-        files: Vec::new(),
-        timings,
-    };
-    output.tables_text = report::tables_text(&output);
-    output.report_markdown = report::report_markdown(&output);
-    output.timings.tables = t.elapsed().as_secs_f64();
-    let tables_seconds = output.timings.tables;
-    events(PipelineEvent::StageFinished {
-        stage: "tables",
-        seconds: tables_seconds,
-        summary: format!(
-            "K* = {:.8e} rad, ε = {:.3}′, T_u = {:.5} y, T_v = {:.5} y, T_w = {:.5} y",
-            output.comparison.k_star_rad,
-            output.comparison.epsilon_arcmin,
-            output.comparison.t_u_years,
-            output.comparison.t_v_years,
-            output.comparison.t_w_years
-        ),
-    });
+    // 6. Comparison, tables, report.
+    let (mut output, seconds) = timed_stage("tables", events, |_| {
+        let comparison = stages::comparison(&analytic, &run, &variables, measured)?;
+        let mut output = PipelineOutput {
+            settings: settings.clone(),
+            analytic,
+            run,
+            modes,
+            free_modes: free_modes.measurements,
+            variables,
+            comparison,
+            tables_text: String::new(),
+            report_markdown: String::new(),
+            summary_json: String::new(),
+            files: Vec::new(),
+            timings,
+        };
+        output.tables_text = report::tables_text(&output);
+        output.report_markdown = report::report_markdown(&output);
+        Ok(output)
+    })?;
+    output.timings.tables = seconds;
+    let c = &output.comparison;
+    let summary = format!(
+        "K* = {:.8e} rad, ε = {:.3}′, T_u = {:.5} y, T_v = {:.5} y, T_w = {:.5} y",
+        c.k_star_rad, c.epsilon_arcmin, c.t_u_years, c.t_v_years, c.t_w_years
+    );
+    finished(events, "tables", seconds, summary);
 
     // 7. Figures.
     if let (Some(dir), true) = (settings.out_dir.clone(), settings.figures) {
-        let t = stage("plot", events);
-        let files = figures::draw_all(&output, &dir)?;
-        output.timings.plot = t.elapsed().as_secs_f64();
-        events(PipelineEvent::StageFinished {
-            stage: "plot",
-            seconds: output.timings.plot,
-            summary: format!("{} figures", files.len()),
-        });
+        let (files, seconds) = timed_stage("plot", events, |_| figures::draw_all(&output, &dir))?;
+        output.timings.plot = seconds;
+        finished(events, "plot", seconds, format!("{} figures", files.len()));
         output.files.extend(files);
     }
     output.timings.total = started.elapsed().as_secs_f64();
     output.summary_json = report::summary_json(&output);
-    if let Some(dir) = &settings.out_dir {
-        std::fs::create_dir_all(dir).map_err(|e| io_error(dir, e))?;
-        for (name, text) in [
-            ("tables.txt", &output.tables_text),
-            ("report.md", &output.report_markdown),
-            ("summary.json", &output.summary_json),
-        ] {
-            let path = dir.join(name);
-            std::fs::write(&path, text).map_err(|e| io_error(&path, e))?;
-            output.files.push(path);
-        }
-    }
+    write_outputs(settings, &mut output)?;
     Ok(output)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use naff::identify::ProperMode;
+/// The one-line summary of the analytical theory.
+fn analytic_summary(analytic: &AnalyticTheory) -> String {
+    format!(
+        "K* = {:.7e} rad; T_u, T_v, T_w = {:.6}, {:.5}, {:.5} yr (Appendix B as printed), {:.6}, {:.5}, {:.5} yr (exact)",
+        analytic.equilibrium.k_star_rad,
+        analytic.paper_formulas.periods_years.u,
+        analytic.paper_formulas.periods_years.v,
+        analytic.paper_formulas.periods_years.w,
+        analytic.exact.periods_years.u,
+        analytic.exact.periods_years.v,
+        analytic.exact.periods_years.w,
+    )
+}
 
-    /// φ6, Φ6, Φ8 of TASS1.7 (Table propmodes): φ6 + Φ6 = 2.6e-6 rad/yr, unresolvable over
-    /// 9000 years (resolution 6.9e-4 rad/yr).
-    fn identifiers(equivalence: f64) -> (Identifier, Identifier) {
-        let modes = ModeSet::new(vec![
-            ProperMode::new("φ6", 0.00893386),
-            ProperMode::new("Φ6", -0.00893124),
-            ProperMode::new("Φ8", -0.00192554),
-        ])
-        .unwrap();
-        let build = |floor| {
-            Identifier::builder(modes.clone())
-                .max_order(MAX_ORDER)
-                .max_runners_up(MAX_RUNNERS_UP)
-                .tolerance(floor)
-                .build()
-                .unwrap()
-        };
-        (build(0.0), build(equivalence))
+/// Writes `tables.txt`, `report.md` and `summary.json` to the output directory, if any,
+/// and lists them in `output.files`.
+fn write_outputs(
+    settings: &PipelineSettings,
+    output: &mut PipelineOutput,
+) -> Result<(), PipelineError> {
+    let Some(dir) = &settings.out_dir else {
+        return Ok(());
+    };
+    std::fs::create_dir_all(dir).map_err(|e| io_error(dir, e))?;
+    for (name, text) in [
+        ("tables.txt", &output.tables_text),
+        ("report.md", &output.report_markdown),
+        ("summary.json", &output.summary_json),
+    ] {
+        let path = dir.join(name);
+        std::fs::write(&path, text).map_err(|e| io_error(&path, e))?;
+        output.files.push(path);
     }
-
-    /// Table R row 5 with TASS: the line at 0.00193498 rad/yr (σ 6e-7) is 9.4e-6 from −Φ8;
-    /// within σ only 3φ6 + 3Φ6 − Φ8 fits, 7.9e-6 away from −Φ8: the simpler is kept.
-    #[test]
-    fn lower_order_combination_within_the_resolution_is_preferred() {
-        let equivalence = 2.1e-5;
-        let (strict, blend) = identifiers(equivalence);
-        let sigma_only = strict.identify_frequency(0.00193498, 6e-7, true).unwrap();
-        assert_eq!(sigma_only.best.as_ref().unwrap().combination.order(), 7);
-        let (id, note, within_sigma) =
-            identify_long_period(&strict, &blend, 0.00193498, 6e-7, true, equivalence).unwrap();
-        let best = id.best.unwrap();
-        assert_eq!(best.label, "−Φ8");
-        assert!(note.unwrap().contains("3φ6 + 3Φ6 − Φ8"));
-        assert!(!within_sigma.contains(&best.combination));
-    }
-
-    /// ηq + iξq row 3 with TASS: 0.01786492 ± 3.4e-7 is φ6 − Φ6 (residual −1.9e-7), not
-    /// −2Φ6 (2.4e-6, 7σ off): same order, so the σ-based choice stands even though −2Φ6
-    /// has fewer modes and is within the resolution floor.
-    #[test]
-    fn same_order_combination_outside_sigma_does_not_replace_the_fit() {
-        let equivalence = 2.1e-5;
-        let (strict, blend) = identifiers(equivalence);
-        let (id, note, _) =
-            identify_long_period(&strict, &blend, 0.01786492, 3.4e-7, false, equivalence).unwrap();
-        assert_eq!(id.best.unwrap().label, "φ6 − Φ6");
-        assert!(note.is_none());
-        // With the old fixed floor alone, −2Φ6 (one mode) would have won.
-        let old = blend.identify_frequency(0.01786492, 3.4e-7, false).unwrap();
-        assert_eq!(old.best.unwrap().label, "−2Φ6");
-    }
+    Ok(())
 }

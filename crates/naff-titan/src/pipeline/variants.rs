@@ -20,9 +20,9 @@ pub struct VariantResult {
     pub amplitudes: Vec<(String, u32, String, f64)>,
 }
 
-/// The variants of `base`: the printed (d/d0)³ distance factor (eq. VsnC), d = d0
+/// The variants of `base`: the printed (d/d0)³ distance factor (eq. (16) [equ:VsnC]), d = d0
 /// ([`super::constant_distance`]), the printed
-/// free-rotation term (eq. Tandomod), the printed K0 (eq. kzero), initial conditions at
+/// free-rotation term (eq. (7) [equ:Tandomod]), the printed K0 (eq. (55) [equ:kzero]), initial conditions at
 /// the Cassini state's formula without the offsets (ξ0 = η0 = ΔP = 0, f_R = 1), and the
 /// other ephemeris (`compact` ↔ the full TASS1.7 in `tass_dir`, when given).
 pub fn variant_settings(
@@ -93,7 +93,8 @@ pub fn variant_settings(
     s.run.initial.big_r_factor = 1.0;
     out.push((
         "initial offsets".into(),
-        "ξ0 = η0 = ΔP = 0 and f_R = 1 instead of Table condini1's 1e-4, 1e-4, 1e-4, 1.0001".into(),
+        "ξ0 = η0 = ΔP = 0 and f_R = 1 instead of Table 8 [tab:condini1]'s 1e-4, 1e-4, 1e-4, 1.0001"
+            .into(),
         s,
     ));
     let other = match (&base.ephemeris, tass_dir) {
