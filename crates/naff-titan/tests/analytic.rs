@@ -82,7 +82,7 @@ fn equilibrium_at_zero_node_rate() {
     assert_eq!(e.rho_star_rad, 0.0);
     assert!(
         rel(e.k_hs_rad, e.k_star_rad).abs() < 1e-15,
-        "eq. (hs) is exact at Ω̇ = 0"
+        "eq. (38) [equ:hs] is exact at Ω̇ = 0"
     );
     let eq = &paper_tables::EQUILIBRIUM;
     assert!(eq[0].is_reproduced_by(e.k_star_rad));
@@ -101,7 +101,7 @@ fn table_muga_is_reproduced_by_appendix_b_as_printed() {
     assert_reproduced(&paper_tables::TABLE_MUGA, &q.named().map(|(_, v)| v));
 }
 
-/// Every value of Table decoupl but α. α = (μσρ + β μρρ)/μσσ + … is a difference that
+/// Every value of Table 5 [tab:decoupl] but α. α = (μσρ + β μρρ)/μσσ + … is a difference that
 /// cancels 2e4-fold, so its printed 11 digits depend on K* at the 1e-12 level: dα/α ≈
 /// 6.4e4 dK*/K*. The paper's α is 6.1e-8 off ours, i.e. its K* was 9.5e-13 relative off I
 /// (a root-finder tolerance); ours equals I to 1e-16.
@@ -185,7 +185,7 @@ fn exact_route_agrees_with_finite_differences() {
     }
 }
 
-/// The averaged Hamiltonian built from the five rotations equals eq. (hamsimp) (with the
+/// The averaged Hamiltonian built from the five rotations equals eq. (31) [equ:hamsimp] (with the
 /// a_i, b_i of Appendix A) up to an additive constant, away from the equilibrium too.
 #[test]
 fn averaged_hamiltonian_equals_hamsimp_up_to_a_constant() {
@@ -283,7 +283,7 @@ fn paper_formulas_vs_exact_by_the_size_of_the_typos() {
     }
 }
 
-/// Table frekdr (C/MR² = 0.35) is not reproduced: each printed period is the paper-formula
+/// Table 18 [tab:frekdr] (C/MR² = 0.35) is not reproduced: each printed period is the paper-formula
 /// period times the same 1 + 1.3483e-4 (to the 7 printed digits), for all three modes,
 /// which no change of C/MR², J2 or C22 can do (ω_u scales like their square root, ω_v and
 /// ω_w linearly); it is what a mean motion n smaller by 1.35e-4 would give.
@@ -308,7 +308,7 @@ fn table_frekdr_is_off_by_one_common_factor() {
 }
 
 /// For a circulating node, the solved equilibrium satisfies E1 = E2 = 0, is a critical
-/// point of the exact Hamiltonian, and eq. (hs) is a first-order approximation of it; the
+/// point of the exact Hamiltonian, and eq. (38) [equ:hs] is a first-order approximation of it; the
 /// corrected formulas still give u and v exactly (w differs, see the module doc).
 #[test]
 fn equilibrium_for_nonzero_node_rates() {
@@ -333,7 +333,10 @@ fn equilibrium_for_nonzero_node_rates() {
             t.exact.max_gradient
         );
         let hs = rel(e.k_hs_rad, e.k_star_rad);
-        assert!(hs.abs() < 0.05, "Ω̇ {node_rate}: eq. (hs) off by {hs:e}");
+        assert!(
+            hs.abs() < 0.05,
+            "Ω̇ {node_rate}: eq. (38) [equ:hs] off by {hs:e}"
+        );
         let corrected = t.corrected_formulas.frequencies_rad_per_year;
         let exact = t.exact.frequencies_rad_per_year;
         assert!(rel(corrected.u, exact.u).abs() < 1e-11);
@@ -412,7 +415,7 @@ fn corrected_appendix_b_equals_exact_for_other_inclinations_and_node_rates() {
     }
 }
 
-/// The b4 and b5 terms of eq. (msigsig) are wrong: invisible for Titan, but at
+/// The b4 and b5 terms of eq. (B.5) [equ:msigsig] are wrong: invisible for Titan, but at
 /// sin(I/2) = 0.1 the printed μσσ, even after the (1 + δs) fix, is 1.8e-8 off the exact.
 #[test]
 fn mu_sigma_sigma_b4_b5_errors_show_at_large_inclination() {
@@ -475,13 +478,13 @@ fn exact_route_matches_the_40_digit_mpmath_reference() {
     }
 }
 
-/// Rotation R3(φ) of the paper (eq. r3), applied to a vector.
+/// Rotation R3(φ) of the paper (eq. (27) [equ:r3]), applied to a vector.
 fn r3(phi: f64, v: [f64; 3]) -> [f64; 3] {
     let (s, c) = phi.sin_cos();
     [c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]]
 }
 
-/// Rotation R1(φ) of the paper (eq. r1), applied to a vector.
+/// Rotation R1(φ) of the paper (eq. (28) [equ:r1]), applied to a vector.
 fn r1(phi: f64, v: [f64; 3]) -> [f64; 3] {
     let (s, c) = phi.sin_cos();
     [v[0], c * v[1] - s * v[2], s * v[1] + c * v[2]]
@@ -489,7 +492,7 @@ fn r1(phi: f64, v: [f64; 3]) -> [f64; 3] {
 
 /// The wobbling potential and free rotation of `AveragedHamiltonian` against a direct
 /// transcription of the paper: Andoyer angles (l, J, g, K, h) recovered from the modified
-/// variables, the five rotations of eq. (passage), and T of eq. (Tando) from A, B, C.
+/// variables, the five rotations of eq. (26) [equ:passage], and T of eq. (6) [equ:Tando] from A, B, C.
 #[test]
 fn hamiltonian_matches_the_euler_angle_transcription_with_wobble() {
     let t = titan(0.31);
@@ -533,7 +536,7 @@ fn hamiltonian_matches_the_euler_angle_transcription_with_wobble() {
             (direct_potential - dropped - code_potential).abs() < 1e-15,
             "{direct_potential:e} − {dropped:e} vs {code_potential:e}"
         );
-        // Eq. (Tando) over nC, with G = nCP, L = G cos J.
+        // Eq. (6) [equ:Tando] over nC, with G = nCP, L = G cos J.
         let (sl, cl) = l.sin_cos();
         let tando = n * p * p / 2.0
             * (j.cos().powi(2) + j.sin().powi(2) * (sl * sl / a_over_c + cl * cl / b_over_c));

@@ -9,24 +9,23 @@ use naff_titan::ephemeris::{
     OrbitState, SeriesEphemeris,
 };
 
-fn tass_dir() -> Option<PathBuf> {
+/// The TASS1.7 data folder; the tests that need it are `#[ignore]`d and panic when run
+/// without it.
+fn tass_dir() -> PathBuf {
     let dir = PathBuf::from(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../../shared/data/tass17"
     ));
-    if dir.join("tass17_terms.csv").exists() {
-        Some(dir)
-    } else {
-        println!(
-            "note: {} not found, skipping the TASS1.7 check",
-            dir.display()
-        );
-        None
-    }
+    assert!(
+        dir.join("tass17_terms.csv").exists(),
+        "this test needs the TASS1.7 series in {} (tass17_terms.csv not found)",
+        dir.display()
+    );
+    dir
 }
 
-fn tass_titan() -> Option<SeriesEphemeris> {
-    tass_dir().map(|d| TassTheory::load(d).unwrap().titan().unwrap())
+fn tass_titan() -> SeriesEphemeris {
+    TassTheory::load(tass_dir()).unwrap().titan().unwrap()
 }
 
 /// Dekker's exact product, for building double-double grid times in tests.
@@ -50,8 +49,9 @@ fn diff(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 #[test]
+#[ignore = "needs ../shared/data/tass17 (TASS1.7 series); 10 positions, under 1 s in release; run by name in .ci/run"]
 fn tass_reproduces_imcce_examp7_for_every_satellite() {
-    let Some(dir) = tass_dir() else { return };
+    let dir = tass_dir();
     let theory = TassTheory::load(&dir).unwrap();
     let text = std::fs::read_to_string(dir.join("tass17_examp7_reference.csv")).unwrap();
     let mut checked = 0;
@@ -65,7 +65,7 @@ fn tass_reproduces_imcce_examp7_for_every_satellite() {
             f[4].parse().unwrap(),
             f[5].parse().unwrap(),
         ];
-        let t = (jd - 2444240.0) / 365.25;
+        let t = (jd - 2444240.0) / naff::identify::JULIAN_YEAR_DAYS;
         let eph = theory.satellite(sat).unwrap();
         let r = theory.tass_to_ecliptic_j2000(eph.position_au(t, 0.0));
         let error = diff(r, expected);
@@ -137,8 +137,9 @@ fn compact_stepper_matches_direct_evaluation_to_1e13() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data/tass17 (TASS1.7 series); 3 × 40 000 steps against direct evaluation, under 1 s in release; run by name in .ci/run"]
 fn tass_stepper_matches_direct_evaluation_to_1e13() {
-    let Some(eph) = tass_titan() else { return };
+    let eph = tass_titan();
     let s = eph.series_stepper(-4500.0, 1.6e-4).unwrap();
     println!(
         "tass stepper: node {} steps, {} fast terms, degrees {:?}",
@@ -160,8 +161,7 @@ fn timing_harness_tass_stepper() {
     let eph = if std::env::var("NAFF_COMPACT").is_ok() {
         compact::compact()
     } else {
-        let Some(eph) = tass_titan() else { return };
-        eph
+        tass_titan()
     };
     let steps: i64 = std::env::var("NAFF_STEPS")
         .ok()
@@ -201,8 +201,9 @@ fn timing_harness_tass_stepper() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data/tass17 (TASS1.7 series); 24 000 direct evaluations of both, under 1 s in release; run by name in .ci/run"]
 fn compact_against_tass_over_plus_minus_4500_years() {
-    let Some(tass) = tass_titan() else { return };
+    let tass = tass_titan();
     let compact = compact::compact();
     let mut max_km: f64 = 0.0;
     let mut max_rel: f64 = 0.0;
@@ -305,8 +306,18 @@ fn grid_cursor_advances_on_grid_and_evaluates_off_grid_directly() {
 }
 
 #[test]
-fn stepper_orbit_state_matches_direct_elements_and_rates() {
-    let eph = tass_titan().unwrap_or_else(compact::compact);
+fn compact_stepper_orbit_state_matches_direct_elements_and_rates() {
+    check_stepper_orbit_state(&compact::compact());
+}
+
+#[test]
+#[ignore = "needs ../shared/data/tass17 (TASS1.7 series); 1234 steps, under 1 s in release; run by name in .ci/run"]
+fn tass_stepper_orbit_state_matches_direct_elements_and_rates() {
+    check_stepper_orbit_state(&tass_titan());
+}
+
+/// The stepper's full orbit state (elements and rates) against direct evaluation.
+fn check_stepper_orbit_state(eph: &SeriesEphemeris) {
     let (t0, h) = (-4500.0, 1.6e-4);
     let mut st = eph.series_stepper(t0, h).unwrap();
     for _ in 0..1234 {
@@ -349,7 +360,7 @@ fn stepper_orbit_state_matches_direct_elements_and_rates() {
 }
 
 #[test]
-fn missing_or_malformed_tass_files_are_one_line_typed_errors() {
+fn missing_tass_files_are_one_line_typed_errors() {
     let dir = tempfile::tempdir().unwrap();
     let err = TassTheory::load(dir.path()).unwrap_err();
     assert!(matches!(err, EphemerisError::Io { .. }), "{err:?}");
@@ -358,8 +369,13 @@ fn missing_or_malformed_tass_files_are_one_line_typed_errors() {
         !msg.contains('\n') && msg.contains("tass17_constants.csv"),
         "{msg}"
     );
+}
 
-    let Some(src) = tass_dir() else { return };
+#[test]
+#[ignore = "needs ../shared/data/tass17 (TASS1.7 series); copies and corrupts the CSV files, under 1 s in release; run by name in .ci/run"]
+fn partial_or_malformed_tass_files_are_one_line_typed_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = tass_dir();
     for f in [
         "tass17_constants.csv",
         "tass17_satellites.csv",
@@ -450,16 +466,27 @@ impl naff_titan::ode::OdeSystem for DrivenDirect<'_> {
 }
 
 #[test]
-fn abm_with_grid_cursor_matches_abm_with_direct_evaluation() {
+fn compact_abm_with_grid_cursor_matches_abm_with_direct_evaluation() {
+    check_abm_with_grid_cursor(&compact::compact());
+}
+
+#[test]
+#[ignore = "needs ../shared/data/tass17 (TASS1.7 series); 3000 ABM steps with direct evaluation, under 1 s in release; run by name in .ci/run"]
+fn tass_abm_with_grid_cursor_matches_abm_with_direct_evaluation() {
+    check_abm_with_grid_cursor(&tass_titan());
+}
+
+/// The ABM driven through a `GridCursor` against the same ABM evaluating `eph`
+/// directly at every call.
+fn check_abm_with_grid_cursor(eph: &SeriesEphemeris) {
     use naff_titan::ode::{Abm, AbmOptions};
-    let eph = tass_titan().unwrap_or_else(compact::compact);
     let (t0, h) = (-4500.0, 1.6e-4);
     let a_km = eph.reference_semi_major_axis_km();
     let fast = DrivenByOrbit {
-        cursor: GridCursor::new(&eph, t0, h).unwrap(),
+        cursor: GridCursor::new(eph, t0, h).unwrap(),
         a_km,
     };
-    let slow = DrivenDirect { eph: &eph, a_km };
+    let slow = DrivenDirect { eph, a_km };
     let mut abm_fast = Abm::new(fast, t0, &[0.1, 0.0], h, AbmOptions::default()).unwrap();
     let mut abm_slow = Abm::new(slow, t0, &[0.1, 0.0], h, AbmOptions::default()).unwrap();
     abm_fast.step_n(3000);
@@ -477,8 +504,9 @@ fn abm_with_grid_cursor_matches_abm_with_direct_evaluation() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data/tass17 (TASS1.7 series); 10^6 steps, checked against direct evaluation every 99 991, under 1 s in release; run by name in .ci/run"]
 fn tass_stepper_stays_exact_over_a_million_steps() {
-    let Some(eph) = tass_titan() else { return };
+    let eph = tass_titan();
     let (p, d) = stepper_vs_direct(&eph, -4500.0, 1.6e-4, 1_000_000, 99_991);
     println!(
         "tass stepper, 10^6 steps (1953 re-anchorings): max rel position {p:.2e}, distance {d:.2e}"
@@ -503,10 +531,13 @@ fn ephemerides_are_built_from_their_command_line_names() {
         from_spec("tass:/nonexistent/dir"),
         Err(EphemerisError::Io { .. })
     ));
-    if let Some(dir) = tass_dir() {
-        let e = from_spec(&format!("tass:{}", dir.display())).unwrap();
-        assert_eq!(e.name(), "tass");
-    }
+}
+
+#[test]
+#[ignore = "needs ../shared/data/tass17 (TASS1.7 series); loads the series, under 1 s in release; run by name in .ci/run"]
+fn tass_ephemeris_is_built_from_its_command_line_name() {
+    let e = naff_titan::ephemeris::from_spec(&format!("tass:{}", tass_dir().display())).unwrap();
+    assert_eq!(e.name(), "tass");
 }
 
 /// [`max_error_against_direct`] for the interpolated stepper of stride `stride`.
@@ -559,8 +590,9 @@ fn interpolated_compact_stepper_matches_direct_evaluation_to_1e13() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data/tass17 (TASS1.7 series); 3 × 40 000 interpolated steps against direct evaluation, under 1 s in release; run by name in .ci/run"]
 fn interpolated_tass_stepper_matches_direct_evaluation_to_1e13() {
-    let Some(eph) = tass_titan() else { return };
+    let eph = tass_titan();
     check_interpolation(&eph, 4);
 }
 

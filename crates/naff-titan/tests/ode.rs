@@ -225,3 +225,63 @@ fn bad_setups_are_typed_errors() {
         Err(OdeError::UnsupportedOrder { order: 40, .. })
     ));
 }
+
+/// `Abm::step_fused` compiled with AVX2/FMA (as the rotation run's hot loop uses it)
+/// against its portable twin `Abm::step`: both follow the exact solution of the
+/// oscillator over 100 periods, they differ by rounding only, and the compiled kernel
+/// gives the same bits as `step_fused` without the target features (`f64::mul_add` is
+/// correctly rounded on both). Compared only on CPUs with AVX2 and FMA.
+#[test]
+fn fused_step_matches_portable_step() {
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn step_n_fused_avx2_fma(abm: &mut Abm<Oscillator>, n: u64) {
+        for _ in 0..n {
+            abm.step_fused();
+        }
+    }
+    let h = std::f64::consts::TAU / 200.0;
+    let new = || {
+        Abm::new(
+            Oscillator { omega: 1.0 },
+            0.0,
+            &[1.0, 0.0],
+            h,
+            AbmOptions::default(),
+        )
+        .unwrap()
+    };
+    let steps = 20_000 - new().step_count();
+    let mut portable = new();
+    portable.step_n(steps);
+    let mut fused = new();
+    for _ in 0..steps {
+        fused.step_fused();
+    }
+    let t = portable.time();
+    let exact = [t.cos(), -t.sin()];
+    let error = |y: &[f64]| (y[0] - exact[0]).abs().max((y[1] - exact[1]).abs());
+    let (e_portable, e_fused) = (error(portable.state()), error(fused.state()));
+    let apart = (portable.state()[0] - fused.state()[0])
+        .abs()
+        .max((portable.state()[1] - fused.state()[1]).abs());
+    println!(
+        "100 periods: portable error {e_portable:.2e}, fused {e_fused:.2e}, apart {apart:.2e}"
+    );
+    assert!(
+        e_portable < 1e-12 && e_fused < 1e-12,
+        "{e_portable:e} {e_fused:e}"
+    );
+    assert!(apart < 1e-13, "{apart:e}");
+    if !naff_titan::simd::avx2_fma_detected() {
+        println!("note: this CPU lacks AVX2/FMA; the compiled fused step is not compared");
+        return;
+    }
+    #[cfg(target_arch = "x86_64")]
+    {
+        let mut compiled = new();
+        // SAFETY: the CPU supports AVX2 and FMA (checked above).
+        unsafe { step_n_fused_avx2_fma(&mut compiled, steps) };
+        assert_eq!(compiled.state(), fused.state());
+    }
+}

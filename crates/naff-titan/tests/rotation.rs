@@ -1,6 +1,6 @@
 //! The rotation model of Noyelles, Lemaître & Vienne (2008), Sect. 2 and 4.1: Hamilton's
 //! equations against finite differences of H, the body-frame direction against the
-//! literal product of eq. (passage), the Jacobi integral on a circular orbit, the
+//! literal product of eq. (26) [equ:passage], the Jacobi integral on a circular orbit, the
 //! free-libration frequencies of the non-averaged problem, and short runs.
 
 use naff_titan::constants::{HamiltonianCoefficients, SatelliteParameters};
@@ -188,7 +188,7 @@ fn apply(m: [[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
     std::array::from_fn(|i| m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2])
 }
 
-/// Saturn's body-frame direction equals the literal five rotations of eq. (passage)
+/// Saturn's body-frame direction equals the literal five rotations of eq. (26) [equ:passage]
 /// with the Andoyer angles recovered from the state (l = −q, h = −r, g = p − l − h).
 #[test]
 fn body_direction_matches_literal_passage() {
@@ -242,7 +242,7 @@ fn cassini_guess(m: &RotationModel, orbit: &OrbitState, t: f64) -> [f64; 6] {
     ]
 }
 
-/// Free librations of the paper's averaged theory, Table "frek": ω_u, ω_v, ω_w (rad/yr).
+/// Free librations of the paper's averaged theory, Table 6 [tab:frek]: ω_u, ω_v, ω_w (rad/yr).
 const AVERAGED_FREQUENCIES: [f64; 3] = [2.999_838_324_4, 3.754_149_215_7e-2, 2.049_149_935_0e-2];
 
 /// On the circular orbit with a fixed node, the Cassini state σ = ρ = 0, P = 1, K = I,
@@ -439,7 +439,7 @@ fn full_span_on_the_circular_orbit() {
     }
 }
 
-/// Table "Initial conditions" with K0 from eq. (hs) and from the printed eq. (kzero).
+/// Table 8 [tab:condini1] ("Initial conditions") with K0 from eq. (38) [equ:hs] and from the printed eq. (55) [equ:kzero].
 #[test]
 fn initial_conditions_follow_the_table() {
     let c = coefficients();
@@ -593,30 +593,37 @@ fn system_fast_path_matches_direct_vector_field() {
     }
 }
 
-fn tass_dir() -> Option<std::path::PathBuf> {
+/// The TASS1.7 data folder; the test that needs it is `#[ignore]`d and panics when run
+/// without it.
+fn tass_dir() -> std::path::PathBuf {
     let dir = std::path::PathBuf::from(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../../shared/data/tass17"
     ));
-    dir.join("tass17_terms.csv").exists().then_some(dir)
+    assert!(
+        dir.join("tass17_terms.csv").exists(),
+        "this test needs the TASS1.7 series in {} (tass17_terms.csv not found)",
+        dir.display()
+    );
+    dir
 }
 
-/// Sect. 4.2 of the paper on `compact` and (when the data folder exists) `tass`: the
+/// Sect. 4.2 of the paper on `compact` and `tass`: the
 /// free periods, the constant term of K and its −Φ6 term, reported next to the paper's
 /// numerical values (which came from TASS1.6 and the printed formulas). Loose checks:
 /// periods within 0.5%, K terms within 2%.
 #[test]
-#[ignore = "two full 9059.6-year runs, compact and tass (~25 s here, more on a loaded machine)"]
+#[ignore = "needs ../shared/data/tass17 (TASS1.7 series); two full 9059.6-year runs, compact and tass, ~60 s in release on a loaded 2-core machine; run by name in .ci/run"]
 fn full_span_against_the_paper() {
     use naff_titan::ephemeris::{compact, tass::TassTheory};
     let paper_periods = [2.09773, 167.49723, 306.33602];
     let (paper_k0, paper_k_phi6) = (1.254_811_64e-2, 6.846_579_9e-3);
     let phi6_rad_per_year = 0.008_931_239_595_3; // TASS1.7 ζ term 2 (compact table)
     let m = model(ModelVariants::default());
-    let mut ephemerides: Vec<Box<dyn Ephemeris>> = vec![Box::new(compact::compact())];
-    if let Some(dir) = tass_dir() {
-        ephemerides.push(Box::new(TassTheory::load(dir).unwrap().titan().unwrap()));
-    }
+    let ephemerides: Vec<Box<dyn Ephemeris>> = vec![
+        Box::new(compact::compact()),
+        Box::new(TassTheory::load(tass_dir()).unwrap().titan().unwrap()),
+    ];
     for eph in &ephemerides {
         let settings = RunSettings::default();
         let source =
@@ -744,4 +751,51 @@ fn printed_variants_change_the_run_only_where_they_should() {
     assert!((distance[7] - reference[7]).abs() > 1e-7);
     assert!(free != reference);
     assert!((free[7] - reference[7]).abs() < 1e-9);
+}
+
+/// The run's AVX2/FMA loop (`run::step_n_avx2_fma`: `Abm::step_fused` and the fused
+/// vector field compiled with those features) against its portable twin
+/// (`run::step_n_portable`) on the compact orbit from the run's initial conditions: the
+/// two differ by rounding only, and the compiled loop gives the same bits as the fused
+/// step without the target features. Compared only on CPUs with AVX2 and FMA.
+#[test]
+fn avx2_fma_run_loop_matches_portable_loop() {
+    use naff_titan::ode::{Abm, AbmOptions};
+    if !naff_titan::simd::avx2_fma_detected() {
+        println!("note: this CPU lacks AVX2/FMA; the run's fused loop is not compared");
+        return;
+    }
+    let m = model(ModelVariants::default());
+    let eph = naff_titan::ephemeris::compact::compact();
+    let settings = RunSettings::default();
+    let (t0, h) = (settings.start_years, settings.step_years);
+    let new = || {
+        let mut system = RotationSystem::new(m, GridOrbit::new(&eph, t0, h).unwrap());
+        let orbit0 = system.orbit(t0);
+        let initial = run::initial_conditions(m.coefficients(), &orbit0, &settings.initial);
+        let y0 = m.to_vector(t0, &initial.state);
+        Abm::new(system, t0, &y0, h, AbmOptions::default()).unwrap()
+    };
+    let steps = 20_000;
+    let mut portable = new();
+    run::step_n_portable(&mut portable, steps);
+    let mut fused = new();
+    for _ in 0..steps {
+        fused.step_fused();
+    }
+    #[cfg(target_arch = "x86_64")]
+    {
+        let mut compiled = new();
+        // SAFETY: the CPU supports AVX2 and FMA (checked above).
+        unsafe { run::step_n_avx2_fma(&mut compiled, steps) };
+        assert_eq!(compiled.state(), fused.state());
+    }
+    let mut worst: f64 = 0.0;
+    for (i, (a, b)) in portable.state().iter().zip(fused.state()).enumerate() {
+        // The angle p − nt and the momenta are O(1), ξq and ηq O(1e-3).
+        let scale = if i >= 4 { 1e-3 } else { 1.0 };
+        worst = worst.max((a - b).abs() / scale);
+    }
+    println!("{steps} steps: fused − portable ≤ {worst:.2e} (scaled)");
+    assert!(worst < 1e-14, "{worst:e}");
 }

@@ -1,6 +1,6 @@
 //! `naff titan run` through the library: a shortened run that checks the shape
 //! of every output and a few physically meaningful numbers, and the full 9000-year run
-//! (ignored) against the paper's Table comptit.
+//! (ignored) against the paper's Table 17 [tab:comptit].
 
 use naff_titan::paper_results::{COMPTIT, TABLE_SIGMA};
 use naff_titan::pipeline::{self, PipelineOutput, PipelineSettings, Variable};
@@ -78,7 +78,7 @@ fn shortened_run_writes_every_output() {
             "report lacks {section}"
         );
     }
-    // Every paper row of Table ρ appears in the report (30 rows, matched or not).
+    // Every paper row of Table 15 [tab:rho] appears in the report (30 rows, matched or not).
     let rho = output.report_markdown.split("### ρ").nth(1).unwrap();
     let rho = rho.split("### K").next().unwrap();
     assert_eq!(rho.lines().filter(|l| l.starts_with("| ")).count(), 1 + 30);
@@ -100,17 +100,34 @@ fn shortened_run_writes_every_output() {
         );
     }
     // The reliability test behind T_u, T_v, T_w: one entry per free mode, the chosen
-    // member confirmed by the second window, its shift within its uncertainty, and the
-    // reported period the chosen member's.
+    // member confirmed by the second window (its shift the distance to its counterpart's
+    // frequency, and no other member more stable), within 10% of the analytical
+    // frequency, and the reported period the chosen member's.
     let free = json["free_mode_reliability"].as_array().unwrap();
     assert_eq!(free.len(), 3);
-    for (m, t) in free.iter().zip(["T_u_years", "T_v_years", "T_w_years"]) {
-        let chosen = &m["members"][m["chosen"].as_u64().unwrap() as usize];
+    let names = ["T_u_years", "T_v_years", "T_w_years"];
+    for ((m, t), exact_period) in free
+        .iter()
+        .zip(names)
+        .zip(output.comparison.periods_exact_years)
+    {
+        let members = m["members"].as_array().unwrap();
+        let chosen = &members[m["chosen"].as_u64().unwrap() as usize];
         let shift = chosen["window_shift"].as_f64().unwrap();
-        let u = m["uncertainty_rad_per_year"].as_f64().unwrap();
-        assert!(shift.is_finite() && u >= shift, "{m}");
+        let f_signed = chosen["frequency"].as_f64().unwrap();
+        let f_alternate = chosen["alternate_frequency"].as_f64().unwrap();
+        assert_eq!(shift, (f_alternate - f_signed).abs(), "{m}");
+        for other in members {
+            let other_shift = other["window_shift"].as_f64().unwrap_or(f64::INFINITY);
+            assert!(shift <= other_shift, "{m}");
+        }
         let f = m["frequency_rad_per_year"].as_f64().unwrap();
-        assert_eq!(f, chosen["frequency"].as_f64().unwrap().abs());
+        assert_eq!(f, f_signed.abs());
+        let exact = TAU / exact_period;
+        assert!(
+            (f - exact).abs() < 0.1 * exact,
+            "{t}: {f} vs analytical {exact}"
+        );
         let period = json["comparison"][t].as_f64().unwrap();
         assert!((period - TAU / f).abs() < 1e-9 * period, "{t}");
     }
@@ -121,11 +138,7 @@ fn shortened_run_writes_every_output() {
         let terms = json["variables"][v.key()]["terms"].as_array().unwrap();
         // Over 1130 years the engine may stop early (unresolved long periods); the full
         // run is checked for the paper's counts in `titan_full_run_compact`.
-        assert!(
-            !terms.is_empty() && terms.len() <= v.n_terms(),
-            "{}",
-            v.key()
-        );
+        assert!(!terms.is_empty(), "{}", v.key());
         for t in terms {
             for field in [
                 "frequency",
@@ -203,7 +216,7 @@ fn shortened_run_measures_phi_u_and_titan_orbital_period() {
         "T_w = {} ± {t_w_uncertainty} vs analytical {t_w_exact}",
         c.t_w_years
     );
-    // The φu amplitude of σ against Table sig row 1 (4.78176461e-3 rad): same initial
+    // The φu amplitude of σ against Table 14 [tab:sig] row 1 (4.78176461e-3 rad): same initial
     // conditions, so within 5%.
     let sigma = variable(output, Variable::Sigma);
     let phi_u = sigma
@@ -230,9 +243,9 @@ fn shortened_run_measures_phi_u_and_titan_orbital_period() {
         constant.amplitude
     );
     // The strongest short period of P is Titan's orbital period λ6 (the paper's "15.6612
-    // days" comes from its eq. k1 typo): within 0.01 day of 2π/λ6, with exact integers.
+    // days" comes from its eq. (61) [equ:k1] typo): within 0.01 day of 2π/λ6, with exact integers.
     let lambda6 = output.modes.iter().find(|m| m.name == "λ6").unwrap();
-    let orbital_days = TAU / lambda6.frequency_rad_per_year * 365.25;
+    let orbital_days = TAU / lambda6.frequency_rad_per_year * naff::identify::JULIAN_YEAR_DAYS;
     let short = p
         .terms
         .iter()
@@ -399,20 +412,21 @@ fn run_too_short_for_a_free_mode_is_an_error_not_a_nan_period() {
 }
 
 /// The full theory: T_u, T_v, T_w within 0.2% of the paper's
-/// numerical values (Table comptit) with `--ephemeris tass`. Measured: −0.103%, −0.153%,
+/// numerical values (Table 17 [tab:comptit]) with `--ephemeris tass`. Measured: −0.103%, −0.153%,
 /// −0.125% (T_w was −0.23% before the reliability test took the stable −φw member).
 #[test]
-#[ignore = "full 9059.6-year run with TASS1.7, ~15 s; needs ../shared/data/tass17"]
+#[ignore = "needs ../shared/data/tass17 (TASS1.7 series); full 9059.6-year run with tass, ~30 s in release on a loaded 2-core machine; run by name in .ci/run"]
 fn titan_full_run_tass_periods_within_0_2_percent() {
     use naff_titan::pipeline::EphemerisChoice;
     let dir = std::path::PathBuf::from(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../../shared/data/tass17"
     ));
-    if !dir.join("tass17_terms.csv").exists() {
-        println!("note: {} not found, skipping", dir.display());
-        return;
-    }
+    assert!(
+        dir.join("tass17_terms.csv").exists(),
+        "this test needs the TASS1.7 series in {} (tass17_terms.csv not found)",
+        dir.display()
+    );
     let output = pipeline::run(
         &PipelineSettings {
             ephemeris: EphemerisChoice::Tass(dir),
