@@ -608,83 +608,87 @@ fn tass_dir() -> std::path::PathBuf {
     dir
 }
 
-/// Sect. 4.2 of the paper on `compact` and `tass`: the
-/// free periods, the constant term of K and its −Φ6 term, reported next to the paper's
-/// numerical values (which came from TASS1.6 and the printed formulas). Loose checks:
-/// periods within 0.5%, K terms within 2%.
+/// Sect. 4.2 of the paper on `compact`: see [`check_full_span_against_the_paper`].
 #[test]
-#[ignore = "needs ../shared/data/tass17 (TASS1.7 series); two full 9059.6-year runs, compact and tass, ~60 s in release on a loaded 2-core machine; run by name in .ci/run"]
-fn full_span_against_the_paper() {
-    use naff_titan::ephemeris::{compact, tass::TassTheory};
+#[ignore = "the full 9059.6-year run with compact, ~30 s in release on a loaded 2-core machine; run by name in .ci/run"]
+fn full_span_against_the_paper_compact() {
+    check_full_span_against_the_paper(&naff_titan::ephemeris::compact::compact());
+}
+
+/// Sect. 4.2 of the paper on `tass`: see [`check_full_span_against_the_paper`].
+#[test]
+#[ignore = "needs ../shared/data/tass17 (TASS1.7 series); the full 9059.6-year run with tass, ~30 s in release on a loaded 2-core machine; run by name in .ci/run"]
+fn full_span_against_the_paper_tass() {
+    use naff_titan::ephemeris::tass::TassTheory;
+    check_full_span_against_the_paper(&TassTheory::load(tass_dir()).unwrap().titan().unwrap());
+}
+
+/// Sect. 4.2 of the paper on `eph`: the free periods, the constant term of K and its
+/// −Φ6 term, reported next to the paper's numerical values (which came from TASS1.6 and
+/// the printed formulas). Loose checks: periods within 0.5%, K terms within 2%.
+fn check_full_span_against_the_paper(eph: &dyn Ephemeris) {
     let paper_periods = [2.09773, 167.49723, 306.33602];
     let (paper_k0, paper_k_phi6) = (1.254_811_64e-2, 6.846_579_9e-3);
     let phi6_rad_per_year = 0.008_931_239_595_3; // TASS1.7 ζ term 2 (compact table)
     let m = model(ModelVariants::default());
-    let ephemerides: Vec<Box<dyn Ephemeris>> = vec![
-        Box::new(compact::compact()),
-        Box::new(TassTheory::load(tass_dir()).unwrap().titan().unwrap()),
+    let settings = RunSettings::default();
+    let source = GridOrbit::new(eph, settings.start_years, settings.step_years).unwrap();
+    let out = run::integrate(m, source, &settings, &mut |_| {}).unwrap();
+    let s = out.series(864).unwrap();
+    let engine = naff::Naff::builder()
+        .max_terms(20)
+        .build(s.samples.len())
+        .unwrap();
+    let real = |c| s.real_series(c).unwrap();
+    let wobble = s.wobble_series().unwrap();
+    let targets = paper_periods.map(|p| 2.0 * PI / p);
+    let found = [
+        nearest_frequency(&engine.decompose(&real(Column::Sigma)).unwrap(), targets[0]),
+        nearest_frequency(&engine.decompose(&real(Column::Rho)).unwrap(), targets[1]),
+        nearest_frequency(&engine.decompose(&wobble).unwrap(), targets[2]),
     ];
-    for eph in &ephemerides {
-        let settings = RunSettings::default();
-        let source =
-            GridOrbit::new(eph.as_ref(), settings.start_years, settings.step_years).unwrap();
-        let out = run::integrate(m, source, &settings, &mut |_| {}).unwrap();
-        let s = out.series(864).unwrap();
-        let engine = naff::Naff::builder()
-            .max_terms(20)
-            .build(s.samples.len())
-            .unwrap();
-        let real = |c| s.real_series(c).unwrap();
-        let wobble = s.wobble_series().unwrap();
-        let targets = paper_periods.map(|p| 2.0 * PI / p);
-        let found = [
-            nearest_frequency(&engine.decompose(&real(Column::Sigma)).unwrap(), targets[0]),
-            nearest_frequency(&engine.decompose(&real(Column::Rho)).unwrap(), targets[1]),
-            nearest_frequency(&engine.decompose(&wobble).unwrap(), targets[2]),
-        ];
-        let k = engine.decompose(&real(Column::K)).unwrap();
-        let constant = k
-            .terms
-            .iter()
-            .find(|t| t.frequency.abs() < 1e-5)
-            .map(|t| t.amplitude * t.phase.cos())
-            .unwrap_or(f64::NAN);
-        let phi6 = k
-            .terms
-            .iter()
-            .min_by(|a, b| {
-                (a.frequency.abs() - phi6_rad_per_year)
-                    .abs()
-                    .total_cmp(&(b.frequency.abs() - phi6_rad_per_year).abs())
-            })
-            .unwrap();
+    let k = engine.decompose(&real(Column::K)).unwrap();
+    let constant = k
+        .terms
+        .iter()
+        .find(|t| t.frequency.abs() < 1e-5)
+        .map(|t| t.amplitude * t.phase.cos())
+        .unwrap_or(f64::NAN);
+    let phi6 = k
+        .terms
+        .iter()
+        .min_by(|a, b| {
+            (a.frequency.abs() - phi6_rad_per_year)
+                .abs()
+                .total_cmp(&(b.frequency.abs() - phi6_rad_per_year).abs())
+        })
+        .unwrap();
+    println!(
+        "{}: {} steps in {:.1} s ({:.0} ns/step); K0 = {:.10e} rad",
+        out.ephemeris,
+        out.steps,
+        out.elapsed_seconds,
+        out.elapsed_seconds * 1e9 / out.steps as f64,
+        out.initial.k0_rad
+    );
+    for (i, name) in ["u", "v", "w"].iter().enumerate() {
+        let period = 2.0 * PI / found[i];
         println!(
-            "{}: {} steps in {:.1} s ({:.0} ns/step); K0 = {:.10e} rad",
-            out.ephemeris,
-            out.steps,
-            out.elapsed_seconds,
-            out.elapsed_seconds * 1e9 / out.steps as f64,
-            out.initial.k0_rad
+            "  T_{name} = {period:.5} yr (paper {}, {:+.3e} relative)",
+            paper_periods[i],
+            period / paper_periods[i] - 1.0
         );
-        for (i, name) in ["u", "v", "w"].iter().enumerate() {
-            let period = 2.0 * PI / found[i];
-            println!(
-                "  T_{name} = {period:.5} yr (paper {}, {:+.3e} relative)",
-                paper_periods[i],
-                period / paper_periods[i] - 1.0
-            );
-            assert!((period / paper_periods[i] - 1.0).abs() < 5e-3);
-        }
-        println!(
-            "  K constant = {constant:.8e} rad (paper {paper_k0:e}, {:+.3e}); K at |ν| = {:.7} rad/yr: {:.7e} rad (paper {paper_k_phi6:e}, {:+.3e})",
-            constant / paper_k0 - 1.0,
-            phi6.frequency.abs(),
-            phi6.amplitude,
-            phi6.amplitude / paper_k_phi6 - 1.0
-        );
-        assert!((constant / paper_k0 - 1.0).abs() < 2e-2);
-        assert!((phi6.amplitude / paper_k_phi6 - 1.0).abs() < 2e-2);
+        assert!((period / paper_periods[i] - 1.0).abs() < 5e-3);
     }
+    println!(
+        "  K constant = {constant:.8e} rad (paper {paper_k0:e}, {:+.3e}); K at |ν| = {:.7} rad/yr: {:.7e} rad (paper {paper_k_phi6:e}, {:+.3e})",
+        constant / paper_k0 - 1.0,
+        phi6.frequency.abs(),
+        phi6.amplitude,
+        phi6.amplitude / paper_k_phi6 - 1.0
+    );
+    assert!((constant / paper_k0 - 1.0).abs() < 2e-2);
+    assert!((phi6.amplitude / paper_k_phi6 - 1.0).abs() < 2e-2);
 }
 
 /// A backward run (negative step) samples at t0 − k·D·|h| and stays near the Cassini
