@@ -1,12 +1,12 @@
 //! Physical and dynamical parameters, and the coefficients of the Hamiltonian built from
 //! them. This is the one place where the paper's numbers live.
 //!
-//! * [`SatelliteParameters`]: Table 1 [tab:data] ("Physical and dynamical parameters") of
+//! * [`SatelliteParameters`]: Table 1 \[tab:data\] ("Physical and dynamical parameters") of
 //!   Noyelles, Lemaître & Vienne (2008), with [`SatelliteParameters::titan_2008`], and a
 //!   TOML loader ([`SatelliteParameters::from_toml_str`], [`SatelliteParameters::from_toml_file`])
 //!   so that another synchronous satellite can be run with its own numbers.
-//! * [`HamiltonianCoefficients`]: Table 2 [tab:coef] ("Values used in the Hamiltonian"),
-//!   computed from the parameters by eqs. (13) [equ:d0], (8) [equ:gamma1], (9) [equ:gamma2], (17) [equ:delta1], (18) [equ:delta2],
+//! * [`HamiltonianCoefficients`]: Table 2 \[tab:coef\] ("Values used in the Hamiltonian"),
+//!   computed from the parameters by eqs. (13) \[equ:d0\], (8) \[equ:gamma1\], (9) \[equ:gamma2\], (17) \[equ:delta1\], (18) \[equ:delta2\],
 //!   (deltas) and the definition n*² = GM/d0³.
 //!
 //! # Kepler's third law: which masses
@@ -45,9 +45,9 @@ pub enum ParametersError {
 
 /// Physical and dynamical parameters of a synchronous satellite of an oblate planet.
 ///
-/// The fields are those of the paper's Table 1 [tab:data] ("Physical and dynamical
+/// The fields are those of the paper's Table 1 \[tab:data\] ("Physical and dynamical
 /// parameters"), plus the node rate Ω̇ of the orbit (zero for Titan, Sect. 3.1), which
-/// enters eq. (33) [equ:dhsdr2]. In TOML every field is spelled as here; `name` and
+/// enters eq. (33) \[equ:dhsdr2\]. In TOML every field is spelled as here; `name` and
 /// `node_rate_rad_per_year` are optional (by default, `"unnamed"` and 0), unknown keys are
 /// rejected. See `fixtures/titan/titan_2008.toml`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -58,7 +58,7 @@ pub struct SatelliteParameters {
     pub name: String,
     /// Mean orbital motion n, rad/yr (Titan: TASS1.6).
     pub mean_motion_rad_per_year: f64,
-    /// Mean orbital eccentricity e (Titan: TASS1.6). Only enters d0 (eq. (13) [equ:d0]); the
+    /// Mean orbital eccentricity e (Titan: TASS1.6). Only enters d0 (eq. (13) \[equ:d0\]); the
     /// analytical theory of Sect. 3 otherwise assumes a circular orbit.
     pub eccentricity: f64,
     /// γ = sin(I/2), I the orbital inclination on the planet's equator (Titan: TASS1.6).
@@ -80,7 +80,7 @@ pub struct SatelliteParameters {
     /// The normalised polar moment of inertia C/(MR²) (Titan: 0.31, an assumption of the
     /// paper; Sect. 5.3 also tries 0.35).
     pub c_over_mr2: f64,
-    /// The orbit's mean node rate Ω̇, rad/yr (eq. (33) [equ:dhsdr2]). By default, 0 (Titan).
+    /// The orbit's mean node rate Ω̇, rad/yr (eq. (33) \[equ:dhsdr2\]). By default, 0 (Titan).
     #[serde(default)]
     pub node_rate_rad_per_year: f64,
 }
@@ -90,7 +90,7 @@ fn default_name() -> String {
 }
 
 impl SatelliteParameters {
-    /// Titan, as in Table 1 [tab:data] ("Physical and dynamical parameters") of the paper,
+    /// Titan, as in Table 1 \[tab:data\] ("Physical and dynamical parameters") of the paper,
     /// with C/MR² = 0.31 and Ω̇ = 0.
     pub fn titan_2008() -> Self {
         Self {
@@ -122,7 +122,7 @@ impl SatelliteParameters {
         }
     }
 
-    /// The same parameters with another C/(MR²) (e.g. 0.35 for Table 18 [tab:frekdr]).
+    /// The same parameters with another C/(MR²) (e.g. 0.35 for Table 18 \[tab:frekdr\]).
     pub fn with_c_over_mr2(mut self, c_over_mr2: f64) -> Self {
         self.c_over_mr2 = c_over_mr2;
         self
@@ -242,32 +242,32 @@ impl SatelliteParameters {
 /// Which gravitational parameter μ enters Kepler's third law n² a³ = μ and n*² = μ/d0³.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum KeplerMass {
-    /// μ = G(M_S + M): reproduces the paper's d0 and δs (Table 2 [tab:coef]). The default.
+    /// μ = G(M_S + M): reproduces the paper's d0 and δs (Table 2 \[tab:coef\]). The default.
     #[default]
     PlanetPlusSatellite,
     /// μ = GM_S: gives d0 7.9e-5 relative too small; kept to show it is not the paper's.
     PlanetOnly,
 }
 
-/// The coefficients of the Hamiltonian (eq. (21) [equ:hamilton]), Table 2 [tab:coef]
+/// The coefficients of the Hamiltonian (eq. (21) \[equ:hamilton\]), Table 2 \[tab:coef\]
 /// ("Values used in the Hamiltonian").
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct HamiltonianCoefficients {
     /// Mean motion n, rad/yr (copied from the parameters, for the Hamiltonian's scale).
     pub n_rad_per_year: f64,
-    /// Mean distance d0 = a (1 + e²/2), km (eq. (13) [equ:d0], Brouwer & Clemence).
+    /// Mean distance d0 = a (1 + e²/2), km (eq. (13) \[equ:d0\], Brouwer & Clemence).
     pub d0_km: f64,
     /// n* = sqrt(μ/d0³), rad/yr (Sect. 2.3).
     pub n_star_rad_per_year: f64,
-    /// γ1 = (2C − A − B)/(2C) = J2 MR²/C (eq. (8) [equ:gamma1]).
+    /// γ1 = (2C − A − B)/(2C) = J2 MR²/C (eq. (8) \[equ:gamma1\]).
     pub gamma1: f64,
-    /// γ2 = (B − A)/(2C) = 2 C22 MR²/C (eq. (9) [equ:gamma2]).
+    /// γ2 = (B − A)/(2C) = 2 C22 MR²/C (eq. (9) \[equ:gamma2\]).
     pub gamma2: f64,
-    /// δ1 = −3/2 (n*/n)² γ1 (eq. (17) [equ:delta1]).
+    /// δ1 = −3/2 (n*/n)² γ1 (eq. (17) \[equ:delta1\]).
     pub delta1: f64,
-    /// δ2 = −3/2 (n*/n)² γ2 (eq. (18) [equ:delta2]).
+    /// δ2 = −3/2 (n*/n)² γ2 (eq. (18) \[equ:delta2\]).
     pub delta2: f64,
-    /// δs = 5/2 J2_S (R_S/d0)² (eq. (20) [equ:deltas]).
+    /// δs = 5/2 J2_S (R_S/d0)² (eq. (20) \[equ:deltas\]).
     pub delta_s: f64,
 }
 
@@ -317,7 +317,7 @@ impl HamiltonianCoefficients {
         })
     }
 
-    /// The rows of Table 2 [tab:coef] ("Values used in the Hamiltonian"), in its order:
+    /// The rows of Table 2 \[tab:coef\] ("Values used in the Hamiltonian"), in its order:
     /// d0 (km), n* (rad/yr), γ1, γ2, δ1, δ2, δs (printed values:
     /// [`crate::analytic::paper_tables::TABLE_COEF`]).
     pub fn table_coef_values(&self) -> [f64; 7] {
@@ -342,7 +342,7 @@ mod tests {
         ((a - b) / b).abs()
     }
 
-    /// Every value of Table 2 [tab:coef], to half a unit of its last printed digit.
+    /// Every value of Table 2 \[tab:coef\], to half a unit of its last printed digit.
     #[test]
     fn titan_coefficients_reproduce_table_coef() {
         let c = HamiltonianCoefficients::new(&SatelliteParameters::titan_2008()).unwrap();

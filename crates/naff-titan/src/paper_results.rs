@@ -2,7 +2,7 @@
 //! A&A 478, 959), as `const` data: the comparison values of `naff titan run`'s report.
 //! They are never fed back as results.
 //!
-//! Amplitudes carry the table's scale factor already applied (Table 12 [tab:R] prints
+//! Amplitudes carry the table's scale factor already applied (Table 12 \[tab:R\] prints
 //! "Amp. ×10⁵", so 9.17912502 is stored as 9.17912502e-5). Periods are in years, or in
 //! days where the paper prints days ([`PaperTerm::period_in_days`]). Labels use the
 //! notation of [`naff::identify::Combination::parse`]; the paper's "unknown" is kept.
@@ -27,7 +27,7 @@ pub struct PaperTerm {
     pub number: u32,
     /// Amplitude, scale factor applied.
     pub amplitude: f64,
-    /// Phase, degrees, at J1980 (Table 9 [tab:Ptits1]: at the start of the analysis).
+    /// Phase, degrees, at J1980 (Table 9 \[tab:Ptits1\]: at the start of the analysis).
     pub phase_deg: f64,
     /// Period, years (or days when `period_in_days`).
     pub period: f64,
@@ -58,7 +58,7 @@ pub struct PaperTable {
 
 impl PaperTable {
     /// How the report cites the table: its printed number and LaTeX label, e.g.
-    /// "Table 12 [tab:R]" or "Table 9 [tab:Ptits1] (h1)".
+    /// "Table 12 \[tab:R\]" or "Table 9 \[tab:Ptits1\] (h1)".
     pub fn citation(&self) -> String {
         match self.key.split_once(' ') {
             Some((label, half)) => format!("Table {} [{label}] {half}", self.number),
@@ -115,7 +115,7 @@ const fn d(
     }
 }
 
-/// Table 9 [tab:Ptits1], "Decomposition of the solution for P with the two timesteps",
+/// Table 9 \[tab:Ptits1\], "Decomposition of the solution for P with the two timesteps",
 /// left half: h1 = 49.55712 days (848 steps). Phases at the start of the analysis
 /// (4499.99344 yr before J1980). Term 3 is aliased (T printed 1.25952 y).
 pub const PTITS1_H1: PaperTable = PaperTable {
@@ -131,7 +131,7 @@ pub const PTITS1_H1: PaperTable = PaperTable {
     ],
 };
 
-/// Table 9 [tab:Ptits1], right half: h2 = 50.49216 days (864 steps). Term 3 aliased to
+/// Table 9 \[tab:Ptits1\], right half: h2 = 50.49216 days (864 steps). Term 3 aliased to
 /// 0.83097 y.
 pub const PTITS1_H2: PaperTable = PaperTable {
     key: "tab:Ptits1 (h2)",
@@ -146,7 +146,7 @@ pub const PTITS1_H2: PaperTable = PaperTable {
     ],
 };
 
-/// Table 11 [tab:P], "Quasiperiodic decomposition of the variable P" (cosine, J1980).
+/// Table 11 \[tab:P\], "Quasiperiodic decomposition of the variable P" (cosine, J1980).
 pub const TABLE_P: PaperTable = PaperTable {
     key: "tab:P",
     number: 11,
@@ -160,7 +160,7 @@ pub const TABLE_P: PaperTable = PaperTable {
     ],
 };
 
-/// Table 12 [tab:R], "Quasiperiodic decomposition of the variable R" (cosine, Amp. ×10⁵).
+/// Table 12 \[tab:R\], "Quasiperiodic decomposition of the variable R" (cosine, Amp. ×10⁵).
 pub const TABLE_R: PaperTable = PaperTable {
     key: "tab:R",
     number: 12,
@@ -179,7 +179,7 @@ pub const TABLE_R: PaperTable = PaperTable {
     ],
 };
 
-/// Table 13 [tab:etaxi], "Quasiperiodic decomposition of the complex variable ηq + iξq"
+/// Table 13 \[tab:etaxi\], "Quasiperiodic decomposition of the complex variable ηq + iξq"
 /// (Amp. ×10⁴).
 pub const TABLE_ETAXI: PaperTable = PaperTable {
     key: "tab:etaxi",
@@ -197,7 +197,7 @@ pub const TABLE_ETAXI: PaperTable = PaperTable {
     ],
 };
 
-/// Table 14 [tab:sig], "Quasiperiodic decomposition of the variable σ" (sine, Amp. ×10³).
+/// Table 14 \[tab:sig\], "Quasiperiodic decomposition of the variable σ" (sine, Amp. ×10³).
 pub const TABLE_SIGMA: PaperTable = PaperTable {
     key: "tab:sig",
     number: 14,
@@ -217,7 +217,7 @@ pub const TABLE_SIGMA: PaperTable = PaperTable {
     ],
 };
 
-/// Table 15 [tab:rho], "Quasiperiodic decomposition of the variable ρ" (sine).
+/// Table 15 \[tab:rho\], "Quasiperiodic decomposition of the variable ρ" (sine).
 ///
 /// Paper typo kept as printed: rows 7 and 14 are both labelled φv − 3Φ6; row 14's
 /// period 61.71406 y is 2φv − 3Φ6 (2π/(2·0.0375145 + 3·0.0089312) = 61.707 y). The report
@@ -276,7 +276,7 @@ pub const TABLE_RHO: PaperTable = PaperTable {
     ],
 };
 
-/// Table 16 [tab:K], "Quasiperiodic decomposition of K" (cosine, Amp. ×10² rad).
+/// Table 16 \[tab:K\], "Quasiperiodic decomposition of K" (cosine, Amp. ×10² rad).
 pub const TABLE_K: PaperTable = PaperTable {
     key: "tab:K",
     number: 16,
@@ -292,7 +292,7 @@ pub const TABLE_K: PaperTable = PaperTable {
     ],
 };
 
-/// One row of Table 10 [tab:propmodes], "Proper modes of the system".
+/// One row of Table 10 \[tab:propmodes\], "Proper modes of the system".
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PaperMode {
     /// Name, e.g. `Φ6`.
@@ -317,7 +317,7 @@ const fn m(name: &'static str, f: f64, period: f64, days: bool, cause: &'static 
     }
 }
 
-/// Table 10 [tab:propmodes] (λ5…λ9 from Vienne & Duriez 1995; φu, φv, φw from the
+/// Table 10 \[tab:propmodes\] (λ5…λ9 from Vienne & Duriez 1995; φu, φv, φw from the
 /// paper's own numerical integration).
 pub const PROPER_MODES: [PaperMode; 13] = [
     m("λ5", 508.00932017, 4.52, true, "Rhea"),
@@ -335,7 +335,7 @@ pub const PROPER_MODES: [PaperMode; 13] = [
     m("φw", 0.0205, 306.3360, false, "√W"),
 ];
 
-/// Table 17 [tab:comptit] (C/MR² = 0.31) or Table 19 [tab:comptitdr] (0.35): "Comparison between our
+/// Table 17 \[tab:comptit\] (C/MR² = 0.31) or Table 19 \[tab:comptitdr\] (0.35): "Comparison between our
 /// analytical and numerical results".
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PaperComparison {
@@ -358,7 +358,7 @@ pub struct PaperComparison {
     pub mean_inclination_analytical_rad: f64,
 }
 
-/// Table 17 [tab:comptit] and the mean inclinations of Sect. 5.1 (1.12049e-2 analytical,
+/// Table 17 \[tab:comptit\] and the mean inclinations of Sect. 5.1 (1.12049e-2 analytical,
 /// 1.18985e-2 numerical).
 pub const COMPTIT: PaperComparison = PaperComparison {
     c_over_mr2: 0.31,
@@ -371,7 +371,7 @@ pub const COMPTIT: PaperComparison = PaperComparison {
     mean_inclination_analytical_rad: 1.12049e-2,
 };
 
-/// Table 19 [tab:comptitdr] (C/MR² = 0.35); the analytical periods are Table 18 [tab:frekdr].
+/// Table 19 \[tab:comptitdr\] (C/MR² = 0.35); the analytical periods are Table 18 \[tab:frekdr\].
 /// The printed analytical K* equals the 0.31 value (1.1204859e-2), which is the mean
 /// inclination, not K* for 0.35: kept as printed.
 pub const COMPTITDR: PaperComparison = PaperComparison {

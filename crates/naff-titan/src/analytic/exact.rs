@@ -2,16 +2,16 @@
 //! and the frequencies of the free librations as the eigenfrequencies of the linearised
 //! Hamiltonian flow (the eigenvalues ±iω of J·Hessian).
 //!
-//! The Hamiltonian is built from first principles, not from eq. (31) [equ:hamsimp]:
-//! * the free rotation T (eq. (6) [equ:Tando]) from A, B, C in Andoyer variables, with
-//!   A/C = 1 − γ1 − γ2 and B/C = 1 − γ1 + γ2 (eqs. (8) [equ:gamma1], (9) [equ:gamma2]), scaled by nC:
+//! The Hamiltonian is built from first principles, not from eq. (31) \[equ:hamsimp\]:
+//! * the free rotation T (eq. (6) \[equ:Tando\]) from A, B, C in Andoyer variables, with
+//!   A/C = 1 − γ1 − γ2 and B/C = 1 − γ1 + γ2 (eqs. (8) \[equ:gamma1\], (9) \[equ:gamma2\]), scaled by nC:
 //!   T = n P²/2 + n (4P − ξq² − ηq²)/8 [ξq² (γ1+γ2)/(1−γ1−γ2) + ηq² (γ1−γ2)/(1−γ1+γ2)].
-//!   (Eq. (7) [equ:Tandomod] prints the prefactor as n P (4 − ξq² − ηq²)/8; the two agree at P = 1
+//!   (Eq. (7) \[equ:Tandomod\] prints the prefactor as n P (4 − ξq² − ηq²)/8; the two agree at P = 1
 //!   and to second order in (ξq, ηq) for any P, so the Hessian is the same.)
-//! * the time-dependence terms −nP + Ω̇R of eq. (31) [equ:hamsimp];
-//! * the perturbation n(1 + δs)[δ1(x² + y²) + δ2(x² − y²)] of eq. (21) [equ:hamilton] at d = d0,
+//! * the time-dependence terms −nP + Ω̇R of eq. (31) \[equ:hamsimp\];
+//! * the perturbation n(1 + δs)[δ1(x² + y²) + δ2(x² − y²)] of eq. (21) \[equ:hamilton\] at d = d0,
 //!   with (x, y, z) Saturn's direction in the body frame from the five rotations of
-//!   eq. (26) [equ:passage], averaged over the mean longitude λ on a circular orbit of
+//!   eq. (26) \[equ:passage\], averaged over the mean longitude λ on a circular orbit of
 //!   inclination I (node at 0, which the average does not depend on). In the variables
 //!   of Sect. 3.1, R3(−l)R1(−J)R3(−g) = W R3(−(p − h)) with W = R3(−l)R1(−J)R3(l) the
 //!   rotation by −J about (ηq, ξq, 0)/|…|, written without l or J so that it is smooth
@@ -171,7 +171,7 @@ impl AveragedHamiltonian {
         self.kinetic(p, r, xi, eta) + self.potential(sigma, rho, xi, eta, p, cos_k, sin_k)
     }
 
-    /// Eq. (31) [equ:hamsimp] literally (wobble-free, ξq = ηq = 0), for checking [`Self::value`].
+    /// Eq. (31) \[equ:hamsimp\] literally (wobble-free, ξq = ηq = 0), for checking [`Self::value`].
     pub fn hamsimp(
         &self,
         orbit: &super::paper::OrbitCoefficients,

@@ -3,26 +3,26 @@
 //! Ω̇, and the frequencies of the three free librations around it.
 //!
 //! Two routes, side by side:
-//! * **paper formulas** ([`paper`]): Appendix A (a_i, b_i), eqs. (32) [equ:dhsdp2], (33) [equ:dhsdr2], (34) [equ:gd]
+//! * **paper formulas** ([`paper`]): Appendix A (a_i, b_i), eqs. (32) \[equ:dhsdp2\], (33) \[equ:dhsdr2\], (34) \[equ:gd\]
 //!   for the equilibrium, Appendix B (γ_xx, μ_xx), the untangling α, β, ζ_i, ψ_i and
-//!   eqs. (52) [equ:omegu]–(54) [equ:omegw]. [`AppendixB::AsPrinted`] reproduces the paper's tables;
+//!   eqs. (52) \[equ:omegu\]–(54) \[equ:omegw\]. [`AppendixB::AsPrinted`] reproduces the paper's tables;
 //!   [`AppendixB::Corrected`] fixes the errors found below.
 //! * **exact** ([`exact`]): the averaged Hamiltonian built from the five rotations of
-//!   eq. (26) [equ:passage] and the free rotation from A, B, C, its Hessian at the equilibrium by
+//!   eq. (26) \[equ:passage\] and the free rotation from A, B, C, its Hessian at the equilibrium by
 //!   automatic differentiation, and the eigenfrequencies of the linearised flow; checked by
 //!   finite differences in another chart.
 //!
 //! # What is wrong in Appendix B
-//! Each coefficient of eq. (39) [equ:N] was compared with the exact Hessian (divided by
+//! Each coefficient of eq. (39) \[equ:N\] was compared with the exact Hessian (divided by
 //! 2n(1 + δs)), and each a_i, b_i term of μσσ, μσρ, μρρ with ½ ∂²/∂P², ∂²/∂P∂R, ∂²/∂R²
-//! of its term of eq. (31) [equ:hamsimp]. γσσ, γρρ, μσρ and μρρ are right. The others:
-//! * γσρ (eq. (B.2) [equ:gsigrho]): the b3 term must be 2 b3 sin²K*. Titan: 4.7e-5 relative on γσρ.
-//! * μσσ (eq. (B.5) [equ:msigsig]): its ½ (from nP²/2) must be ½/(1 + δs), because only the
-//!   perturbation carries (1 + δs) in eq. (21) [equ:hamilton] and eq. (39) [equ:N] divides all of 𝒩 by
+//! of its term of eq. (31) \[equ:hamsimp\]. γσσ, γρρ, μσρ and μρρ are right. The others:
+//! * γσρ (eq. (B.2) \[equ:gsigrho\]): the b3 term must be 2 b3 sin²K*. Titan: 4.7e-5 relative on γσρ.
+//! * μσσ (eq. (B.5) \[equ:msigsig\]): its ½ (from nP²/2) must be ½/(1 + δs), because only the
+//!   perturbation carries (1 + δs) in eq. (21) \[equ:hamilton\] and eq. (39) \[equ:N\] divides all of 𝒩 by
 //!   n(1 + δs). Titan: −9.25e-5 = −δs relative. Also its b4 term needs (1 + cos K*)² in
 //!   the denominator and its b5 term is 3 b5 (1 − cos K*)², not 3 b5 (negligible for
 //!   Titan; 1.8e-8 relative on μσσ at sin(I/2) = 0.1).
-//! * γqq, μqq (eqs. (B.4) [equ:gqq], (B.8) [equ:mqq]): their free-rotation parts need the same 1/(1 + δs), and a
+//! * γqq, μqq (eqs. (B.4) \[equ:gqq\], (B.8) \[equ:mqq\]): their free-rotation parts need the same 1/(1 + δs), and a
 //!   factor P*; away from K* = I their perturbative parts need 1/P*, and μqq misses
 //!   (δ1 − δ2)(sin²ε/2 − (1 − cos ε)²/8)/P*, ε = K* − I (derived in `paper.rs`). Titan:
 //!   −2.3e-5 (γqq) and −9.25e-5 (μqq) relative.
@@ -36,10 +36,10 @@
 //! # Values of the paper that cannot be reproduced
 //! * R* = 6.2773771522e-5: 2 sin²(K*/2) with K* = I gives 6.2773771520e-5; the paper's
 //!   value is what the *rounded* K* = 1.1204858615e-2 gives.
-//! * α (Table 5 [tab:decoupl]) = −6.1404734778e-9, ours −6.1404738519e-9 (6.1e-8 relative): α is
+//! * α (Table 5 \[tab:decoupl\]) = −6.1404734778e-9, ours −6.1404738519e-9 (6.1e-8 relative): α is
 //!   a 2e4-fold cancellation, dα/α ≈ 6.4e4 dK*/K*, so the paper's α corresponds to its K*
 //!   being 9.5e-13 relative off I (a root-finder tolerance).
-//! * Table 18 [tab:frekdr] (C/MR² = 0.35): each printed period equals the paper-formula period
+//! * Table 18 \[tab:frekdr\] (C/MR² = 0.35): each printed period equals the paper-formula period
 //!   times the same factor 1 + 1.3483e-4 for u, v and w. No change of C/MR², J2 or C22
 //!   can scale all three alike (ω_u goes as their square root, ω_v and ω_w linearly); a
 //!   mean motion (or time unit) 1.35e-4 off would. The cause is not identified. The
@@ -150,7 +150,7 @@ pub struct ExactRoute {
     pub hessian: [[f64; 6]; 6],
     /// The largest |∂H/∂z_i| at the equilibrium (zero for an exact critical point).
     pub max_gradient: f64,
-    /// The Hessian divided by 2n(1 + δs), in the layout of Table 4 [tab:muga].
+    /// The Hessian divided by 2n(1 + δs), in the layout of Table 4 \[tab:muga\].
     pub quadratic: QuadraticCoefficients,
     pub frequencies_rad_per_year: Modes,
     pub periods_years: Modes,

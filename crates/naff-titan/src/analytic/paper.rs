@@ -2,22 +2,22 @@
 //! route.
 //!
 //! Appendix B is implemented twice, selected by [`AppendixB`]:
-//! * [`AppendixB::AsPrinted`]: exactly as printed, which reproduces Tables 4 [tab:muga],
-//!   5 [tab:decoupl] and 6 [tab:frek];
+//! * [`AppendixB::AsPrinted`]: exactly as printed, which reproduces Tables 4 \[tab:muga\],
+//!   5 \[tab:decoupl\] and 6 \[tab:frek\];
 //! * [`AppendixB::Corrected`]: with the errors found by comparing each coefficient with
 //!   the exact Hessian of the averaged Hamiltonian (see `exact.rs`):
-//!   1. eq. (B.2) [equ:gsigrho], γσρ: the b3 term must be `2 b3 sin²K*`, not `b3 sin²K*`
+//!   1. eq. (B.2) \[equ:gsigrho\], γσρ: the b3 term must be `2 b3 sin²K*`, not `b3 sin²K*`
 //!      (∂²/∂σ∂ρ of b3 sin²K cos(2σ+2ρ) is −4 b3 sin²K, and γσρ is half of it over 2);
-//!   2. eqs. (B.5) [equ:msigsig], (B.4) [equ:gqq], (B.8) [equ:mqq]: the free-rotation parts (the ½ of μσσ and the
+//!   2. eqs. (B.5) \[equ:msigsig\], (B.4) \[equ:gqq\], (B.8) \[equ:mqq\]: the free-rotation parts (the ½ of μσσ and the
 //!      ½ (γ1 ± γ2)/(1 ∓ γ1 ± γ2) of γqq and μqq) come from the kinetic energy T, which
-//!      in eq. (21) [equ:hamilton] does not carry the factor (1 + δs); dividing 𝒩 by n(1 + δs) in
-//!      eq. (39) [equ:N] therefore divides them by (1 + δs). The paper omits that division.
+//!      in eq. (21) \[equ:hamilton\] does not carry the factor (1 + δs); dividing 𝒩 by n(1 + δs) in
+//!      eq. (39) \[equ:N\] therefore divides them by (1 + δs). The paper omits that division.
 //!      Also the free-rotation part of γqq, μqq is proportional to P* (T = n P ρq²/… in
-//!      eq. (7) [equ:Tandomod]), which the paper drops; it matters only when P* ≠ 1 (Ω̇ ≠ 0).
-//!   3. eq. (B.5) [equ:msigsig], μσσ: the b4 term must have (1 + cos K*)² in the denominator, not
+//!      eq. (7) \[equ:Tandomod\]), which the paper drops; it matters only when P* ≠ 1 (Ω̇ ≠ 0).
+//!   3. eq. (B.5) \[equ:msigsig\], μσσ: the b4 term must have (1 + cos K*)² in the denominator, not
 //!      (1 + cos K*), and the b5 term is 3 b5 (1 − cos K*)², not 3 b5 (found term by term
 //!      against ½ ∂²/∂P²; invisible for Titan, 2e-8 relative on μσσ at sin(I/2) = 0.1).
-//!   4. eqs. (B.4) [equ:gqq], (B.8) [equ:mqq] away from K* = I (Ω̇ ≠ 0): the perturbative part of γqq needs a
+//!   4. eqs. (B.4) \[equ:gqq\], (B.8) \[equ:mqq\] away from K* = I (Ω̇ ≠ 0): the perturbative part of γqq needs a
 //!      factor 1/P*, and μqq misses the perturbative term (δ1 − δ2)(sin²ε/2 −
 //!      (1 − cos ε)²/8)/P*, ε = K* − I (derived in the code below; zero for Titan).
 
@@ -36,8 +36,8 @@ pub enum AppendixB {
     Corrected,
 }
 
-/// The coefficients a_i and b_i of eq. (31) [equ:hamsimp], Appendix A, Table 3 [tab:ab], as functions
-/// of γ = sin(I/2) (the right-hand forms of eqs. (A.1) [equ:a1]…(A.8) [equ:b5]).
+/// The coefficients a_i and b_i of eq. (31) \[equ:hamsimp\], Appendix A, Table 3 \[tab:ab\], as functions
+/// of γ = sin(I/2) (the right-hand forms of eqs. (A.1) \[equ:a1\]…(A.8) \[equ:b5\]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct OrbitCoefficients {
     pub a1: f64,
@@ -51,7 +51,7 @@ pub struct OrbitCoefficients {
 }
 
 impl OrbitCoefficients {
-    /// Appendix A, eqs. (A.1) [equ:a1]–(A.8) [equ:b5], from γ = sin(I/2).
+    /// Appendix A, eqs. (A.1) \[equ:a1\]–(A.8) \[equ:b5\], from γ = sin(I/2).
     pub fn from_sin_half_inclination(gamma: f64) -> Self {
         let g2 = gamma * gamma;
         let root = (1.0 - g2).sqrt();
@@ -67,7 +67,7 @@ impl OrbitCoefficients {
         }
     }
 
-    /// Appendix A, the left-hand (trigonometric) forms of eqs. (A.1) [equ:a1]–(A.8) [equ:b5], from I. Used as
+    /// Appendix A, the left-hand (trigonometric) forms of eqs. (A.1) \[equ:a1\]–(A.8) \[equ:b5\], from I. Used as
     /// a check of the γ forms. b1, b4 and b5 are rewritten with 1 ± cos I as
     /// 2 cos²(I/2), 2 sin²(I/2) (algebraically identical), because (1 − 2 cos I + cos²I)
     /// loses half the digits in f64.
@@ -88,7 +88,7 @@ impl OrbitCoefficients {
         }
     }
 
-    /// Δ(K) of eq. (34) [equ:gd].
+    /// Δ(K) of eq. (34) \[equ:gd\].
     pub fn delta_of_k(&self, c: &HamiltonianCoefficients, k_rad: f64) -> f64 {
         let (s, co) = k_rad.sin_cos();
         let (s2, c2) = (2.0 * k_rad).sin_cos();
@@ -118,17 +118,17 @@ impl OrbitCoefficients {
 /// The Cassini state (σ = ρ = 0, no wobble): the solution of E1 = E2 = 0.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Equilibrium {
-    /// K*, the obliquity of the angular momentum on the planet's equator, rad (eq. (35) [equ:Kstar]).
+    /// K*, the obliquity of the angular momentum on the planet's equator, rad (eq. (35) \[equ:Kstar\]).
     /// Negative K* is the Cassini state on the other side of the orbit normal: the same
-    /// geometry as |K*| with ρ* = π (eq. (31) [equ:hamsimp] is invariant under (K, ρ) → (−K, ρ + π)).
+    /// geometry as |K*| with ρ* = π (eq. (31) \[equ:hamsimp\] is invariant under (K, ρ) → (−K, ρ + π)).
     pub k_star_rad: f64,
     /// ρ* = 0 for K* ≥ 0, π for K* < 0, rad.
     pub rho_star_rad: f64,
-    /// P* = G/(nC) (eq. (36) [equ:Pstar]).
+    /// P* = G/(nC) (eq. (36) \[equ:Pstar\]).
     pub p_star: f64,
-    /// R* = P*(1 − cos K*) = 2 P* sin²(K*/2) (eq. (37) [equ:Rstar]).
+    /// R* = P*(1 − cos K*) = 2 P* sin²(K*/2) (eq. (37) \[equ:Rstar\]).
     pub r_star: f64,
-    /// The approximation of eq. (38) [equ:hs]: K* ≈ (δ1 + δ2)/(δ1 + δ2 − Ω̇/n) I.
+    /// The approximation of eq. (38) \[equ:hs\]: K* ≈ (δ1 + δ2)/(δ1 + δ2 − Ω̇/n) I.
     pub k_hs_rad: f64,
     /// The orbital inclination I = 2 asin γ, rad.
     pub inclination_rad: f64,
@@ -136,13 +136,13 @@ pub struct Equilibrium {
     pub all_roots_k_rad: Vec<f64>,
 }
 
-/// Solves E1 = 0, E2 = 0 (eqs. (32) [equ:dhsdp2], (33) [equ:dhsdr2] with Δ of eq. (34) [equ:gd]) for any node rate.
+/// Solves E1 = 0, E2 = 0 (eqs. (32) \[equ:dhsdp2\], (33) \[equ:dhsdr2\] with Δ of eq. (34) \[equ:gd\]) for any node rate.
 ///
 /// Eliminating Δ between E1 and E2 gives P = 1 − (Ω̇/n)(1 − cos K) exactly, which leaves
 /// one equation in K:  f(K) = Ω̇ P(K) sin K + (1 + δs) n Δ(K) = 0.
 /// All sign changes of f on a fine grid of (−π, π) are bracketed and refined (bisection,
 /// then Newton polishing); the root returned as K* is the one closest to the estimate of
-/// eq. (38) [equ:hs] (the Cassini state 1 continued from K = I at Ω̇ = 0), or to I when eq. (38) is
+/// eq. (38) \[equ:hs\] (the Cassini state 1 continued from K = I at Ω̇ = 0), or to I when eq. (38) is
 /// singular (δ1 + δ2 = Ω̇/n) or outside (−π, π).
 pub fn solve_equilibrium(
     parameters: &SatelliteParameters,
@@ -256,7 +256,7 @@ fn refine_root(f: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, mut f_lo: f64)
     0.5 * (lo + hi)
 }
 
-/// The coefficients of the quadratic Hamiltonian 𝒩/(n(1+δs)) of eq. (39) [equ:N], Table 4 [tab:muga].
+/// The coefficients of the quadratic Hamiltonian 𝒩/(n(1+δs)) of eq. (39) \[equ:N\], Table 4 \[tab:muga\].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct QuadraticCoefficients {
     pub gamma_sigma_sigma: f64,
@@ -270,7 +270,7 @@ pub struct QuadraticCoefficients {
 }
 
 impl QuadraticCoefficients {
-    /// Appendix B, eqs. (B.1) [equ:gsigsig]–(B.8) [equ:mqq], as printed or corrected (see the module doc).
+    /// Appendix B, eqs. (B.1) \[equ:gsigsig\]–(B.8) \[equ:mqq\], as printed or corrected (see the module doc).
     pub fn appendix_b(
         coefficients: &HamiltonianCoefficients,
         orbit: &OrbitCoefficients,
@@ -394,7 +394,7 @@ impl QuadraticCoefficients {
         }
     }
 
-    /// The coefficients as (name, value) in the order of Table 4 [tab:muga].
+    /// The coefficients as (name, value) in the order of Table 4 \[tab:muga\].
     pub fn named(&self) -> [(&'static str, f64); 8] {
         [
             ("gamma_sigma_sigma", self.gamma_sigma_sigma),
@@ -409,7 +409,7 @@ impl QuadraticCoefficients {
     }
 }
 
-/// The untangled Hamiltonian of eq. (41) [equ:nuntang], Table 5 [tab:decoupl].
+/// The untangled Hamiltonian of eq. (41) \[equ:nuntang\], Table 5 \[tab:decoupl\].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Decoupling {
     pub zeta: [f64; 3],
@@ -420,10 +420,10 @@ pub struct Decoupling {
 
 impl Decoupling {
     /// α and β that cancel both cross terms x1 x2 and y1 y2 of 𝒩 in the variables of
-    /// Sect. 3.2, then ζ_i, ψ_i of eqs. (42) [equ:zeta1]–(47) [equ:psi3].
+    /// Sect. 3.2, then ζ_i, ψ_i of eqs. (42) \[equ:zeta1\]–(47) \[equ:psi3\].
     ///
     /// Substituting ξσ = x1 − β x2, ξρ = α x1 + (1 − αβ) x2, ησ = (1 − αβ) y1 − α y2,
-    /// ηρ = β y1 + y2 into eq. (39) [equ:N], the cross terms vanish when
+    /// ηρ = β y1 + y2 into eq. (39) \[equ:N\], the cross terms vanish when
     ///   F(α, β) = −β γσσ + (1 − 2αβ) γσρ + α(1 − αβ) γρρ = 0,
     ///   G(α, β) = −α(1 − αβ) μσσ + (1 − 2αβ) μσρ + β μρρ = 0.
     /// Solved by Newton's method from α = β = 0 (the solution is O(γσρ/γσσ, μσρ/μσσ)).
@@ -479,7 +479,7 @@ impl Decoupling {
     }
 }
 
-/// ω_u, ω_v, ω_w of eqs. (52) [equ:omegu]–(54) [equ:omegw]: ω_i = 2 n sqrt(ψ_i ζ_i) (1 + δs), rad/yr.
+/// ω_u, ω_v, ω_w of eqs. (52) \[equ:omegu\]–(54) \[equ:omegw\]: ω_i = 2 n sqrt(ψ_i ζ_i) (1 + δs), rad/yr.
 pub fn frequencies_rad_per_year(
     coefficients: &HamiltonianCoefficients,
     decoupling: &Decoupling,

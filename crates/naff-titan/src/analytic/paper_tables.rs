@@ -39,7 +39,7 @@ impl Printed {
     }
 }
 
-/// Table 2 [tab:coef] ("Values used in the Hamiltonian").
+/// Table 2 \[tab:coef\] ("Values used in the Hamiltonian").
 pub const TABLE_COEF: [Printed; 7] = [
     Printed::new("d0 (km)", "1222345.284"),
     Printed::new("n* (rad/y)", "143.8339397847"),
@@ -50,7 +50,7 @@ pub const TABLE_COEF: [Printed; 7] = [
     Printed::new("delta_s", "9.247193e-5"),
 ];
 
-/// Table 3 [tab:ab] ("Numerical values of a_i and b_i").
+/// Table 3 \[tab:ab\] ("Numerical values of a_i and b_i").
 pub const TABLE_AB: [Printed; 8] = [
     Printed::new("a1", "-4.9990584229813e-1"),
     Printed::new("a2", "1.12039208002146e-2"),
@@ -62,7 +62,7 @@ pub const TABLE_AB: [Printed; 8] = [
     Printed::new("b5", "2.46284149427823e-10"),
 ];
 
-/// Eqs. (35) [equ:Kstar], (36) [equ:Pstar], (37) [equ:Rstar]; K* also in arcseconds.
+/// Eqs. (35) \[equ:Kstar\], (36) \[equ:Pstar\], (37) \[equ:Rstar\]; K* also in arcseconds.
 pub const EQUILIBRIUM: [Printed; 4] = [
     Printed::new("K* (rad)", "1.1204858615e-2"),
     Printed::new("K* (arcsec)", "2311.168"),
@@ -70,7 +70,7 @@ pub const EQUILIBRIUM: [Printed; 4] = [
     Printed::new("R*", "6.2773771522e-5"),
 ];
 
-/// Table 4 [tab:muga] ("Numerical values of the coefficients μ_xx and γ_xx").
+/// Table 4 \[tab:muga\] ("Numerical values of the coefficients μ_xx and γ_xx").
 pub const TABLE_MUGA: [Printed; 8] = [
     Printed::new("gamma_sigma_sigma", "2.1717941364e-4"),
     Printed::new("gamma_sigma_rho", "1.3632529077e-8"),
@@ -82,7 +82,7 @@ pub const TABLE_MUGA: [Printed; 8] = [
     Printed::new("mu_qq", "1.4564940392e-5"),
 ];
 
-/// Table 5 [tab:decoupl]: ζ1, ζ2, ζ3, ψ1, ψ2, ψ3, α, β.
+/// Table 5 \[tab:decoupl\]: ζ1, ζ2, ζ3, ψ1, ψ2, ψ3, α, β.
 pub const TABLE_DECOUPL: [Printed; 8] = [
     Printed::new("zeta1", "2.1717941364e-4"),
     Printed::new("zeta2", "1.6372032547e-8"),
@@ -94,7 +94,7 @@ pub const TABLE_DECOUPL: [Printed; 8] = [
     Printed::new("beta", "6.2770815833e-5"),
 ];
 
-/// Table 6 [tab:frek] (C/MR² = 0.31): ω (rad/y) and T (years) for u, v, w.
+/// Table 6 \[tab:frek\] (C/MR² = 0.31): ω (rad/y) and T (years) for u, v, w.
 pub const TABLE_FREK_OMEGA: [Printed; 3] = [
     Printed::new("u", "2.9998383244"),
     Printed::new("v", "3.7541492157e-2"),
@@ -106,7 +106,7 @@ pub const TABLE_FREK_PERIOD: [Printed; 3] = [
     Printed::new("w", "306.62399075"),
 ];
 
-/// Table 18 [tab:frekdr] (C/MR² = 0.35): ω (rad/y) and T (years) for u, v, w.
+/// Table 18 \[tab:frekdr\] (C/MR² = 0.35): ω (rad/y) and T (years) for u, v, w.
 pub const TABLE_FREKDR_OMEGA: [Printed; 3] = [
     Printed::new("u", "2.822839"),
     Printed::new("v", "3.324655e-2"),

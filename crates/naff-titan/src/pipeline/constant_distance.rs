@@ -1,7 +1,7 @@
 //! The d = d0 variant: Saturn's tidal potential with the distance
 //! held at its mean value d0, the direction still following the orbit.
 //!
-//! In eq. (21) [equ:hamilton] of Noyelles, Lemaître & Vienne (2008) the distance enters only
+//! In eq. (21) \[equ:hamilton\] of Noyelles, Lemaître & Vienne (2008) the distance enters only
 //! through the factor (d0/d)³(1 + δs(d0/d)²) ([`crate::rotation::Forcing`]);
 //! Saturn's direction enters through the unit vector. Feeding the model an orbit whose
 //! Saturn vector is rescaled to length d0 therefore sets that factor to 1 + δs, which is
@@ -22,7 +22,7 @@ pub struct ConstantDistance<O> {
 }
 
 impl<O: OrbitSource> ConstantDistance<O> {
-    /// `inner` with Saturn's distance held at `d0_km` (the coefficients' d0, eq. (13) [equ:d0]).
+    /// `inner` with Saturn's distance held at `d0_km` (the coefficients' d0, eq. (13) \[equ:d0\]).
     pub fn new(inner: O, d0_km: f64) -> Self {
         let name = format!("{}{NAME_SUFFIX}", inner.name());
         Self { inner, d0_km, name }

@@ -1,5 +1,5 @@
-//! The figures: Fig. 2 [fig:tithr] ("Numerical simulation of Titan's obliquity over 9000 years"; panels
-//! P and σ, ρ, J, K against time; Fig. 3 [fig:titdr] with C/MR² = 0.35) and one amplitude spectrum
+//! The figures: Fig. 2 \[fig:tithr\] ("Numerical simulation of Titan's obliquity over 9000 years"; panels
+//! P and σ, ρ, J, K against time; Fig. 3 \[fig:titdr\] with C/MR² = 0.35) and one amplitude spectrum
 //! per decomposed variable with the identified lines labelled.
 
 use super::{PipelineError, PipelineOutput, Variable};

@@ -101,7 +101,7 @@ pub enum PipelineError {
 /// Which orbit forces the rotation.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum EphemerisChoice {
-    /// The built-in truncation of TASS1.7 ([`compact::compact`]).
+    /// The built-in truncation of TASS1.7 ([`crate::ephemeris::compact::compact`]).
     Compact,
     /// The full TASS1.7 series read from a directory.
     Tass(PathBuf),
@@ -232,20 +232,20 @@ impl PipelineSettings {
     }
 }
 
-/// The six variables of Tables 11 [tab:P] to 16 [tab:K].
+/// The six variables of Tables 11 \[tab:P\] to 16 \[tab:K\].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
 pub enum Variable {
-    /// P = G/(nC), cosine series (Table 11 [tab:P]).
+    /// P = G/(nC), cosine series (Table 11 \[tab:P\]).
     BigP,
-    /// R, cosine series (Table 12 [tab:R]).
+    /// R, cosine series (Table 12 \[tab:R\]).
     BigR,
-    /// ηq + iξq, complex series (Table 13 [tab:etaxi]).
+    /// ηq + iξq, complex series (Table 13 \[tab:etaxi\]).
     EtaXi,
-    /// σ, sine series (Table 14 [tab:sig]).
+    /// σ, sine series (Table 14 \[tab:sig\]).
     Sigma,
-    /// ρ, sine series (Table 15 [tab:rho]).
+    /// ρ, sine series (Table 15 \[tab:rho\]).
     Rho,
-    /// K, cosine series (Table 16 [tab:K]).
+    /// K, cosine series (Table 16 \[tab:K\]).
     K,
 }
 
@@ -293,7 +293,7 @@ impl Variable {
         }
     }
     /// Terms extracted: more than the paper prints (so that the printed ones are all
-    /// there), 30 for ρ (Table 15 [tab:rho] prints 30 rows).
+    /// there), 30 for ρ (Table 15 \[tab:rho\] prints 30 rows).
     pub fn n_terms(self) -> usize {
         match self {
             Variable::BigP => 8,
@@ -322,12 +322,12 @@ impl Variable {
     }
 }
 
-/// A recovered short period (two-sample relations, paper eqs. (56) [equ:nu1]–(61) [equ:k1]).
+/// A recovered short period (two-sample relations, paper eqs. (56) \[equ:nu1\]–(61) \[equ:k1\]).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ShortPeriod {
     /// True period, days.
     pub period_days: f64,
-    /// The integers of eqs. (56) [equ:nu1], (57) [equ:nu2].
+    /// The integers of eqs. (56) \[equ:nu1\], (57) \[equ:nu2\].
     pub k1: i64,
     pub k2: i64,
     /// k1, k2 as computed minus their nearest integers.
@@ -415,7 +415,7 @@ pub struct VariableResult {
     pub terms: Vec<TermResult>,
 }
 
-/// The comparison table (Table 17 [tab:comptit]) of this run.
+/// The comparison table (Table 17 \[tab:comptit\]) of this run.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Comparison {
     /// K*: the constant term of K, rad.

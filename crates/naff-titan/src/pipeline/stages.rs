@@ -294,7 +294,7 @@ fn free_mode_source(m: &FreeModeMeasurement, v: Variable, f_analytic: f64) -> St
 }
 
 /// Highest total order |k|₁ of a combination: 9, the highest in the paper's tables
-/// (`2φv − 7Φ6`, Table 15 [tab:rho]).
+/// (`2φv − 7Φ6`, Table 15 \[tab:rho\]).
 const MAX_ORDER: u32 = 9;
 
 /// Accepted combinations kept after the best class: enough for the report to tell
@@ -549,7 +549,7 @@ fn long_period_term(
     })
 }
 
-/// Table 17 [tab:comptit] for this run: K* (the zero-frequency term of K), ε, the
+/// Table 17 \[tab:comptit\] for this run: K* (the zero-frequency term of K), ε, the
 /// measured free periods and the mean inclination, next to the analytical values.
 pub(super) fn comparison(
     analytic: &AnalyticTheory,
@@ -598,7 +598,7 @@ mod tests {
     use super::*;
     use naff::identify::ProperMode;
 
-    /// φ6, Φ6, Φ8 of TASS1.7 (Table 10 [tab:propmodes]): φ6 + Φ6 = 2.6e-6 rad/yr, unresolvable over
+    /// φ6, Φ6, Φ8 of TASS1.7 (Table 10 \[tab:propmodes\]): φ6 + Φ6 = 2.6e-6 rad/yr, unresolvable over
     /// 9000 years (resolution 6.9e-4 rad/yr).
     fn identifiers(equivalence: f64) -> (Identifier, Identifier) {
         let modes = ModeSet::new(vec![
@@ -618,7 +618,7 @@ mod tests {
         (build(0.0), build(equivalence))
     }
 
-    /// Table 12 [tab:R] row 5 with TASS: the line at 0.00193498 rad/yr (σ 6e-7) is 9.4e-6 from −Φ8;
+    /// Table 12 \[tab:R\] row 5 with TASS: the line at 0.00193498 rad/yr (σ 6e-7) is 9.4e-6 from −Φ8;
     /// within σ only 3φ6 + 3Φ6 − Φ8 fits, 7.9e-6 away from −Φ8: the simpler is kept.
     #[test]
     fn lower_order_combination_within_the_resolution_is_preferred() {

@@ -20,9 +20,9 @@ pub struct VariantResult {
     pub amplitudes: Vec<(String, u32, String, f64)>,
 }
 
-/// The variants of `base`: the printed (d/d0)³ distance factor (eq. (16) [equ:VsnC]), d = d0
+/// The variants of `base`: the printed (d/d0)³ distance factor (eq. (16) \[equ:VsnC\]), d = d0
 /// ([`super::constant_distance`]), the printed
-/// free-rotation term (eq. (7) [equ:Tandomod]), the printed K0 (eq. (55) [equ:kzero]), initial conditions at
+/// free-rotation term (eq. (7) \[equ:Tandomod\]), the printed K0 (eq. (55) \[equ:kzero\]), initial conditions at
 /// the Cassini state's formula without the offsets (ξ0 = η0 = ΔP = 0, f_R = 1), and the
 /// other ephemeris (`compact` ↔ the full TASS1.7 in `tass_dir`, when given).
 pub fn variant_settings(

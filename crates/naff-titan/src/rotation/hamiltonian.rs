@@ -1,4 +1,4 @@
-//! The Hamiltonian of Titan's rotation, eq. (21) [equ:hamilton] of Noyelles, Lemaître & Vienne
+//! The Hamiltonian of Titan's rotation, eq. (21) \[equ:hamilton\] of Noyelles, Lemaître & Vienne
 //! (2008), and Hamilton's equations derived from it by hand.
 //!
 //! # Variables
@@ -20,12 +20,12 @@
 //! Titan's K stays near 0.011–0.016 rad.
 //!
 //! # Departures from the printed equations (typos)
-//! * Eq. (16) [equ:VsnC] prints the factor (d/d0)³; eq. (15) [equ:Vsatudevxyd0] and eq. (21) [equ:hamilton] have
+//! * Eq. (16) \[equ:VsnC\] prints the factor (d/d0)³; eq. (15) \[equ:Vsatudevxyd0\] and eq. (21) \[equ:hamilton\] have
 //!   (d0/d)³, which is what V ∝ 1/d³ requires. [`DistanceFactor::D0OverD`] (the default)
 //!   implements (d0/d)³; [`DistanceFactor::PrintedVsnC`] keeps the printed (d/d0)³.
-//! * Eq. (7) [equ:Tandomod], repeated in eq. (21) [equ:hamilton], prints the free rotation as
+//! * Eq. (7) \[equ:Tandomod\], repeated in eq. (21) \[equ:hamilton\], prints the free rotation as
 //!   (nP/8)(4 − ξq² − ηq²)[…]. Substituting G = nCP, L = G − Q, Q = nC(ξq² + ηq²)/2,
-//!   sin² l = ξq²/(ξq² + ηq²) into eq. (6) [equ:Tando] gives instead
+//!   sin² l = ξq²/(ξq² + ηq²) into eq. (6) \[equ:Tando\] gives instead
 //!   nP²/2 + (n/8)(4P − ξq² − ηq²)[(γ1+γ2)/(1−γ1−γ2) ξq² + (γ1−γ2)/(1−γ1+γ2) ηq²]
 //!   (derivation in `FreeRotation::Derived`). The two agree at P = 1 and differ by
 //!   O(ξq⁴ (P − 1)) in H, O(ξq⁴) in ∂H/∂P. [`FreeRotation::Derived`] is the default;
@@ -38,18 +38,18 @@ use crate::ephemeris::{OrbitAngles, OrbitState};
 /// Length of the state vector `[p − n t, P, r, R, ξq, ηq]`.
 pub const STATE_DIMENSION: usize = 6;
 
-/// The kinetic energy of the free rotation (eq. (6) [equ:Tando] in modified Andoyer variables).
+/// The kinetic energy of the free rotation (eq. (6) \[equ:Tando\] in modified Andoyer variables).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum FreeRotation {
-    /// T/(nC) = nP²/2 + (n/8)(4P − ξq² − ηq²)[α ξq² + β ηq²], derived from eq. (6) [equ:Tando]:
+    /// T/(nC) = nP²/2 + (n/8)(4P − ξq² − ηq²)[α ξq² + β ηq²], derived from eq. (6) \[equ:Tando\]:
     /// with Q' = (ξq² + ηq²)/2, G² − L² = (nC)² Q'(2P − Q'), sin² l = ξq²/(2Q'),
     /// cos² l = ηq²/(2Q'), C/A − 1 = α = (γ1+γ2)/(1−γ1−γ2), C/B − 1 = β =
     /// (γ1−γ2)/(1−γ1+γ2). The default.
     #[default]
     Derived,
     /// T/(nC) = nP²/2 + (nP/8)(4 − ξq² − ηq²)[α ξq² + β ηq²], as printed in eqs.
-    /// (7) [equ:Tandomod] and (21) [equ:hamilton].
+    /// (7) \[equ:Tandomod\] and (21) \[equ:hamilton\].
     PrintedTandomod,
 }
 
@@ -57,11 +57,11 @@ pub enum FreeRotation {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum DistanceFactor {
-    /// (d0/d)³ (1 + δs (d0/d)²), eqs. (15) [equ:Vsatudevxyd0], (19) [equ:vo] and (21) [equ:hamilton]. The default.
+    /// (d0/d)³ (1 + δs (d0/d)²), eqs. (15) \[equ:Vsatudevxyd0\], (19) \[equ:vo\] and (21) \[equ:hamilton\]. The default.
     #[default]
     D0OverD,
-    /// (d/d0)³ (1 + δs (d0/d)²): the printed eq. (16) [equ:VsnC] with the oblateness term of
-    /// eq. (21) [equ:hamilton]. Physically wrong; kept for variant runs.
+    /// (d/d0)³ (1 + δs (d0/d)²): the printed eq. (16) \[equ:VsnC\] with the oblateness term of
+    /// eq. (21) \[equ:hamilton\]. Physically wrong; kept for variant runs.
     PrintedVsnC,
 }
 
@@ -78,14 +78,14 @@ pub struct ModelVariants {
 /// the inertial (TASS) frame and the scalar distance factor of the potential.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Forcing {
-    /// Unit vector from Titan to Saturn, inertial frame (eq. (22) [equ:vecei], but from the
+    /// Unit vector from Titan to Saturn, inertial frame (eq. (22) \[equ:vecei\], but from the
     /// ephemeris' true position rather than the circular model's x_i, y_i, z_i).
     pub direction: [f64; 3],
     /// (d0/d)³ (1 + δs (d0/d)²), or the printed variant.
     pub distance_factor: f64,
 }
 
-/// sin and cos of p and r, the two angles of the state that enter eq. (26) [equ:passage]. The
+/// sin and cos of p and r, the two angles of the state that enter eq. (26) \[equ:passage\]. The
 /// hot path ([`super::RotationSystem`]) gets them cheaply from cached neighbours;
 /// [`RotationModel::angles`] computes them directly.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -136,7 +136,7 @@ pub fn reduce_angle_rad(x: f64) -> f64 {
     (x + PI).rem_euclid(2.0 * PI) - PI
 }
 
-/// The rotation model: coefficients of eq. (21) [equ:hamilton] with everything the derivative
+/// The rotation model: coefficients of eq. (21) \[equ:hamilton\] with everything the derivative
 /// needs precomputed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RotationModel {
@@ -153,7 +153,7 @@ pub struct RotationModel {
 }
 
 impl RotationModel {
-    /// The model with the given coefficients (Table 2 [tab:coef]) and variants.
+    /// The model with the given coefficients (Table 2 \[tab:coef\]) and variants.
     pub fn new(coefficients: HamiltonianCoefficients, variants: ModelVariants) -> Self {
         let (g1, g2) = (coefficients.gamma1, coefficients.gamma2);
         Self {
@@ -245,7 +245,7 @@ impl RotationModel {
         }
     }
 
-    /// Saturn's unit direction (x, y, z) in the body frame, eq. (26) [equ:passage]:
+    /// Saturn's unit direction (x, y, z) in the body frame, eq. (26) \[equ:passage\]:
     /// R3(−l) R1(−J) R3(−g) R1(−K) R3(−h) = W(q, J) R3(−p) Kr(r, K) with
     /// W = R3(q) R1(−J) R3(−q) (rotation by −J about (cos q, sin q, 0)) and
     /// Kr = R3(−r) R1(−K) R3(r) (rotation by −K about (cos r, −sin r, 0)), using l = −q,
@@ -255,7 +255,7 @@ impl RotationModel {
         [frame.b[0], frame.b[1], frame.b[2]]
     }
 
-    /// The Hamiltonian (eq. (21) [equ:hamilton], with the variants), rad/yr.
+    /// The Hamiltonian (eq. (21) \[equ:hamilton\], with the variants), rad/yr.
     pub fn hamiltonian<S: Scalar>(&self, t_years: f64, y: &[S; 6], forcing: &Forcing) -> S {
         let frame = Frame::new::<false>(y, forcing.direction, self.angles(t_years, y));
         let [bx, by, _] = frame.b;
@@ -494,7 +494,7 @@ impl RotationModel {
     }
 }
 
-/// The intermediate quantities of eq. (26) [equ:passage] shared by H and its gradient.
+/// The intermediate quantities of eq. (26) \[equ:passage\] shared by H and its gradient.
 struct Frame<S> {
     sp: S,
     cp: S,

@@ -1,7 +1,7 @@
 //! Titan's rotation, numerically (Sect. 2 and 4.1 of Noyelles, Lemaître & Vienne 2008).
 //!
-//! * [`hamiltonian`]: eq. (21) [equ:hamilton] in the modified Andoyer variables, Saturn's
-//!   direction in the body frame (eq. (26) [equ:passage]), Hamilton's equations derived by hand,
+//! * [`hamiltonian`]: eq. (21) \[equ:hamilton\] in the modified Andoyer variables, Saturn's
+//!   direction in the body frame (eq. (26) \[equ:passage\]), Hamilton's equations derived by hand,
 //!   the typos of the printed equations and their variants ([`ModelVariants`]), the
 //!   Jacobi integral of the circular orbit.
 //! * [`system`]: the equations as an [`crate::ode::OdeSystem`] over an [`OrbitSource`]
@@ -9,7 +9,7 @@
 //!   forward-mode AD ([`scalar::Dual6`]).
 //! * [`stability`]: the periodic Cassini state of the full non-averaged problem on a
 //!   circular orbit and its Floquet (free-libration) frequencies.
-//! * [`run`]: Table 8 [tab:condini1] ("Initial conditions"), the ABM-10 run with decimated samples, CSV and
+//! * [`run`]: Table 8 \[tab:condini1\] ("Initial conditions"), the ABM-10 run with decimated samples, CSV and
 //!   JSON manifest.
 //!
 //! The state vector is `[p − n t, P, r, R, ξq, ηq]`, time in Julian years from J1980.

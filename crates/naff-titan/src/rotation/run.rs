@@ -1,4 +1,4 @@
-//! The numerical run of Sect. 4.1: initial conditions (Table 8 [tab:condini1]),
+//! The numerical run of Sect. 4.1: initial conditions (Table 8 \[tab:condini1\]),
 //! constant-step ABM integration, decimated samples, CSV and a JSON manifest.
 //!
 //! See the module documentation of [`super`] for a complete call.
@@ -13,35 +13,35 @@ use serde::{Deserialize, Serialize};
 use std::io::{BufRead, BufWriter, Write};
 use std::path::Path;
 
-/// How K0 of Table 8 [tab:condini1] is computed.
+/// How K0 of Table 8 \[tab:condini1\] is computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ObliquityFormula {
-    /// K0 = (δ1+δ2)/(δ1+δ2 − Ω̇60/n6) · I60, eq. (38) [equ:hs] of Henrard & Schwanen (2004) at the
-    /// initial epoch. The default. The printed eq. (55) [equ:kzero] lacks the factor I: it is a
+    /// K0 = (δ1+δ2)/(δ1+δ2 − Ω̇60/n6) · I60, eq. (38) \[equ:hs\] of Henrard & Schwanen (2004) at the
+    /// initial epoch. The default. The printed eq. (55) \[equ:kzero\] lacks the factor I: it is a
     /// ratio close to 1 (K0 ≈ 1 rad, 57°), not an obliquity near the Cassini state, and
     /// the text says the equation "is very similar to (hs)" (eq. (38)) and is used "to be sure that
     /// the system is near the equilibrium"; only the form with I does that.
     #[default]
     WithInclination,
-    /// K0 = (δ1+δ2)/(δ1+δ2 − Ω̇60/n6), eq. (55) [equ:kzero] as printed. Kept for variant runs.
+    /// K0 = (δ1+δ2)/(δ1+δ2 − Ω̇60/n6), eq. (55) \[equ:kzero\] as printed. Kept for variant runs.
     PrintedKzero,
 }
 
-/// The initial conditions of Table 8 [tab:condini1] ("Initial conditions"), at t0:
+/// The initial conditions of Table 8 \[tab:condini1\] ("Initial conditions"), at t0:
 /// p0 = λ60 − π, r0 = −Ω60, ξ0, η0, P0 = 1 − (Ω̇60/n6)(1 − cos K0) + ΔP,
 /// R0 = f_R · P0 (1 − cos K0).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct InitialConditionSettings {
     /// By default, [`ObliquityFormula::WithInclination`].
     pub obliquity_formula: ObliquityFormula,
-    /// ξ0. By default, 1e-4 (Table 8 [tab:condini1]).
+    /// ξ0. By default, 1e-4 (Table 8 \[tab:condini1\]).
     pub xi_q: f64,
-    /// η0. By default, 1e-4 (Table 8 [tab:condini1]).
+    /// η0. By default, 1e-4 (Table 8 \[tab:condini1\]).
     pub eta_q: f64,
-    /// ΔP added to P0. By default, 1e-4 (Table 8 [tab:condini1]).
+    /// ΔP added to P0. By default, 1e-4 (Table 8 \[tab:condini1\]).
     pub big_p_offset: f64,
-    /// f_R in R0. By default, 1.0001 (Table 8 [tab:condini1]).
+    /// f_R in R0. By default, 1.0001 (Table 8 \[tab:condini1\]).
     pub big_r_factor: f64,
 }
 
@@ -66,7 +66,7 @@ pub struct InitialConditions {
     pub k0_rad: f64,
 }
 
-/// Table 8 [tab:condini1] ("Initial conditions") from the orbit at t0.
+/// Table 8 \[tab:condini1\] ("Initial conditions") from the orbit at t0.
 pub fn initial_conditions(
     coefficients: &HamiltonianCoefficients,
     orbit: &OrbitState,

@@ -212,7 +212,7 @@ impl SpinPhase {
     }
 }
 
-/// Hamilton's equations of the rotation (eq. (21) [equ:hamilton]) for the state vector
+/// Hamilton's equations of the rotation (eq. (21) \[equ:hamilton\]) for the state vector
 /// `[p − n t, P, r, R, ξq, ηq]` (see [`super::hamiltonian`]), time in Julian years.
 ///
 /// Per distinct time it calls the orbit source once and evaluates sin, cos of n t once;

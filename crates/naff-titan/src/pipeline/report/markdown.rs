@@ -84,7 +84,7 @@ fn write_run(s: &mut String, output: &PipelineOutput) {
     );
 }
 
-/// Table 17 [tab:comptit] (or 19 [tab:comptitdr]) against this run.
+/// Table 17 \[tab:comptit\] (or 19 \[tab:comptitdr\]) against this run.
 fn write_comparison(s: &mut String, output: &PipelineOutput) {
     let c = &output.comparison;
     let paper = paper_results::comparison_for(output.settings.c_over_mr2);
@@ -198,7 +198,7 @@ fn write_free_mode_reliability(s: &mut String, output: &PipelineOutput) {
     s.push('\n');
 }
 
-/// Table 10 [tab:propmodes] against the modes this run identified with.
+/// Table 10 \[tab:propmodes\] against the modes this run identified with.
 fn write_proper_modes(s: &mut String, output: &PipelineOutput) {
     let _ = writeln!(s, "## Proper modes\n");
     let _ = writeln!(
@@ -235,7 +235,7 @@ struct Findings {
     missing: Vec<String>,
 }
 
-/// Tables 11–16 [tab:P]–[tab:K] row by row against the run, collecting the findings.
+/// Tables 11–16 \[tab:P\]–\[tab:K\] row by row against the run, collecting the findings.
 fn write_side_by_side_tables(s: &mut String, output: &PipelineOutput, modes: &ModeSet) -> Findings {
     let mut findings = Findings::default();
     let span = analysed_span_years(output);
@@ -628,7 +628,7 @@ fn free_libration_note(output: &PipelineOutput, modes: &ModeSet) -> String {
     format!("Free librations (φu, φv, φw and every combination containing them): their amplitudes and phases are set by the initial conditions (Table 8 [tab:condini1], K0 from eq. (38) [equ:hs] with the factor I that eq. (55) [equ:kzero] lacks) and the start epoch, not by the dynamics, so they are expected to differ from the paper more than the forced terms (Φ6, Φ8, λ9 …){forced}. See the variant runs for how much each choice moves them.")
 }
 
-/// Table 15 [tab:rho] row 14 repeats row 7's label; its printed period is that of
+/// Table 15 \[tab:rho\] row 14 repeats row 7's label; its printed period is that of
 /// 2φv − 3Φ6 (computed with this run's modes).
 fn rho_row_14_note(output: &PipelineOutput) -> Option<String> {
     let row_of = |n: u32| {
@@ -675,7 +675,7 @@ fn free_amplitude_note(output: &PipelineOutput, modes: &ModeSet) -> Option<Strin
 }
 
 /// A free mode measured next to another line closer than two Fourier frequencies
-/// (paper eq. (63) [equ:splitNAFF]) is not reliably split from it; the reliability test
+/// (paper eq. (63) \[equ:splitNAFF\]) is not reliably split from it; the reliability test
 /// says how much that costs.
 fn free_mode_neighbour_notes(output: &PipelineOutput) -> Vec<String> {
     let c = &output.comparison;
