@@ -1,6 +1,6 @@
 //! The rotation model of Noyelles, Lemaître & Vienne (2008), Sect. 2 and 4.1: Hamilton's
 //! equations against finite differences of H, the body-frame direction against the
-//! literal product of eq. (passage), the Jacobi integral on a circular orbit, the
+//! literal product of eq. (26) [equ:passage], the Jacobi integral on a circular orbit, the
 //! free-libration frequencies of the non-averaged problem, and short runs.
 
 use naff_titan::constants::{HamiltonianCoefficients, SatelliteParameters};
@@ -188,7 +188,7 @@ fn apply(m: [[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
     std::array::from_fn(|i| m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2])
 }
 
-/// Saturn's body-frame direction equals the literal five rotations of eq. (passage)
+/// Saturn's body-frame direction equals the literal five rotations of eq. (26) [equ:passage]
 /// with the Andoyer angles recovered from the state (l = −q, h = −r, g = p − l − h).
 #[test]
 fn body_direction_matches_literal_passage() {
@@ -242,7 +242,7 @@ fn cassini_guess(m: &RotationModel, orbit: &OrbitState, t: f64) -> [f64; 6] {
     ]
 }
 
-/// Free librations of the paper's averaged theory, Table "frek": ω_u, ω_v, ω_w (rad/yr).
+/// Free librations of the paper's averaged theory, Table 6 [tab:frek]: ω_u, ω_v, ω_w (rad/yr).
 const AVERAGED_FREQUENCIES: [f64; 3] = [2.999_838_324_4, 3.754_149_215_7e-2, 2.049_149_935_0e-2];
 
 /// On the circular orbit with a fixed node, the Cassini state σ = ρ = 0, P = 1, K = I,
@@ -439,7 +439,7 @@ fn full_span_on_the_circular_orbit() {
     }
 }
 
-/// Table "Initial conditions" with K0 from eq. (hs) and from the printed eq. (kzero).
+/// Table 8 [tab:condini1] ("Initial conditions") with K0 from eq. (38) [equ:hs] and from the printed eq. (55) [equ:kzero].
 #[test]
 fn initial_conditions_follow_the_table() {
     let c = coefficients();
@@ -593,91 +593,102 @@ fn system_fast_path_matches_direct_vector_field() {
     }
 }
 
-fn tass_dir() -> Option<std::path::PathBuf> {
+/// The TASS1.7 data folder; the test that needs it is `#[ignore]`d and panics when run
+/// without it.
+fn tass_dir() -> std::path::PathBuf {
     let dir = std::path::PathBuf::from(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../../shared/data/tass17"
     ));
-    dir.join("tass17_terms.csv").exists().then_some(dir)
+    assert!(
+        dir.join("tass17_terms.csv").exists(),
+        "this test needs the TASS1.7 series in {} (tass17_terms.csv not found)",
+        dir.display()
+    );
+    dir
 }
 
-/// Sect. 4.2 of the paper on `compact` and (when the data folder exists) `tass`: the
-/// free periods, the constant term of K and its −Φ6 term, reported next to the paper's
-/// numerical values (which came from TASS1.6 and the printed formulas). Loose checks:
-/// periods within 0.5%, K terms within 2%.
+/// Sect. 4.2 of the paper on `compact`: see [`check_full_span_against_the_paper`].
 #[test]
-#[ignore = "two full 9059.6-year runs, compact and tass (~25 s here, more on a loaded machine)"]
-fn full_span_against_the_paper() {
-    use naff_titan::ephemeris::{compact, tass::TassTheory};
+#[ignore = "the full 9059.6-year run with compact, ~30 s in release on a loaded 2-core machine; run by name in .ci/run"]
+fn full_span_against_the_paper_compact() {
+    check_full_span_against_the_paper(&naff_titan::ephemeris::compact::compact());
+}
+
+/// Sect. 4.2 of the paper on `tass`: see [`check_full_span_against_the_paper`].
+#[test]
+#[ignore = "needs ../shared/data/tass17 (TASS1.7 series); the full 9059.6-year run with tass, ~30 s in release on a loaded 2-core machine; run by name in .ci/run"]
+fn full_span_against_the_paper_tass() {
+    use naff_titan::ephemeris::tass::TassTheory;
+    check_full_span_against_the_paper(&TassTheory::load(tass_dir()).unwrap().titan().unwrap());
+}
+
+/// Sect. 4.2 of the paper on `eph`: the free periods, the constant term of K and its
+/// −Φ6 term, reported next to the paper's numerical values (which came from TASS1.6 and
+/// the printed formulas). Loose checks: periods within 0.5%, K terms within 2%.
+fn check_full_span_against_the_paper(eph: &dyn Ephemeris) {
     let paper_periods = [2.09773, 167.49723, 306.33602];
     let (paper_k0, paper_k_phi6) = (1.254_811_64e-2, 6.846_579_9e-3);
     let phi6_rad_per_year = 0.008_931_239_595_3; // TASS1.7 ζ term 2 (compact table)
     let m = model(ModelVariants::default());
-    let mut ephemerides: Vec<Box<dyn Ephemeris>> = vec![Box::new(compact::compact())];
-    if let Some(dir) = tass_dir() {
-        ephemerides.push(Box::new(TassTheory::load(dir).unwrap().titan().unwrap()));
-    }
-    for eph in &ephemerides {
-        let settings = RunSettings::default();
-        let source =
-            GridOrbit::new(eph.as_ref(), settings.start_years, settings.step_years).unwrap();
-        let out = run::integrate(m, source, &settings, &mut |_| {}).unwrap();
-        let s = out.series(864).unwrap();
-        let engine = naff::Naff::builder()
-            .max_terms(20)
-            .build(s.samples.len())
-            .unwrap();
-        let real = |c| s.real_series(c).unwrap();
-        let wobble = s.wobble_series().unwrap();
-        let targets = paper_periods.map(|p| 2.0 * PI / p);
-        let found = [
-            nearest_frequency(&engine.decompose(&real(Column::Sigma)).unwrap(), targets[0]),
-            nearest_frequency(&engine.decompose(&real(Column::Rho)).unwrap(), targets[1]),
-            nearest_frequency(&engine.decompose(&wobble).unwrap(), targets[2]),
-        ];
-        let k = engine.decompose(&real(Column::K)).unwrap();
-        let constant = k
-            .terms
-            .iter()
-            .find(|t| t.frequency.abs() < 1e-5)
-            .map(|t| t.amplitude * t.phase.cos())
-            .unwrap_or(f64::NAN);
-        let phi6 = k
-            .terms
-            .iter()
-            .min_by(|a, b| {
-                (a.frequency.abs() - phi6_rad_per_year)
-                    .abs()
-                    .total_cmp(&(b.frequency.abs() - phi6_rad_per_year).abs())
-            })
-            .unwrap();
+    let settings = RunSettings::default();
+    let source = GridOrbit::new(eph, settings.start_years, settings.step_years).unwrap();
+    let out = run::integrate(m, source, &settings, &mut |_| {}).unwrap();
+    let s = out.series(864).unwrap();
+    let engine = naff::Naff::builder()
+        .max_terms(20)
+        .build(s.samples.len())
+        .unwrap();
+    let real = |c| s.real_series(c).unwrap();
+    let wobble = s.wobble_series().unwrap();
+    let targets = paper_periods.map(|p| 2.0 * PI / p);
+    let found = [
+        nearest_frequency(&engine.decompose(&real(Column::Sigma)).unwrap(), targets[0]),
+        nearest_frequency(&engine.decompose(&real(Column::Rho)).unwrap(), targets[1]),
+        nearest_frequency(&engine.decompose(&wobble).unwrap(), targets[2]),
+    ];
+    let k = engine.decompose(&real(Column::K)).unwrap();
+    let constant = k
+        .terms
+        .iter()
+        .find(|t| t.frequency.abs() < 1e-5)
+        .map(|t| t.amplitude * t.phase.cos())
+        .unwrap_or(f64::NAN);
+    let phi6 = k
+        .terms
+        .iter()
+        .min_by(|a, b| {
+            (a.frequency.abs() - phi6_rad_per_year)
+                .abs()
+                .total_cmp(&(b.frequency.abs() - phi6_rad_per_year).abs())
+        })
+        .unwrap();
+    println!(
+        "{}: {} steps in {:.1} s ({:.0} ns/step); K0 = {:.10e} rad",
+        out.ephemeris,
+        out.steps,
+        out.elapsed_seconds,
+        out.elapsed_seconds * 1e9 / out.steps as f64,
+        out.initial.k0_rad
+    );
+    for (i, name) in ["u", "v", "w"].iter().enumerate() {
+        let period = 2.0 * PI / found[i];
         println!(
-            "{}: {} steps in {:.1} s ({:.0} ns/step); K0 = {:.10e} rad",
-            out.ephemeris,
-            out.steps,
-            out.elapsed_seconds,
-            out.elapsed_seconds * 1e9 / out.steps as f64,
-            out.initial.k0_rad
+            "  T_{name} = {period:.5} yr (paper {}, {:+.3e} relative)",
+            paper_periods[i],
+            period / paper_periods[i] - 1.0
         );
-        for (i, name) in ["u", "v", "w"].iter().enumerate() {
-            let period = 2.0 * PI / found[i];
-            println!(
-                "  T_{name} = {period:.5} yr (paper {}, {:+.3e} relative)",
-                paper_periods[i],
-                period / paper_periods[i] - 1.0
-            );
-            assert!((period / paper_periods[i] - 1.0).abs() < 5e-3);
-        }
-        println!(
-            "  K constant = {constant:.8e} rad (paper {paper_k0:e}, {:+.3e}); K at |ν| = {:.7} rad/yr: {:.7e} rad (paper {paper_k_phi6:e}, {:+.3e})",
-            constant / paper_k0 - 1.0,
-            phi6.frequency.abs(),
-            phi6.amplitude,
-            phi6.amplitude / paper_k_phi6 - 1.0
-        );
-        assert!((constant / paper_k0 - 1.0).abs() < 2e-2);
-        assert!((phi6.amplitude / paper_k_phi6 - 1.0).abs() < 2e-2);
+        assert!((period / paper_periods[i] - 1.0).abs() < 5e-3);
     }
+    println!(
+        "  K constant = {constant:.8e} rad (paper {paper_k0:e}, {:+.3e}); K at |ν| = {:.7} rad/yr: {:.7e} rad (paper {paper_k_phi6:e}, {:+.3e})",
+        constant / paper_k0 - 1.0,
+        phi6.frequency.abs(),
+        phi6.amplitude,
+        phi6.amplitude / paper_k_phi6 - 1.0
+    );
+    assert!((constant / paper_k0 - 1.0).abs() < 2e-2);
+    assert!((phi6.amplitude / paper_k_phi6 - 1.0).abs() < 2e-2);
 }
 
 /// A backward run (negative step) samples at t0 − k·D·|h| and stays near the Cassini
@@ -744,4 +755,51 @@ fn printed_variants_change_the_run_only_where_they_should() {
     assert!((distance[7] - reference[7]).abs() > 1e-7);
     assert!(free != reference);
     assert!((free[7] - reference[7]).abs() < 1e-9);
+}
+
+/// The run's AVX2/FMA loop (`run::step_n_avx2_fma`: `Abm::step_fused` and the fused
+/// vector field compiled with those features) against its portable twin
+/// (`run::step_n_portable`) on the compact orbit from the run's initial conditions: the
+/// two differ by rounding only, and the compiled loop gives the same bits as the fused
+/// step without the target features. Compared only on CPUs with AVX2 and FMA.
+#[test]
+fn avx2_fma_run_loop_matches_portable_loop() {
+    use naff_titan::ode::{Abm, AbmOptions};
+    if !naff_titan::simd::avx2_fma_detected() {
+        println!("note: this CPU lacks AVX2/FMA; the run's fused loop is not compared");
+        return;
+    }
+    let m = model(ModelVariants::default());
+    let eph = naff_titan::ephemeris::compact::compact();
+    let settings = RunSettings::default();
+    let (t0, h) = (settings.start_years, settings.step_years);
+    let new = || {
+        let mut system = RotationSystem::new(m, GridOrbit::new(&eph, t0, h).unwrap());
+        let orbit0 = system.orbit(t0);
+        let initial = run::initial_conditions(m.coefficients(), &orbit0, &settings.initial);
+        let y0 = m.to_vector(t0, &initial.state);
+        Abm::new(system, t0, &y0, h, AbmOptions::default()).unwrap()
+    };
+    let steps = 20_000;
+    let mut portable = new();
+    run::step_n_portable(&mut portable, steps);
+    let mut fused = new();
+    for _ in 0..steps {
+        fused.step_fused();
+    }
+    #[cfg(target_arch = "x86_64")]
+    {
+        let mut compiled = new();
+        // SAFETY: the CPU supports AVX2 and FMA (checked above).
+        unsafe { run::step_n_avx2_fma(&mut compiled, steps) };
+        assert_eq!(compiled.state(), fused.state());
+    }
+    let mut worst: f64 = 0.0;
+    for (i, (a, b)) in portable.state().iter().zip(fused.state()).enumerate() {
+        // The angle p − nt and the momenta are O(1), ξq and ηq O(1e-3).
+        let scale = if i >= 4 { 1e-3 } else { 1.0 };
+        worst = worst.max((a - b).abs() / scale);
+    }
+    println!("{steps} steps: fused − portable ≤ {worst:.2e} (scaled)");
+    assert!(worst < 1e-14, "{worst:e}");
 }
