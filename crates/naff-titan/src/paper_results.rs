@@ -9,16 +9,9 @@
 
 use naff::identify::JULIAN_YEAR_DAYS;
 
-/// How a table's series is written.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SeriesForm {
-    /// `Σ A cos(ν t + φ)`.
-    Cosine,
-    /// `Σ A sin(ν t + φ)`.
-    Sine,
-    /// `Σ A exp(i(ν t + φ))`.
-    Complex,
-}
+/// How a table's series is written: `Cos` (`Σ A cos(ν t + φ)`), `Sin` (`Σ A sin(ν t + φ)`)
+/// or `Exp` (`Σ A exp(i(ν t + φ))`).
+pub use naff::SeriesForm;
 
 /// One printed row.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -123,7 +116,7 @@ pub const PTITS1_H1: PaperTable = PaperTable {
     number: 9,
     caption: "Decomposition of the solution for P with the two timesteps, h1 = 49.55712 days",
     printed_scale: 1.0,
-    form: SeriesForm::Cosine,
+    form: SeriesForm::Cos,
     terms: &[
         t(1, 1.000000002, -4.57e-8, 3.50e13, "constant", ""),
         t(2, 0.000099514, 0.76, 2.09773, "φu", ""),
@@ -138,7 +131,7 @@ pub const PTITS1_H2: PaperTable = PaperTable {
     number: 9,
     caption: "Decomposition of the solution for P with the two timesteps, h2 = 50.49216 days",
     printed_scale: 1.0,
-    form: SeriesForm::Cosine,
+    form: SeriesForm::Cos,
     terms: &[
         t(1, 1.000000002, 8.95e-8, -1.82e13, "constant", ""),
         t(2, 0.000099514, 0.77, 2.09773, "φu", ""),
@@ -152,7 +145,7 @@ pub const TABLE_P: PaperTable = PaperTable {
     number: 11,
     caption: "Quasiperiodic decomposition of the variable P",
     printed_scale: 1.0,
-    form: SeriesForm::Cosine,
+    form: SeriesForm::Cos,
     terms: &[
         t(1, 1.000000002, 4.89e-10, -1.82e13, "constant", ""),
         t(2, 0.000099514, 63.00, 2.09773, "φu", "√U"),
@@ -166,7 +159,7 @@ pub const TABLE_R: PaperTable = PaperTable {
     number: 12,
     caption: "Quasiperiodic decomposition of the variable R",
     printed_scale: 1e5,
-    form: SeriesForm::Cosine,
+    form: SeriesForm::Cos,
     terms: &[
         t(1, 9.17912502e-5, 2.07e-6, 6.12e10, "constant", ""),
         t(2, 8.22242693e-5, -170.93, 703.50790, "−Φ6", "γ6"),
@@ -186,7 +179,7 @@ pub const TABLE_ETAXI: PaperTable = PaperTable {
     number: 13,
     caption: "Quasiperiodic decomposition of the complex variable ηq + iξq",
     printed_scale: 1e4,
-    form: SeriesForm::Complex,
+    form: SeriesForm::Exp,
     terms: &[
         t(1, 9.12391728e-4, -51.69, 306.33602, "φw", "√W"),
         t(2, 6.01688587e-4, 51.69, -306.33605, "−φw", "√W"),
@@ -203,7 +196,7 @@ pub const TABLE_SIGMA: PaperTable = PaperTable {
     number: 14,
     caption: "Quasiperiodic decomposition of the variable σ",
     printed_scale: 1e3,
-    form: SeriesForm::Sine,
+    form: SeriesForm::Sin,
     terms: &[
         t(1, 4.78176461e-3, 63.00, 2.09773, "φu", "√U"),
         d(2, 0.02510524e-3, 35.43, 15.6612, "unknown"),
@@ -227,7 +220,7 @@ pub const TABLE_RHO: PaperTable = PaperTable {
     number: 15,
     caption: "Quasiperiodic decomposition of the variable ρ",
     printed_scale: 1.0,
-    form: SeriesForm::Sine,
+    form: SeriesForm::Sin,
     terms: &[
         t(1, 0.18089837, 175.64, 167.49723, "φv", "√V"),
         t(2, 0.15667339, -170.90, 703.52446, "−Φ6", "γ6"),
@@ -282,7 +275,7 @@ pub const TABLE_K: PaperTable = PaperTable {
     number: 16,
     caption: "Quasiperiodic decomposition of K",
     printed_scale: 1e2,
-    form: SeriesForm::Cosine,
+    form: SeriesForm::Cos,
     terms: &[
         t(1, 1.25481164e-2, 8.68e-10, -2.65e13, "constant", ""),
         t(2, 0.68465799e-2, -170.92, 703.51272, "−Φ6", "γ6"),

@@ -222,7 +222,7 @@ fn shortened_run_measures_phi_u_and_titan_orbital_period() {
     let phi_u = sigma
         .terms
         .iter()
-        .find(|t| t.identification.label == "φu")
+        .find(|t| t.identification.combination.as_deref() == Some("φu"))
         .expect("φu in σ");
     let paper = TABLE_SIGMA.terms[0].amplitude;
     assert!(
@@ -235,7 +235,7 @@ fn shortened_run_measures_phi_u_and_titan_orbital_period() {
     let constant = p
         .terms
         .iter()
-        .find(|t| t.identification.label == "constant")
+        .find(|t| t.identification.combination.as_deref() == Some("constant"))
         .expect("constant in P");
     assert!(
         (constant.amplitude - 1.0).abs() < 1e-6,

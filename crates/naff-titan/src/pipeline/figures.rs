@@ -3,6 +3,7 @@
 //! per decomposed variable with the identified lines labelled.
 
 use super::{PipelineError, PipelineOutput, Variable};
+use crate::pipeline::combination_text;
 use crate::rotation::run::Column;
 use naff::identify::JULIAN_YEAR_DAYS;
 use naff_plot::{
@@ -294,8 +295,12 @@ pub fn spectrum_figure(
             frequency: t.frequency,
             amplitude: t.amplitude,
             label: (i < MAX_LABELS).then(|| match &r.short_period {
-                Some(sp) => format!("{} ({:.3} d)", r.identification.label, sp.period_days),
-                None => r.identification.label.clone(),
+                Some(sp) => format!(
+                    "{} ({:.3} d)",
+                    combination_text(&r.identification),
+                    sp.period_days
+                ),
+                None => combination_text(&r.identification).to_string(),
             }),
         })
         .collect();

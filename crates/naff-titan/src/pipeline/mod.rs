@@ -338,43 +338,14 @@ pub struct ShortPeriod {
     pub detected_period_h2_years: f64,
 }
 
-/// The identification of one term.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct TermLabel {
-    /// `identified`, `ambiguous` or `unidentified`.
-    pub status: String,
-    /// The best combination, e.g. `φv − Φ6` (`unknown` when unidentified).
-    pub label: String,
-    /// Its coefficients by mode name.
-    pub coefficients: std::collections::BTreeMap<String, i64>,
-    /// ν_term − k·ν, rad/yr.
-    pub residual_rad_per_year: Option<f64>,
-    /// The tolerance it was accepted with, rad/yr.
-    pub tolerance_rad_per_year: Option<f64>,
-    /// The d'Alembert cause.
-    pub cause: Option<String>,
-    /// Why the label is not simply the σ-based best: a lower-order combination closer
-    /// than the resolution floor, or none within 3σ.
-    pub note: Option<String>,
-    /// The other accepted combinations: the equally good ones (`same_class`, when
-    /// ambiguous), then the runners-up.
-    pub alternatives: Vec<Alternative>,
-}
+/// The identification of one term: the canonical label of `naff::identify`, with the
+/// unidentified term named as the paper names it.
+pub use naff::identify::{AlternativeLabel, TermLabel};
 
-/// Another combination accepted within the tolerance.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct Alternative {
-    /// e.g. `φ6 − Φ6`.
-    pub label: String,
-    /// Its coefficients by mode name.
-    pub coefficients: std::collections::BTreeMap<String, i64>,
-    /// ν_term − k·ν, rad/yr.
-    pub residual_rad_per_year: f64,
-    /// Same order and number of modes as the best (the term is ambiguous).
-    pub same_class: bool,
-    /// Accepted within 3σ; false when accepted only within the resolution floor
-    /// ([`PipelineSettings::resolution_equivalence_fraction`]).
-    pub within_sigma: bool,
+/// What the tables and figures show for `label`: the best combination, or `unknown` (the
+/// paper's word) when nothing fits.
+pub fn combination_text(label: &TermLabel) -> &str {
+    label.combination.as_deref().unwrap_or("unknown")
 }
 
 /// One term of a variable's final table.
@@ -507,51 +478,13 @@ fn to_deg(rad: f64) -> f64 {
 /// The phase of a term in the table's form: cosine or exponential phase, or the sine phase.
 fn table_phase(form: SeriesForm, cosine_phase_rad: f64) -> f64 {
     match form {
-        SeriesForm::Sine => wrap_phase(cosine_phase_rad + std::f64::consts::FRAC_PI_2),
+        SeriesForm::Sin => wrap_phase(cosine_phase_rad + std::f64::consts::FRAC_PI_2),
         _ => wrap_phase(cosine_phase_rad),
     }
 }
 
 fn label_of(identification: &Identification, modes: &ModeSet) -> TermLabel {
-    use naff::identify::NameStyle;
-    match &identification.best {
-        Some(best) => TermLabel {
-            status: identification.status.to_string(),
-            label: best.label.clone(),
-            coefficients: best
-                .combination
-                .coefficients_by_name(modes, NameStyle::Unicode),
-            residual_rad_per_year: Some(best.residual),
-            tolerance_rad_per_year: Some(best.tolerance),
-            cause: best.cause.clone(),
-            note: None,
-            alternatives: identification
-                .equally_good
-                .iter()
-                .map(|c| (c, true))
-                .chain(identification.runners_up.iter().map(|c| (c, false)))
-                .map(|(c, same_class)| Alternative {
-                    label: c.label.clone(),
-                    coefficients: c
-                        .combination
-                        .coefficients_by_name(modes, NameStyle::Unicode),
-                    residual_rad_per_year: c.residual,
-                    same_class,
-                    within_sigma: true,
-                })
-                .collect(),
-        },
-        None => TermLabel {
-            status: identification.status.to_string(),
-            label: "unknown".into(),
-            coefficients: Default::default(),
-            residual_rad_per_year: None,
-            tolerance_rad_per_year: None,
-            cause: None,
-            note: None,
-            alternatives: Vec::new(),
-        },
-    }
+    TermLabel::new(identification, modes, naff::identify::NameStyle::Unicode)
 }
 
 /// Emits `StageStarted(name)`, runs `stage` (which may emit events of its own) and
@@ -664,7 +597,7 @@ pub fn run(
     let identified: usize = variables
         .iter()
         .flat_map(|v| &v.terms)
-        .filter(|t| t.identification.status != "unidentified")
+        .filter(|t| t.identification.status != naff::identify::IdentificationStatus::Unidentified)
         .count();
     let total: usize = variables.iter().map(|v| v.terms.len()).sum();
     finished(

@@ -478,7 +478,7 @@ fn short_period_term(
     line: &AliasedLine,
 ) -> Result<TermResult, PipelineError> {
     let form = v.paper_table().form;
-    let real = form != SeriesForm::Complex;
+    let real = form != SeriesForm::Exp;
     let f = line.solution.frequency;
     let id = identifiers
         .short
@@ -515,7 +515,7 @@ fn long_period_term(
     term: &Term,
 ) -> Result<TermResult, PipelineError> {
     let form = v.paper_table().form;
-    let real = form != SeriesForm::Complex;
+    let real = form != SeriesForm::Exp;
     let resolution = d.samples[1].resolution();
     let shift = reliability::window_shift(term, &d.alternate_window, resolution);
     let uncertainty = term_uncertainty(term.frequency_sigma, shift, resolution);

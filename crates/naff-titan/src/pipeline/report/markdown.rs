@@ -5,6 +5,7 @@
 use super::format::{paper_period_text, period_text, phase_difference_deg, relative};
 use super::rows::{match_rows, mode_set, variable, Agreement, AMPLITUDE_THRESHOLD};
 use crate::paper_results::{self, PaperComparison};
+use crate::pipeline::combination_text;
 use crate::pipeline::reliability::ALTERNATE_WINDOW_ORDER;
 use crate::pipeline::{PipelineOutput, Variable, MIN_SEPARATION_BINS};
 use naff::identify::{ModeSet, JULIAN_YEAR_DAYS};
@@ -304,7 +305,7 @@ fn write_side_by_side_tables(s: &mut String, output: &PipelineOutput, modes: &Mo
                 period_text(t),
                 d_t,
                 p.label,
-                t.identification.label,
+                combination_text(&t.identification),
                 agree
             );
             if m.agreement.is_some_and(|a| !a.agrees()) {
@@ -314,9 +315,9 @@ fn write_side_by_side_tables(s: &mut String, output: &PipelineOutput, modes: &Mo
                     p.number,
                     paper_period_text(p),
                     p.label,
-                    t.identification.label,
+                    combination_text(&t.identification),
                     t.identification.status,
-                    t.identification.residual_rad_per_year.unwrap_or(f64::NAN),
+                    t.identification.residual.unwrap_or(f64::NAN),
                     match m.agreement {
                         Some(Agreement::PaperFitsLowerRank) => "the paper's combination is also within tolerance but has a higher order or more modes".to_string(),
                         Some(Agreement::PaperWithinResolutionOnly) => format!("the paper's combination lies within the run's resolution floor but not within 3σ of the measured frequency, where this run's does: the two lines are closer than {span:.0} years resolve, and the measured frequency favours this run's"),
@@ -330,14 +331,14 @@ fn write_side_by_side_tables(s: &mut String, output: &PipelineOutput, modes: &Mo
                             t.identification
                                 .alternatives
                                 .iter()
-                                .map(|a| format!("{} ({:.1e})", a.label, a.residual_rad_per_year))
+                                .map(|a| format!("{} ({:.1e})", a.combination, a.residual))
                                 .collect::<Vec<_>>()
                                 .join(", ")
                         )
                     }
                 ));
             }
-            if p.label == "unknown" && t.identification.label != "unknown" {
+            if p.label == "unknown" && combination_text(&t.identification) != "unknown" {
                 let sp = t.short_period.as_ref().map_or(String::new(), |x| {
                     format!(
                         "; true period {:.5} d, k1 = {} (residual {:.1e}), k2 = {} (residual {:.1e})",
@@ -349,10 +350,10 @@ fn write_side_by_side_tables(s: &mut String, output: &PipelineOutput, modes: &Mo
                     table.citation(),
                     p.number,
                     paper_period_text(p),
-                    t.identification.label,
+                    combination_text(&t.identification),
                     t.identification.status,
-                    t.identification.residual_rad_per_year.unwrap_or(f64::NAN),
-                    t.identification.tolerance_rad_per_year.unwrap_or(f64::NAN),
+                    t.identification.residual.unwrap_or(f64::NAN),
+                    t.identification.tolerance.unwrap_or(f64::NAN),
                     sp
                 ));
             }
@@ -425,7 +426,7 @@ fn write_findings(s: &mut String, output: &PipelineOutput, findings: &Findings) 
                         v.variable.name(),
                         j + 1,
                         t.period_years,
-                        t.identification.label
+                        combination_text(&t.identification)
                     )
                 })
             })
@@ -461,7 +462,7 @@ fn write_short_periods(s: &mut String, output: &PipelineOutput) {
                     sp.k1,
                     sp.k2,
                     sp.k1_residual,
-                    t.identification.label
+                    combination_text(&t.identification)
                 );
             }
         }
@@ -527,7 +528,8 @@ fn short_period_note(output: &PipelineOutput) -> String {
         .map_or(String::new(), |(t, sp)| {
             format!(
                 " (e.g. {:.3} d = {}, the strongest in P)",
-                sp.period_days, t.identification.label
+                sp.period_days,
+                combination_text(&t.identification)
             )
         });
     // The distinct periods the paper prints in days, in table order.
@@ -710,7 +712,9 @@ fn free_mode_neighbour_notes(output: &PipelineOutput) -> Vec<String> {
             .map(|t| {
                 format!(
                     "{:.3} y ({}, amplitude {:.3e})",
-                    t.period_years, t.identification.label, t.amplitude
+                    t.period_years,
+                    combination_text(&t.identification),
+                    t.amplitude
                 )
             })
             .collect();

@@ -1,6 +1,7 @@
 //! The matching of the paper's rows to the run's terms, shared by the three outputs.
 
 use crate::paper_results::{PaperTable, PaperTerm, SeriesForm};
+use crate::pipeline::combination_text;
 use crate::pipeline::{PipelineOutput, Variable, VariableResult};
 use naff::identify::{Combination, ModeSet, NameStyle};
 use std::collections::BTreeMap;
@@ -76,7 +77,7 @@ pub fn match_rows<'a>(
     variable: &VariableResult,
     modes: &ModeSet,
 ) -> Vec<RowMatch<'a>> {
-    let real = table.form != SeriesForm::Complex;
+    let real = table.form != SeriesForm::Exp;
     let resolution = variable.decompositions[1].resolution();
     let mut used = vec![false; variable.terms.len()];
     let mut out = Vec::new();
@@ -116,7 +117,7 @@ pub fn match_rows<'a>(
             }
             let run = &variable.terms[i].identification;
             if row.label == "constant" {
-                return Some(if run.label == "constant" {
+                return Some(if combination_text(run) == "constant" {
                     Agreement::Same
                 } else {
                     Agreement::Different

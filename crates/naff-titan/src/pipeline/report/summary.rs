@@ -1,6 +1,7 @@
 //! `summary.json`: every term of every variable, the comparison and the run's metadata.
 
 use crate::paper_results::SeriesForm;
+use crate::pipeline::combination_text;
 use crate::pipeline::PipelineOutput;
 use std::collections::BTreeMap;
 
@@ -14,7 +15,7 @@ struct JsonTerm<'a> {
     amplitude: f64,
     phase_deg: f64,
     combination: &'a str,
-    status: &'a str,
+    status: naff::identify::IdentificationStatus,
     coefficients: &'a BTreeMap<String, i64>,
     residual_rad_per_year: Option<f64>,
     cause: &'a Option<String>,
@@ -45,10 +46,10 @@ pub fn summary_json(output: &PipelineOutput) -> String {
                 period_years: t.period_years,
                 amplitude: t.amplitude,
                 phase_deg: t.phase_deg,
-                combination: &t.identification.label,
-                status: &t.identification.status,
+                combination: combination_text(&t.identification),
+                status: t.identification.status,
                 coefficients: &t.identification.coefficients,
-                residual_rad_per_year: t.identification.residual_rad_per_year,
+                residual_rad_per_year: t.identification.residual,
                 cause: &t.identification.cause,
                 note: &t.identification.note,
                 period_days: t.short_period.as_ref().map(|s| s.period_days),
@@ -58,9 +59,9 @@ pub fn summary_json(output: &PipelineOutput) -> String {
             })
             .collect();
         let form = match v.variable.paper_table().form {
-            SeriesForm::Cosine => "cosine",
-            SeriesForm::Sine => "sine",
-            SeriesForm::Complex => "complex",
+            SeriesForm::Cos => "cosine",
+            SeriesForm::Sin => "sine",
+            SeriesForm::Exp => "complex",
         };
         variables.insert(
             v.variable.key().to_string(),

@@ -3,6 +3,7 @@
 use super::format::{paper_row, period_text, scale_text};
 use super::rows::{match_rows, mode_set, variable};
 use crate::paper_results::{self, SeriesForm};
+use crate::pipeline::combination_text;
 use crate::pipeline::{PipelineOutput, Variable};
 use naff::identify::JULIAN_YEAR_DAYS;
 use std::f64::consts::TAU;
@@ -93,9 +94,9 @@ pub fn tables_text(output: &PipelineOutput) -> String {
     for v in &output.variables {
         let table = v.variable.paper_table();
         let form = match table.form {
-            SeriesForm::Cosine => "cosine",
-            SeriesForm::Sine => "sine",
-            SeriesForm::Complex => "complex exponential",
+            SeriesForm::Cos => "cosine",
+            SeriesForm::Sin => "sine",
+            SeriesForm::Exp => "complex exponential",
         };
         let _ = writeln!(
             s,
@@ -111,11 +112,12 @@ pub fn tables_text(output: &PipelineOutput) -> String {
         );
         let matches = match_rows(table, v, &modes);
         for (i, t) in v.terms.iter().enumerate() {
-            let label = if t.identification.status == "ambiguous" {
-                format!("{} (ambiguous)", t.identification.label)
-            } else {
-                t.identification.label.clone()
-            };
+            let label =
+                if t.identification.status == naff::identify::IdentificationStatus::Ambiguous {
+                    format!("{} (ambiguous)", combination_text(&t.identification))
+                } else {
+                    combination_text(&t.identification).to_string()
+                };
             let _ = writeln!(
                 s,
                 "{:>3} | {:>14.8} {:>10.2} {:>18} {:<28} {:<14}",
