@@ -1,10 +1,11 @@
 //! `naff identify`: combination coefficients and residuals in JSON, and bad mode files.
 
-use naff::identify::{Combination, ModeSet, TimeUnit};
+use naff::identify::{Combination, TimeUnit};
+use naff_titan::modes::titan_mode_set;
 
 #[test]
 fn cli_identify_json_gives_combination_coefficients_and_residual() {
-    let modes = ModeSet::titan(TimeUnit::Years);
+    let modes = titan_mode_set(TimeUnit::Years);
     let freq = |s: &str| Combination::parse(s, &modes).unwrap().frequency(&modes);
     let terms: Vec<serde_json::Value> = [
         (freq("φv − 2Φ6 − Φ8"), 1e-3),

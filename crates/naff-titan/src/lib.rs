@@ -5,6 +5,7 @@
 pub mod analytic;
 pub mod constants;
 pub mod ephemeris;
+pub mod modes;
 pub mod ode;
 pub mod paper_results;
 pub mod pipeline;

@@ -18,7 +18,7 @@ pub struct Args {
     /// Terms to identify: JSON from `naff decompose` or `naff alias`.
     pub terms: PathBuf,
     /// Proper modes: a .csv or .toml file (name, frequency, unit, …), or `titan` for the
-    /// built-in set of the paper's Table "Proper modes of the system".
+    /// built-in set of the paper's Table 10 [tab:propmodes].
     #[arg(long)]
     pub modes: PathBuf,
     /// Time unit of the data (converts rad/yr, rad/d and periods of the modes file).
@@ -114,8 +114,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
         TimeUnitArg::Years => TimeUnit::Years,
         TimeUnitArg::Days => TimeUnit::Days,
     };
-    let modes =
-        ModeSet::from_path(&args.modes, time).map_err(|e| CliError::usage(e.to_string()))?;
+    let modes = naff_titan::modes::load_mode_set(&args.modes, time)
+        .map_err(|e| CliError::usage(e.to_string()))?;
     let identifier = Identifier::builder(modes)
         .max_order(args.max_order)
         .max_modes(args.max_modes)

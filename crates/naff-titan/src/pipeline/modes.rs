@@ -1,7 +1,8 @@
-//! The 13 proper modes of Table `tab:propmodes`: ten from the ephemeris' own series,
+//! The 13 proper modes of Table 10 [tab:propmodes]: ten from the ephemeris' own series,
 //! three (φu, φv, φw) measured from this run's decompositions.
 
 use crate::ephemeris::{SeriesEphemeris, SeriesTerm};
+use crate::modes::titan_mode_set;
 use naff::identify::{ModeSet, ProperMode, TimeUnit};
 
 /// Where a mode's frequency came from.
@@ -80,7 +81,7 @@ pub fn orbital_modes(
     rhea: Option<&SeriesEphemeris>,
     iapetus: Option<&SeriesEphemeris>,
 ) -> Vec<ModeSource> {
-    let reference = ModeSet::titan(TimeUnit::Years);
+    let reference = titan_mode_set(TimeUnit::Years);
     let selector = |name: &str| {
         reference
             .find(name)
@@ -95,7 +96,7 @@ pub fn orbital_modes(
             None => (
                 selector(mode),
                 format!(
-                    "not in the `{name}` ephemeris: the built-in printed value (Table propmodes)"
+                    "not in the `{name}` ephemeris: the built-in printed value (Table 10 [tab:propmodes])"
                 ),
                 true,
             ),
@@ -150,7 +151,7 @@ pub fn orbital_modes(
 /// The identifier's mode set: the ten orbital modes, then φu, φv, φw, with the causes
 /// of the built-in Titan set.
 pub fn mode_set(modes: &[ModeSource]) -> naff::Result<ModeSet> {
-    let reference = ModeSet::titan(TimeUnit::Years);
+    let reference = titan_mode_set(TimeUnit::Years);
     let list = modes
         .iter()
         .map(|m| {

@@ -1,0 +1,665 @@
+//! The search for the combinations that match a term's frequency, and its verdict.
+
+use super::combination::{Combination, NameStyle};
+use super::modes::{modes_error, ModeSet};
+use crate::error::{Error, Result};
+use crate::term::{Decomposition, SignalKind};
+
+/// Options of the identifier, validated by [`IdentifierBuilder::build`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct IdentifyOptions {
+    max_order: u32,
+    max_modes: usize,
+    n_sigma: f64,
+    tolerance: f64,
+    relative_tolerance: f64,
+    max_runners_up: usize,
+}
+
+impl Default for IdentifyOptions {
+    fn default() -> Self {
+        Self {
+            max_order: 8,
+            max_modes: 3,
+            n_sigma: 3.0,
+            tolerance: 0.0,
+            relative_tolerance: 1e-10,
+            max_runners_up: 5,
+        }
+    }
+}
+
+/// Builds an [`Identifier`].
+#[derive(Debug, Clone)]
+pub struct IdentifierBuilder {
+    modes: ModeSet,
+    options: IdentifyOptions,
+}
+
+impl IdentifierBuilder {
+    /// Largest total order `|k|₁`. By default, 8. Must be in 1..=64.
+    pub fn max_order(mut self, k: u32) -> Self {
+        self.options.max_order = k;
+        self
+    }
+    /// Largest number of non-zero coefficients. By default, 3. Must be in 1..=6.
+    pub fn max_modes(mut self, m: usize) -> Self {
+        self.options.max_modes = m;
+        self
+    }
+    /// Number of standard errors accepted. By default, 3. Must be finite and > 0.
+    pub fn n_sigma(mut self, n: f64) -> Self {
+        self.options.n_sigma = n;
+        self
+    }
+    /// Absolute floor of the tolerance, rad per time unit. By default, 0.
+    /// Must be finite and ≥ 0.
+    pub fn tolerance(mut self, rad_per_time_unit: f64) -> Self {
+        self.options.tolerance = rad_per_time_unit;
+        self
+    }
+    /// Floor of the tolerance relative to `|ν_term|`. By default, 1e-10 (round-off of the
+    /// engine). Must be in [0, 1).
+    pub fn relative_tolerance(mut self, r: f64) -> Self {
+        self.options.relative_tolerance = r;
+        self
+    }
+    /// Number of runners-up reported after the best class. By default, 5.
+    pub fn max_runners_up(mut self, n: usize) -> Self {
+        self.options.max_runners_up = n;
+        self
+    }
+
+    /// Validates the options.
+    pub fn build(self) -> Result<Identifier> {
+        let o = &self.options;
+        if !(1..=64).contains(&o.max_order) {
+            return Err(modes_error(format!(
+                "max_order = {} must be in 1..=64",
+                o.max_order
+            )));
+        }
+        if !(1..=6).contains(&o.max_modes) {
+            return Err(modes_error(format!(
+                "max_modes = {} must be in 1..=6",
+                o.max_modes
+            )));
+        }
+        if !(o.n_sigma.is_finite() && o.n_sigma > 0.0) {
+            return Err(modes_error(format!(
+                "n_sigma = {} must be finite and > 0",
+                o.n_sigma
+            )));
+        }
+        if !(o.tolerance.is_finite() && o.tolerance >= 0.0) {
+            return Err(modes_error(format!(
+                "tolerance = {} must be finite and ≥ 0",
+                o.tolerance
+            )));
+        }
+        if !(0.0..1.0).contains(&o.relative_tolerance) {
+            return Err(modes_error(format!(
+                "relative_tolerance = {} must be in [0, 1)",
+                o.relative_tolerance
+            )));
+        }
+        Ok(Identifier {
+            modes: self.modes,
+            options: self.options,
+        })
+    }
+}
+
+/// One accepted combination for a term.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Candidate {
+    /// The combination, with the sign that matches the term.
+    pub combination: Combination,
+    /// `k·ν`, rad per time unit.
+    pub frequency: f64,
+    /// `ν_term − k·ν`, rad per time unit.
+    pub residual: f64,
+    /// The tolerance it was accepted with.
+    pub tolerance: f64,
+    /// Unicode label, e.g. `φv − 2Φ6 − Φ8`.
+    pub label: String,
+    /// ASCII label, e.g. `phi_v - 2*Phi_6 - Phi_8`.
+    pub label_ascii: String,
+    /// d'Alembert cause, e.g. `√V·γ6²·γ8` (shown, never used to rank).
+    pub cause: Option<String>,
+    /// Numeric plausibility `Π ε_i^|k_i|` when every small parameter has a value.
+    pub plausibility: Option<f64>,
+}
+
+/// The verdict on one term.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum IdentificationStatus {
+    /// Exactly one combination in the best (order, number of modes) class.
+    Identified,
+    /// Several combinations share the best order and number of modes.
+    Ambiguous,
+    /// Nothing within tolerance.
+    Unidentified,
+}
+
+impl std::fmt::Display for IdentificationStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            IdentificationStatus::Identified => "identified",
+            IdentificationStatus::Ambiguous => "ambiguous",
+            IdentificationStatus::Unidentified => "unidentified",
+        })
+    }
+}
+
+/// The identification of one term.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Identification {
+    /// The term's frequency as searched, rad per time unit (`|ν|` for a real series).
+    pub frequency: f64,
+    /// The term's frequency standard error used.
+    pub frequency_sigma: f64,
+    /// The verdict.
+    pub status: IdentificationStatus,
+    /// The best candidate (lowest order, fewest modes, best fit), if any.
+    pub best: Option<Candidate>,
+    /// The other candidates of the best class (non-empty exactly when ambiguous).
+    pub equally_good: Vec<Candidate>,
+    /// The next candidates, in rank order.
+    pub runners_up: Vec<Candidate>,
+}
+
+/// Names terms as integer combinations of a [`ModeSet`].
+#[derive(Debug, Clone)]
+pub struct Identifier {
+    modes: ModeSet,
+    options: IdentifyOptions,
+}
+
+struct Search<'a> {
+    modes: &'a ModeSet,
+    target: f64,
+    sigma_term: f64,
+    n_sigma: f64,
+    floor: f64,
+    /// Upper bound of every candidate's tolerance.
+    bound: f64,
+    max_order: u32,
+    found: Vec<(Combination, f64, f64)>,
+}
+
+impl Search<'_> {
+    fn tolerance(&self, c: &Combination) -> f64 {
+        (self.n_sigma * self.sigma_term.hypot(c.sigma(self.modes))).max(self.floor)
+    }
+
+    fn consider(&mut self, c: Combination) {
+        let f = c.frequency(self.modes);
+        let tol = self.tolerance(&c);
+        if (self.target - f).abs() <= tol {
+            self.found.push((c, f, tol));
+        }
+    }
+
+    /// Coefficients for `support[depth..]`, with `partial` the sum so far and `budget` the
+    /// order left. The last mode of the support is solved for, not enumerated.
+    fn recurse(
+        &mut self,
+        support: &[usize],
+        depth: usize,
+        coeffs: &mut Vec<i32>,
+        partial: f64,
+        budget: u32,
+    ) {
+        let rest = &support[depth..];
+        let r = self.target - partial;
+        // Pruning: the remaining modes cannot move the sum by more than budget·max|ν|.
+        let reach = budget as f64
+            * rest
+                .iter()
+                .map(|&i| self.modes.modes[i].frequency.abs())
+                .fold(0.0, f64::max);
+        if r.abs() - reach > self.bound {
+            return;
+        }
+        if rest.len() == 1 {
+            let nu = self.modes.modes[rest[0]].frequency;
+            let (a, b) = ((r - self.bound) / nu, (r + self.bound) / nu);
+            let lo = a.min(b).ceil().max(-(budget as f64));
+            let hi = a.max(b).floor().min(budget as f64);
+            let mut k = lo;
+            while k <= hi {
+                if k != 0.0 {
+                    coeffs.push(k as i32);
+                    let c = Combination::new(
+                        support
+                            .iter()
+                            .copied()
+                            .zip(coeffs.iter().copied())
+                            .collect(),
+                    );
+                    coeffs.pop();
+                    self.consider(c);
+                }
+                k += 1.0;
+            }
+            return;
+        }
+        // Every later mode needs |k| ≥ 1.
+        let reserve = (rest.len() - 1) as i32;
+        let kmax = budget as i32 - reserve;
+        let nu = self.modes.modes[rest[0]].frequency;
+        for k in -kmax..=kmax {
+            if k == 0 {
+                continue;
+            }
+            coeffs.push(k);
+            self.recurse(
+                support,
+                depth + 1,
+                coeffs,
+                partial + k as f64 * nu,
+                budget - k.unsigned_abs(),
+            );
+            coeffs.pop();
+        }
+    }
+}
+
+/// All subsets of `0..n` of size `size`, in lexicographic order.
+fn subsets(n: usize, size: usize, out: &mut Vec<Vec<usize>>) {
+    fn go(start: usize, n: usize, size: usize, cur: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
+        if cur.len() == size {
+            out.push(cur.clone());
+            return;
+        }
+        for i in start..n {
+            cur.push(i);
+            go(i + 1, n, size, cur, out);
+            cur.pop();
+        }
+    }
+    go(0, n, size, &mut Vec::new(), out);
+}
+
+impl Identifier {
+    /// A builder over `modes` with every option at its default.
+    pub fn builder(modes: ModeSet) -> IdentifierBuilder {
+        IdentifierBuilder {
+            modes,
+            options: IdentifyOptions::default(),
+        }
+    }
+
+    /// The modes.
+    pub fn modes(&self) -> &ModeSet {
+        &self.modes
+    }
+
+    /// The options.
+    pub fn options(&self) -> &IdentifyOptions {
+        &self.options
+    }
+
+    fn candidate(&self, c: Combination, f: f64, tol: f64, target: f64) -> Candidate {
+        let (cause, plausibility) = c.cause(&self.modes);
+        Candidate {
+            label: c.format(&self.modes, NameStyle::Unicode),
+            label_ascii: c.format(&self.modes, NameStyle::Ascii),
+            combination: c,
+            frequency: f,
+            residual: target - f,
+            tolerance: tol,
+            cause,
+            plausibility,
+        }
+    }
+
+    /// Identifies one frequency `ν` (rad per time unit) with standard error `sigma`. For a
+    /// real series (`real = true`) `|ν|` is matched and `k·ν > 0` is returned.
+    ///
+    /// Errors ([`Error::Modes`]) when `ν` or `σ` is not finite or `σ < 0`.
+    pub fn identify_frequency(
+        &self,
+        frequency: f64,
+        sigma: f64,
+        real: bool,
+    ) -> Result<Identification> {
+        if !(frequency.is_finite() && sigma.is_finite() && sigma >= 0.0) {
+            return Err(modes_error(format!(
+                "term frequency {frequency} or sigma {sigma} is not finite and ≥ 0"
+            )));
+        }
+        let target = if real { frequency.abs() } else { frequency };
+        let o = &self.options;
+        let floor = o.tolerance.max(o.relative_tolerance * target.abs());
+        let max_mode_sigma = self.modes.modes.iter().map(|m| m.sigma).fold(0.0, f64::max);
+        let bound = (o.n_sigma * sigma.hypot(o.max_order as f64 * max_mode_sigma)).max(floor);
+        let mut search = Search {
+            modes: &self.modes,
+            target,
+            sigma_term: sigma,
+            n_sigma: o.n_sigma,
+            floor,
+            bound,
+            max_order: o.max_order,
+            found: Vec::new(),
+        };
+        search.consider(Combination::default());
+        let mut supports = Vec::new();
+        for size in 1..=o.max_modes.min(self.modes.len()) {
+            supports.clear();
+            subsets(self.modes.len(), size, &mut supports);
+            for s in &supports {
+                // Solve for the fastest mode of the support: the narrowest interval.
+                let mut s = s.clone();
+                let fastest = (0..s.len())
+                    .max_by(|&a, &b| {
+                        let fa = self.modes.modes[s[a]].frequency.abs();
+                        let fb = self.modes.modes[s[b]].frequency.abs();
+                        fa.total_cmp(&fb)
+                    })
+                    .unwrap_or(0);
+                let last = s.len() - 1;
+                s.swap(fastest, last);
+                search.recurse(&s, 0, &mut Vec::new(), 0.0, search.max_order);
+            }
+        }
+        let mut found = search.found;
+        let key = |c: &(Combination, f64, f64)| (c.0.order(), c.0.n_modes());
+        found.sort_by(|a, b| {
+            key(a)
+                .cmp(&key(b))
+                .then(((target - a.1).abs() / a.2).total_cmp(&((target - b.1).abs() / b.2)))
+        });
+        found.dedup_by(|a, b| a.0 == b.0);
+        let mut ranked = found
+            .into_iter()
+            .map(|(c, f, t)| self.candidate(c, f, t, target));
+        let Some(best) = ranked.next() else {
+            return Ok(Identification {
+                frequency: target,
+                frequency_sigma: sigma,
+                status: IdentificationStatus::Unidentified,
+                best: None,
+                equally_good: Vec::new(),
+                runners_up: Vec::new(),
+            });
+        };
+        let class = (best.combination.order(), best.combination.n_modes());
+        let rest: Vec<Candidate> = ranked.collect();
+        let (equally_good, others): (Vec<_>, Vec<_>) = rest
+            .into_iter()
+            .partition(|c| (c.combination.order(), c.combination.n_modes()) == class);
+        Ok(Identification {
+            frequency: target,
+            frequency_sigma: sigma,
+            status: if equally_good.is_empty() {
+                IdentificationStatus::Identified
+            } else {
+                IdentificationStatus::Ambiguous
+            },
+            best: Some(best),
+            equally_good,
+            runners_up: others.into_iter().take(o.max_runners_up).collect(),
+        })
+    }
+
+    /// Identifies every term of a decomposition (in its order), using each term's
+    /// `frequency_sigma`.
+    pub fn identify(&self, decomposition: &Decomposition) -> Result<Vec<Identification>> {
+        let real = decomposition.kind == SignalKind::Real;
+        decomposition
+            .terms
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                self.identify_frequency(t.frequency, t.frequency_sigma, real)
+                    .map_err(|e| match e {
+                        Error::Modes { reason } => modes_error(format!("term {i}: {reason}")),
+                        other => other,
+                    })
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::identify::modes::ProperMode;
+    use crate::identify::units::TimeUnit;
+
+    fn titan() -> ModeSet {
+        ModeSet::titan(TimeUnit::Years)
+    }
+
+    fn label(id: &Identification) -> &str {
+        &id.best.as_ref().expect("identified").label
+    }
+
+    #[test]
+    fn exact_combinations_are_found_with_their_labels() {
+        let m = titan();
+        let id = Identifier::builder(m.clone())
+            .tolerance(1e-12)
+            .build()
+            .unwrap();
+        for text in ["φv − 2Φ6 − Φ8", "2λ9 + Φ6", "−Φ6", "λ6", "3λ6 − λ5"] {
+            let c = Combination::parse(text, &m).unwrap();
+            let r = id.identify_frequency(c.frequency(&m), 0.0, false).unwrap();
+            assert_eq!(r.status, IdentificationStatus::Identified, "{text}: {r:#?}");
+            assert_eq!(r.best.as_ref().unwrap().combination, c, "{text}");
+        }
+        // φu's period is printed to 1e-5 yr (σ = 7e-6 rad/yr), more than Φ6 + φ6 =
+        // 2.6e-6 rad/yr: φu + 2Φ6 and φu − 2φ6 cannot be told apart. Honestly ambiguous.
+        let c = Combination::parse("φu + 2Φ6", &m).unwrap();
+        let r = id.identify_frequency(c.frequency(&m), 0.0, false).unwrap();
+        assert_eq!(r.status, IdentificationStatus::Identified);
+        let printed = Identifier::builder(ModeSet::titan_with_printed_sigma(TimeUnit::Years))
+            .tolerance(1e-12)
+            .build()
+            .unwrap();
+        let r = printed
+            .identify_frequency(c.frequency(&m), 0.0, false)
+            .unwrap();
+        assert_eq!(r.status, IdentificationStatus::Ambiguous);
+        assert_eq!(r.best.as_ref().unwrap().combination, c);
+        assert!(
+            r.equally_good.iter().any(|c| c.label == "φu − 2φ6"),
+            "{r:#?}"
+        );
+        let c = Combination::parse("φv − 2Φ6 − Φ8", &m).unwrap();
+        assert_eq!(c.format(&m, NameStyle::Unicode), "φv − 2Φ6 − Φ8");
+        assert_eq!(c.format(&m, NameStyle::Ascii), "phi_v - 2*Phi_6 - Phi_8");
+        assert_eq!(
+            Combination::parse("phi_v - 2*Phi_6 - Phi_8", &m).unwrap(),
+            c
+        );
+        assert_eq!(c.cause(&m).0.as_deref(), Some("√V·γ6²·γ8"));
+        let sun = Combination::parse("2lambda_9 + Phi_6", &m).unwrap();
+        assert_eq!(sun.format(&m, NameStyle::Unicode), "2λ9 + Φ6");
+        assert_eq!(sun.cause(&m).0.as_deref(), Some("Sun, γ6"));
+    }
+
+    #[test]
+    fn real_series_takes_the_positive_sign() {
+        let m = titan();
+        let id = Identifier::builder(m.clone())
+            .tolerance(1e-12)
+            .build()
+            .unwrap();
+        let r = id.identify_frequency(0.00893124, 0.0, true).unwrap();
+        assert_eq!(label(&r), "−Φ6");
+        let r = id.identify_frequency(-0.00893124, 0.0, true).unwrap();
+        assert_eq!(label(&r), "−Φ6");
+        let r = id.identify_frequency(-0.00893124, 0.0, false).unwrap();
+        assert_eq!(label(&r), "Φ6");
+    }
+
+    #[test]
+    fn constant_and_unidentified() {
+        let id = Identifier::builder(titan())
+            .tolerance(1e-9)
+            .build()
+            .unwrap();
+        let r = id.identify_frequency(1e-12, 0.0, true).unwrap();
+        assert_eq!(label(&r), "constant");
+        // Between combinations: order ≤ 8 with 3 modes does not reach it within 1e-9.
+        let r = id.identify_frequency(1.234_567_891, 0.0, true).unwrap();
+        assert_eq!(r.status, IdentificationStatus::Unidentified, "{r:#?}");
+        assert!(r.best.is_none());
+    }
+
+    #[test]
+    fn prefers_lower_order_then_fewer_modes() {
+        // Two modes with a = 2b exactly: ν = 2b is both `a` (order 1) and `2b` (order 2).
+        let m = ModeSet::new(vec![
+            ProperMode::new("a", 2.0),
+            ProperMode::new("b", 1.0),
+            ProperMode::new("c", 0.5),
+        ])
+        .unwrap();
+        let id = Identifier::builder(m).tolerance(1e-12).build().unwrap();
+        let r = id.identify_frequency(2.0, 0.0, false).unwrap();
+        assert_eq!(label(&r), "a");
+        assert_eq!(r.status, IdentificationStatus::Identified);
+        // 2b (order 2, 1 mode) beats b + 2c (order 3) and 4c; listed as runners-up.
+        assert!(r.runners_up.iter().any(|c| c.label == "2b"));
+        assert!(r.runners_up.iter().any(|c| c.label == "b + 2c"));
+    }
+
+    #[test]
+    fn equal_candidates_are_ambiguous() {
+        // 3 = a + b = c with c order 1: not ambiguous; but x = a + c = b + d at order 2.
+        let m = ModeSet::new(vec![
+            ProperMode::new("a", 1.0),
+            ProperMode::new("b", 1.5),
+            ProperMode::new("c", 1.7),
+            ProperMode::new("d", 1.2),
+        ])
+        .unwrap();
+        let id = Identifier::builder(m).tolerance(1e-9).build().unwrap();
+        let r = id.identify_frequency(2.7, 0.0, false).unwrap();
+        assert_eq!(r.status, IdentificationStatus::Ambiguous, "{r:#?}");
+        let mut labels: Vec<_> = std::iter::once(label(&r).to_string())
+            .chain(r.equally_good.iter().map(|c| c.label.clone()))
+            .collect();
+        labels.sort();
+        assert_eq!(labels, vec!["b + d".to_string(), "c + a".to_string()]);
+    }
+
+    #[test]
+    fn search_matches_brute_force() {
+        // Oracle: every vector of the Titan set with |k|₁ ≤ 4 and ≤ 2 non-zeros.
+        let m = titan();
+        let id = Identifier::builder(m.clone())
+            .max_order(4)
+            .max_modes(2)
+            .tolerance(2e-4)
+            .max_runners_up(10_000)
+            .build()
+            .unwrap();
+        for target in [0.0465, 0.0179, 2.9863, 0.4176] {
+            let r = id.identify_frequency(target, 0.0, false).unwrap();
+            let mut ours: Vec<Combination> = r
+                .best
+                .iter()
+                .chain(&r.equally_good)
+                .chain(&r.runners_up)
+                .map(|c| c.combination.clone())
+                .collect();
+            let mut brute = Vec::new();
+            let n = m.len();
+            for i in 0..n {
+                for j in i..n {
+                    for ki in -4i32..=4 {
+                        for kj in -4i32..=4 {
+                            let c = if i == j {
+                                Combination::new(vec![(i, ki)])
+                            } else {
+                                Combination::new(vec![(i, ki), (j, kj)])
+                            };
+                            if i == j && kj != 0 {
+                                continue;
+                            }
+                            if c.order() > 4 || c.is_constant() && (ki != 0 || kj != 0) {
+                                continue;
+                            }
+                            if (c.frequency(&m) - target).abs() <= 2e-4 && !brute.contains(&c) {
+                                brute.push(c);
+                            }
+                        }
+                    }
+                }
+            }
+            let key = |c: &Combination| format!("{:?}", c.coefficients);
+            ours.sort_by_key(key);
+            brute.sort_by_key(key);
+            assert_eq!(ours, brute, "target {target}");
+        }
+    }
+
+    #[test]
+    fn plausibility_is_the_product_of_small_parameters() {
+        let csv = "name,frequency,unit,cause,small,cause_value\n\
+                   Φ6,-0.00893124,rad/yr,γ6,true,0.003\n\
+                   φv,167.4883,yr,√V,true,0.1\n\
+                   λ9,0.21329912,rad/yr,Sun,false,\n";
+        let m = ModeSet::from_csv_str(csv, TimeUnit::Years).unwrap();
+        let c = Combination::parse("φv − 2Φ6", &m).unwrap();
+        let (cause, value) = c.cause(&m);
+        assert_eq!(cause.as_deref(), Some("√V·γ6²"));
+        assert!((value.unwrap() - 0.1 * 0.003f64.powi(2)).abs() < 1e-18);
+        let c = Combination::parse("2λ9 + Φ6", &m).unwrap();
+        let (cause, value) = c.cause(&m);
+        assert_eq!(cause.as_deref(), Some("Sun, γ6"));
+        assert!((value.unwrap() - 0.003).abs() < 1e-15);
+        // Shown, not used to rank: the identifier still prefers the lower order.
+        let id = Identifier::builder(m.clone())
+            .tolerance(1e-12)
+            .build()
+            .unwrap();
+        let r = id.identify_frequency(c.frequency(&m), 0.0, false).unwrap();
+        assert_eq!(r.best.unwrap().plausibility, value);
+    }
+
+    proptest::proptest! {
+        /// Any combination of an incommensurate basis (|k|₁ ≤ 6, ≤ 3 modes) comes back as
+        /// itself, from its exact frequency.
+        #[test]
+        fn random_combinations_round_trip(
+            freqs in proptest::collection::vec(0.01f64..10.0, 5),
+            signs in proptest::collection::vec(proptest::bool::ANY, 5),
+            picks in proptest::collection::vec((0usize..5, -3i32..=3), 1..=3),
+        ) {
+            let modes: Vec<ProperMode> = freqs
+                .iter()
+                .zip(&signs)
+                .enumerate()
+                .map(|(i, (&f, &s))| ProperMode::new(&format!("m{i}"), if s { f } else { -f }))
+                .collect();
+            let set = ModeSet::new(modes).unwrap();
+            let c = Combination::new(picks);
+            proptest::prop_assume!(!c.is_constant() && c.order() <= 6);
+            let id = Identifier::builder(set.clone()).max_order(6).build().unwrap();
+            let r = id.identify_frequency(c.frequency(&set), 0.0, false).unwrap();
+            let class: Vec<Combination> = r
+                .best
+                .iter()
+                .chain(&r.equally_good)
+                .map(|b| b.combination.clone())
+                .collect();
+            proptest::prop_assert!(class.contains(&c), "{:?} not in {:?}", c, class);
+        }
+    }
+
+    #[test]
+    fn invalid_options_are_errors() {
+        assert!(Identifier::builder(titan()).max_order(0).build().is_err());
+    }
+}
