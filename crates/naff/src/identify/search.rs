@@ -656,6 +656,62 @@ mod tests {
                 .collect();
             proptest::prop_assert!(class.contains(&c), "{:?} not in {:?}", c, class);
         }
+
+        /// A combination of made-up modes with uncertainties, its frequency off by up to
+        /// one combined standard error `√(σ_t² + Σ (k_i σ_i)²)`, is accepted (well inside
+        /// n_σ = 3), every accepted candidate obeys the documented tolerance, and only a
+        /// lower (order, number of modes) class can rank before the truth.
+        #[test]
+        fn noisy_combinations_are_found_and_ranked(
+            freqs in proptest::collection::vec(0.01f64..10.0, 5),
+            signs in proptest::collection::vec(proptest::bool::ANY, 5),
+            mode_sigmas in proptest::collection::vec(0.0f64..1e-6, 5),
+            picks in proptest::collection::vec((0usize..5, -3i32..=3), 1..=3),
+            term_sigma in 1e-9f64..1e-5,
+            offset in -1.0f64..=1.0,
+        ) {
+            let modes: Vec<ProperMode> = freqs
+                .iter()
+                .zip(&signs)
+                .zip(&mode_sigmas)
+                .enumerate()
+                .map(|(i, ((&f, &s), &sigma))| ProperMode {
+                    sigma,
+                    ..ProperMode::new(&format!("m{i}"), if s { f } else { -f })
+                })
+                .collect();
+            let set = ModeSet::new(modes).unwrap();
+            let truth = Combination::new(picks);
+            proptest::prop_assume!(!truth.is_constant() && truth.order() <= 6);
+            let combined = term_sigma.hypot(truth.sigma(&set));
+            let nu = truth.frequency(&set) + offset * combined;
+            let id = Identifier::builder(set.clone())
+                .max_order(6)
+                .max_runners_up(usize::MAX)
+                .build()
+                .unwrap();
+            let r = id.identify_frequency(nu, term_sigma, false).unwrap();
+            let accepted: Vec<&Candidate> =
+                r.best.iter().chain(&r.equally_good).chain(&r.runners_up).collect();
+            for c in &accepted {
+                let rule = (3.0 * term_sigma.hypot(c.combination.sigma(&set)))
+                    .max(1e-10 * nu.abs());
+                proptest::prop_assert!((c.tolerance - rule).abs() <= 1e-12 * rule);
+                proptest::prop_assert!(c.residual.abs() <= rule, "{} {:?}", c.label, c);
+            }
+            proptest::prop_assert!(
+                accepted.iter().any(|c| c.combination == truth),
+                "{:?} not accepted: {:?}", truth, r
+            );
+            let key = |c: &Combination| (c.order(), c.n_modes());
+            let best = r.best.as_ref().unwrap();
+            proptest::prop_assert!(key(&best.combination) <= key(&truth));
+            if key(&best.combination) == key(&truth) {
+                proptest::prop_assert!(
+                    std::iter::once(best).chain(&r.equally_good).any(|c| c.combination == truth)
+                );
+            }
+        }
     }
 
     #[test]
