@@ -1,4 +1,4 @@
-//! The proper modes of the Titan system, Table 10 [tab:propmodes], and the one place where
+//! The proper modes of the Titan system, Table 10 \[tab:propmodes\], and the one place where
 //! a modes argument (`titan` or a file) becomes a [`ModeSet`].
 
 use naff::identify::{ModeSet, TimeUnit};
@@ -7,7 +7,7 @@ use std::path::Path;
 /// The keyword naming the built-in set in `--modes` arguments and pipeline settings.
 pub const TITAN_MODES_KEYWORD: &str = "titan";
 
-/// The 13 proper modes of Table 10 [tab:propmodes] in rad per `time` unit, taken as exact
+/// The 13 proper modes of Table 10 \[tab:propmodes\] in rad per `time` unit, taken as exact
 /// (σ = 0): the printed values define the basis, and only the terms' uncertainties and the
 /// caller's floor set the tolerance.
 pub fn titan_mode_set(time: TimeUnit) -> ModeSet {
@@ -16,7 +16,7 @@ pub fn titan_mode_set(time: TimeUnit) -> ModeSet {
 }
 
 /// [`titan_mode_set`] with each mode's σ set to half a unit of the last printed digit of
-/// Table 10 [tab:propmodes] (5e-9 rad/yr for the frequencies; 5e-6, 5e-5 and 5e-5 yr on the
+/// Table 10 \[tab:propmodes\] (5e-9 rad/yr for the frequencies; 5e-6, 5e-5 and 5e-5 yr on the
 /// periods of φu, φv, φw).
 pub fn titan_mode_set_with_printed_sigma(time: TimeUnit) -> ModeSet {
     ModeSet::titan_with_printed_sigma(time)

@@ -18,7 +18,7 @@ pub struct Args {
     /// Terms to identify: JSON from `naff decompose` or `naff alias`.
     pub terms: PathBuf,
     /// Proper modes: a .csv or .toml file (name, frequency, unit, …), or `titan` for the
-    /// built-in set of the paper's Table 10 [tab:propmodes].
+    /// built-in set of the paper's Table 10 `[tab:propmodes]`.
     #[arg(long)]
     pub modes: PathBuf,
     /// Time unit of the data (converts rad/yr, rad/d and periods of the modes file).

@@ -1,4 +1,4 @@
-//! The 13 proper modes of Table 10 [tab:propmodes]: ten from the ephemeris' own series,
+//! The 13 proper modes of Table 10 \[tab:propmodes\]: ten from the ephemeris' own series,
 //! three (φu, φv, φw) measured from this run's decompositions.
 
 use crate::ephemeris::{SeriesEphemeris, SeriesTerm};

@@ -1,6 +1,6 @@
 //! Naming terms as integer combinations `k·ν` of named fundamental frequencies ("proper
-//! modes"), as in Noyelles, Lemaître & Vienne (2008), Sect. 4.2, Tables 11 [tab:P] to
-//! 16 [tab:K].
+//! modes"), as in Noyelles, Lemaître & Vienne (2008), Sect. 4.2, Tables 11 \[tab:P\] to
+//! 16 \[tab:K\].
 //!
 //! # Search
 //! A term of frequency `ν_t` (standard error `σ_t`) is matched against integer vectors `k`
@@ -24,7 +24,7 @@
 //!
 //! For a real series (cosines of `ν ≥ 0`), `k` and `−k` are the same line; the sign is
 //! chosen so that `k·ν > 0` (the paper writes `−Φ6` for 703.5 y, since `Φ6 < 0`, but in
-//! its Table 15 [tab:rho] also `2Φ6` for `+351.76 y`; both conventions denote the same line).
+//! its Table 15 \[tab:rho\] also `2Φ6` for `+351.76 y`; both conventions denote the same line).
 //!
 //! # Plausibility (d'Alembert)
 //! Each mode may carry a *cause*: the small parameter its amplitude is proportional to

@@ -1,4 +1,4 @@
-//! The built-in Titan mode set (Table 10 [tab:propmodes]).
+//! The built-in Titan mode set (Table 10 \[tab:propmodes\]).
 //!
 //! Kept in the engine crate only while callers outside `naff_titan::modes` still use
 //! [`ModeSet::titan`]; new code goes through `naff_titan::modes`.
@@ -7,7 +7,7 @@ use super::modes::{Cause, ModeSet, ProperMode};
 use super::units::{FrequencyUnit, TimeUnit};
 
 impl ModeSet {
-    /// The Titan set of Table 10 [tab:propmodes] of Noyelles, Lemaître & Vienne (2008),
+    /// The Titan set of Table 10 \[tab:propmodes\] of Noyelles, Lemaître & Vienne (2008),
     /// Sect. 4.2, in rad per `time` unit, taken as exact (σ = 0):
     /// the basis is defined by the printed values, and only the terms' uncertainties and
     /// the user's floor set the tolerance (see [`titan_with_printed_sigma`](Self::titan_with_printed_sigma)
@@ -62,7 +62,7 @@ struct TitanRow {
     small: bool,
 }
 
-/// Table 10 [tab:propmodes] of Noyelles, Lemaître & Vienne (2008), Sect. 4.2.
+/// Table 10 \[tab:propmodes\] of Noyelles, Lemaître & Vienne (2008), Sect. 4.2.
 /// Frequencies in rad/yr (8 printed decimals, σ = 5e-9) for λ5…λ9 and φ5…Φ8; periods in
 /// years for the free librations φu, φv, φw (σ = half a unit of the last printed digit).
 /// Causes: the fourth column of the table.
