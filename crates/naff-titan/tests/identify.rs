@@ -149,7 +149,7 @@ fn paper_rows() -> Vec<PaperRow> {
                 name: format!("Table {number} [{key}] row {}", term.number),
                 period,
                 label: (term.label != "unknown").then_some(term.label),
-                real: table.form != SeriesForm::Complex,
+                real: table.form != SeriesForm::Exp,
             });
         }
     }

@@ -239,10 +239,9 @@ fn superscript(n: u32) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::identify::units::TimeUnit;
 
     #[test]
     fn unknown_mode_names_are_parse_errors() {
-        assert!(Combination::parse("φv + nope", &ModeSet::titan(TimeUnit::Years)).is_err());
+        assert!(Combination::parse("φv + nope", &crate::identify::test_modes::titan()).is_err());
     }
 }

@@ -37,7 +37,6 @@ mod combination;
 mod label;
 mod modes;
 mod search;
-mod titan;
 mod units;
 
 pub use combination::{Combination, NameStyle};
@@ -47,3 +46,21 @@ pub use search::{
     Candidate, Identification, IdentificationStatus, Identifier, IdentifierBuilder, IdentifyOptions,
 };
 pub use units::{FrequencyUnit, TimeUnit, JULIAN_YEAR_DAYS};
+
+/// Mode sets for the unit tests: the Titan system of Noyelles, Lemaître & Vienne (2008),
+/// Table 10 \[tab:propmodes\], read from the Titan crate's fixture files (which its tests
+/// check against its built-in table), so the engine crate holds no Titan data.
+#[cfg(test)]
+pub(crate) mod test_modes {
+    use super::{ModeSet, TimeUnit};
+
+    pub fn titan() -> ModeSet {
+        let csv = include_str!("../../../naff-titan/fixtures/modes/titan_modes.csv");
+        ModeSet::from_csv_str(csv, TimeUnit::Years).expect("the Titan fixture is valid")
+    }
+
+    pub fn titan_with_printed_sigma() -> ModeSet {
+        let csv = include_str!("../../../naff-titan/fixtures/modes/titan_modes_printed_sigma.csv");
+        ModeSet::from_csv_str(csv, TimeUnit::Years).expect("the Titan fixture is valid")
+    }
+}

@@ -435,7 +435,7 @@ mod tests {
     use crate::identify::units::TimeUnit;
 
     fn titan() -> ModeSet {
-        ModeSet::titan(TimeUnit::Years)
+        crate::identify::test_modes::titan()
     }
 
     fn label(id: &Identification) -> &str {
@@ -460,7 +460,7 @@ mod tests {
         let c = Combination::parse("φu + 2Φ6", &m).unwrap();
         let r = id.identify_frequency(c.frequency(&m), 0.0, false).unwrap();
         assert_eq!(r.status, IdentificationStatus::Identified);
-        let printed = Identifier::builder(ModeSet::titan_with_printed_sigma(TimeUnit::Years))
+        let printed = Identifier::builder(crate::identify::test_modes::titan_with_printed_sigma())
             .tolerance(1e-12)
             .build()
             .unwrap();

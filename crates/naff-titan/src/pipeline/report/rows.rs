@@ -161,7 +161,7 @@ pub fn match_rows<'a>(
 /// The mode set the run identified with (rebuilt from its sources).
 pub fn mode_set(output: &PipelineOutput) -> ModeSet {
     crate::pipeline::modes::mode_set(&output.modes)
-        .unwrap_or_else(|_| ModeSet::titan(naff::identify::TimeUnit::Years))
+        .unwrap_or_else(|_| crate::modes::titan_mode_set(naff::identify::TimeUnit::Years))
 }
 
 /// The result of `v` (the first variable if `v` is missing).
