@@ -10,6 +10,8 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// Whether the analysed series was real or complex.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum SignalKind {
     /// Real input: cosine terms of frequency `ν ≥ 0`.
     Real,
@@ -18,7 +20,12 @@ pub enum SignalKind {
 }
 
 /// One quasi-periodic term.
+///
+/// With the `serde` feature, a standard error that is not finite (NaN when it could not be
+/// estimated) is written as `null` and read back as NaN, and a stability estimate that is
+/// `None` is left out.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Term {
     /// Angular frequency ν, in rad per time unit of the input.
     pub frequency: f64,
@@ -27,17 +34,28 @@ pub struct Term {
     /// Phase φ in rad, in (−π, π], at the phase origin of the decomposition.
     pub phase: f64,
     /// Standard error of `frequency` (rad per time unit), from the residual and the window.
+    #[cfg_attr(feature = "serde", serde(with = "non_finite_as_null"))]
     pub frequency_sigma: f64,
     /// Standard error of `amplitude`.
+    #[cfg_attr(feature = "serde", serde(with = "non_finite_as_null"))]
     pub amplitude_sigma: f64,
     /// Standard error of `phase` (rad), at the phase origin.
+    #[cfg_attr(feature = "serde", serde(with = "non_finite_as_null"))]
     pub phase_sigma: f64,
     /// The model-error estimate of `frequency` (rad per time unit): how far the line moves
     /// under the stability test of the decomposition ([`Decomposition::stability`]), the
     /// change of window order or the two halves of the record. `None` when no test ran.
     /// A line the test does not find again gets half a resolution bin, `π/T`.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub frequency_stability: Option<f64>,
     /// The same for `amplitude`: the absolute change of the amplitude.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub amplitude_stability: Option<f64>,
     /// How many peaks were found closer to this term than the resolution rule allows
     /// ([`crate::NaffBuilder::min_separation`]) and were not taken as terms of their own:
@@ -113,7 +131,12 @@ pub fn wrap_phase(phase: f64) -> f64 {
 }
 
 /// Why the term search stopped.
+///
+/// With the `serde` feature it is an object with the reason's `code` in snake case and its
+/// numbers, such as `{"code": "noise_floor", "signal_to_noise": 4.2}`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(tag = "code", rename_all = "snake_case"))]
 #[non_exhaustive]
 pub enum StopReason {
     /// The requested number of terms was found.
@@ -181,6 +204,8 @@ impl std::fmt::Display for StopReason {
 
 /// Why the iterative re-refinement (Champenois 1998) stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 #[non_exhaustive]
 pub enum RefinementStop {
     /// No frequency moved by more than the tolerance.
@@ -208,19 +233,31 @@ impl std::fmt::Display for RefinementStop {
 
 /// What the iterative re-refinement did.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RefinementReport {
     /// Number of full passes over all terms.
     pub iterations: usize,
     /// Why it stopped.
     pub stop: RefinementStop,
     /// Largest frequency change in the last pass, rad per time unit.
+    #[cfg_attr(feature = "serde", serde(with = "non_finite_as_null"))]
     pub last_max_shift: f64,
 }
 
 /// A quasi-periodic decomposition of one series.
+///
+/// With the `serde` feature every field is written under its own name; the root mean
+/// squares are `null` when not finite, and `stability` is its name (`off`, `window`,
+/// `halves`).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Decomposition {
-    /// Terms in the order they were found (strongest first, by construction).
+    /// Terms in the order they were found (strongest first, by construction). Left out of
+    /// the serialization when empty, so that a writer can put the terms elsewhere.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Vec::is_empty")
+    )]
     pub terms: Vec<Term>,
     /// Real (cosine series) or complex (exponential series).
     pub kind: SignalKind,
@@ -241,10 +278,13 @@ pub struct Decomposition {
     /// Whether the final least-squares polish was applied.
     pub polished: bool,
     /// Root mean square of the residual `f − Σ terms` over the samples.
+    #[cfg_attr(feature = "serde", serde(with = "non_finite_as_null"))]
     pub residual_rms: f64,
     /// Root mean square of the input series.
+    #[cfg_attr(feature = "serde", serde(with = "non_finite_as_null"))]
     pub signal_rms: f64,
     /// The stability test that gave each term its model-error estimate.
+    #[cfg_attr(feature = "serde", serde(with = "stability_by_name"))]
     pub stability: Stability,
 }
 
@@ -320,6 +360,37 @@ impl Decomposition {
     /// The frequency resolution `2π/T` with `T = N·dt`, rad per time unit.
     pub fn resolution(&self) -> f64 {
         TAU / (self.n_samples as f64 * self.dt)
+    }
+}
+
+/// Numbers that may be NaN (an unknown standard error) or infinite: JSON has neither, so a
+/// number that is not finite is written as `null` (`None`) and read back as NaN.
+#[cfg(feature = "serde")]
+pub(crate) mod non_finite_as_null {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        x.is_finite().then_some(*x).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+    }
+}
+
+/// [`Stability`] by the name the command line and the output files use.
+#[cfg(feature = "serde")]
+mod stability_by_name {
+    use super::Stability;
+    use serde::{de::Error, Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(x: &Stability, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(x.as_str())
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Stability, D::Error> {
+        let name = String::deserialize(d)?;
+        name.parse().map_err(D::Error::custom)
     }
 }
 
