@@ -1,11 +1,12 @@
-//! Arbitrary bytes through the decomposition JSON reader (`naff alias`'s input).
+//! Arbitrary bytes through the decomposition JSON reader (the input of `naff alias` and
+//! `naff identify`).
 //!
 //! Checked: no panic; every decomposition read back has finite `dt > 0`, `t0`,
 //! `phase_origin`, stop-reason numbers and term frequency, amplitude and phase; the
 //! numbers JSON may hold as `null` (standard errors, RMS, the last refinement shift) are
 //! finite or NaN (`null`), never infinite; the stability estimates, when present, are
-//! finite; one label slot per term; and writing it again
-//! with `write_json` (natural form) reads back the same decomposition.
+//! finite; one label slot per term; and writing it again with `write_json`, in every form
+//! its kind allows, reads back the same decomposition bit for bit.
 
 #![no_main]
 
@@ -22,26 +23,36 @@ fuzz_target!(|data: &[u8]| {
         check(&l.decomposition);
         assert_eq!(l.labels.len(), l.decomposition.terms.len());
     }
-    // Write them back, in their natural form, and read them again.
-    let reports: Vec<Report<'_>> = loaded
-        .iter()
-        .map(|l| Report {
-            name: l.name.clone(),
-            decomposition: &l.decomposition,
-            form: SeriesForm::natural(l.decomposition.kind),
-            labels: Some(&l.labels),
-            time_unit: l.time_unit.clone(),
-            period_unit: None,
-        })
-        .collect();
-    let mut buffer = Vec::new();
-    write_json(&mut buffer, &reports).expect("write_json to memory");
-    let again = String::from_utf8(buffer).expect("write_json writes UTF-8");
-    let back = parse_decompositions_json("again.json", &again)
-        .unwrap_or_else(|e| panic!("write_json output does not read back: {e}\n{again}"));
-    assert_eq!(back.len(), loaded.len());
-    for (a, b) in loaded.iter().zip(&back) {
-        same(a, b);
+    // Write them back, in each form, and read them again.
+    for form in [SeriesForm::Cos, SeriesForm::Sin, SeriesForm::Exp] {
+        let reports: Vec<Report<'_>> = loaded
+            .iter()
+            .filter(|l| form.allowed_for(l.decomposition.kind))
+            .map(|l| Report {
+                name: l.name.clone(),
+                decomposition: &l.decomposition,
+                form,
+                labels: Some(&l.labels),
+                time_unit: l.time_unit.clone(),
+                period_unit: None,
+            })
+            .collect();
+        if reports.is_empty() {
+            continue;
+        }
+        let mut buffer = Vec::new();
+        write_json(&mut buffer, &reports).expect("write_json to memory");
+        let again = String::from_utf8(buffer).expect("write_json writes UTF-8");
+        let back = parse_decompositions_json("again.json", &again)
+            .unwrap_or_else(|e| panic!("write_json output does not read back: {e}\n{again}"));
+        assert_eq!(back.len(), reports.len());
+        let originals = loaded
+            .iter()
+            .filter(|l| form.allowed_for(l.decomposition.kind));
+        for (a, b) in originals.zip(&back) {
+            assert_eq!(b.form, form);
+            same(a, b);
+        }
     }
 });
 

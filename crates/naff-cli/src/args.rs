@@ -447,7 +447,7 @@ impl ModesArgs {
         };
         let time = match time_unit.map(|u| (u, naff_io::unit_in_days(u))) {
             None => TimeUnit::Years,
-            Some((_, Some(365.25))) => TimeUnit::Years,
+            Some((_, Some(naff::JULIAN_YEAR_DAYS))) => TimeUnit::Years,
             Some((_, Some(1.0))) => TimeUnit::Days,
             Some((u, _)) => {
                 return Err(CliError::usage(format!(
@@ -477,48 +477,13 @@ impl Labeller {
     pub fn labels(
         &self,
         d: &naff::Decomposition,
-    ) -> Result<Vec<Option<naff_io::TermLabel>>, naff::Error> {
-        use naff::identify::IdentificationStatus;
-        use naff_io::{LabelStatus, TermLabel};
+    ) -> Result<Vec<Option<naff::identify::TermLabel>>, naff::Error> {
         let modes = self.identifier.modes();
-        let name = |i: usize| match self.style {
-            naff::identify::NameStyle::Ascii => modes.modes()[i].ascii_name.clone(),
-            _ => modes.modes()[i].name.clone(),
-        };
-        let text = |c: &naff::identify::Candidate| match self.style {
-            naff::identify::NameStyle::Ascii => c.label_ascii.clone(),
-            _ => c.label.clone(),
-        };
         Ok(self
             .identifier
             .identify(d)?
-            .into_iter()
-            .map(|id| {
-                let status = match id.status {
-                    IdentificationStatus::Identified => LabelStatus::Identified,
-                    IdentificationStatus::Ambiguous => LabelStatus::Ambiguous,
-                    IdentificationStatus::Unidentified => LabelStatus::Unidentified,
-                };
-                let best = id
-                    .best
-                    .as_ref()
-                    .filter(|_| status != LabelStatus::Unidentified);
-                Some(TermLabel {
-                    status,
-                    combination: best.map(text),
-                    coefficients: best
-                        .map(|b| {
-                            b.combination
-                                .coefficients
-                                .iter()
-                                .map(|&(i, k)| (name(i), i64::from(k)))
-                                .collect()
-                        })
-                        .unwrap_or_default(),
-                    residual: best.map(|b| b.residual),
-                    alternatives: id.equally_good.iter().map(text).collect(),
-                })
-            })
+            .iter()
+            .map(|id| Some(naff::identify::TermLabel::new(id, modes, self.style)))
             .collect())
     }
 }

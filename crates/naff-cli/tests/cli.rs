@@ -93,7 +93,7 @@ fn period_unit_converts_days_to_years() {
         .find(|l| l.trim_start().starts_with("1 "))
         .unwrap();
     let period_yr: f64 = line.split_whitespace().nth(4).unwrap().parse().unwrap();
-    let want = 2.0 * PI / 0.3 / 365.25;
+    let want = 2.0 * PI / 0.3 / naff::JULIAN_YEAR_DAYS;
     // The table prints 10 significant digits of the period.
     assert_close("period", period_yr, want, 1e-9 * want);
 }
@@ -212,6 +212,23 @@ fn sine_and_exponential_forms_of_a_real_series() {
             (-1.1, 0.125, 1.0),
         ],
     );
+    // The JSON of every form reads back to the same decomposition, bit for bit (`Debug`
+    // writes each f64 so that it reads back exactly), with the terms in the form asked.
+    let mut read_back = Vec::new();
+    for form in ["cos", "sin", "exp"] {
+        let file = format!("x_{form}.json");
+        naff.run(&two_tones_x(&["--series", form, "-f", "json", "-o", &file]))
+            .success();
+        let v: serde_json::Value = serde_json::from_str(&naff.read(&file)).unwrap();
+        assert_eq!(v["series"], form);
+        let phase = v["terms"][0]["phase"].as_f64().unwrap();
+        let want = if form == "sin" { 0.5 + PI / 2.0 } else { 0.5 };
+        assert_close(&format!("{form} phase"), phase, want, 1e-12);
+        let back = read_decompositions_json(&naff.path(&file)).unwrap();
+        read_back.push(format!("{:?}", back[0].decomposition));
+    }
+    assert_eq!(read_back[0], read_back[1], "cos and sin");
+    assert_eq!(read_back[0], read_back[2], "cos and exp");
     // A complex series has no cosine form.
     let e = naff
         .run(&[
@@ -798,15 +815,27 @@ fn modes_identify_each_term_in_json_and_table() {
     assert!(out.stderr.contains("identify: "), "{}", out.stderr);
     let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
     let t = &v["terms"];
-    assert_eq!(t[0]["combination"], "α");
-    assert_eq!(t[0]["coefficients"], serde_json::json!({"α": 1}));
-    assert_eq!(t[1]["identification"], "identified");
-    assert_eq!(t[1]["combination"], "2α − β");
-    assert_eq!(t[1]["coefficients"], serde_json::json!({"α": 2, "β": -1}));
-    assert!(t[1]["identification_residual"].as_f64().unwrap().abs() < 1e-12);
-    assert_eq!(t[2]["identification"], "unidentified");
-    assert!(t[2]["combination"].is_null());
+    // Each term's label is naff::identify::TermLabel, under `identification`.
+    let id = |i: usize| &t[i]["identification"];
+    assert_eq!(id(0)["status"], "identified");
+    assert_eq!(id(0)["combination"], "α");
+    assert_eq!(id(0)["coefficients"], serde_json::json!({"α": 1}));
+    assert_eq!(id(1)["status"], "identified");
+    assert_eq!(id(1)["combination"], "2α − β");
+    assert_eq!(id(1)["coefficients"], serde_json::json!({"α": 2, "β": -1}));
+    assert!(id(1)["residual"].as_f64().unwrap().abs() < 1e-12);
+    assert!(id(1)["tolerance"].as_f64().unwrap() > 0.0);
+    assert_eq!(id(2)["status"], "unidentified");
+    assert!(id(2)["combination"].is_null());
+    assert_eq!(id(2)["alternatives"], serde_json::json!([]));
     assert_close("line 3", t[2]["frequency"].as_f64().unwrap(), 1.7, 1e-12);
+    // The labels read back with the library's reader.
+    naff.write("m.json", &out.stdout);
+    let back = read_decompositions_json(&naff.path("m.json")).unwrap();
+    let labels = &back[0].labels;
+    assert_eq!(labels.len(), 3);
+    assert_eq!(labels[1].as_ref().unwrap().display(), "2α − β");
+    assert_eq!(labels[2].as_ref().unwrap().display(), "unidentified");
 
     // ASCII names, and the labels drawn on a spectrum.
     let mut ascii = args.to_vec();

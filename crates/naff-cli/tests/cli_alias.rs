@@ -2,7 +2,7 @@
 //! CSV column.
 
 use crate::util::naff_command;
-use naff::{Decomposition, Naff, Series};
+use naff::{Decomposition, Naff, Series, SeriesForm};
 use std::f64::consts::TAU;
 
 /// The paper's integration step (Sect. 4.2), years.
@@ -10,13 +10,12 @@ const H_YEARS: f64 = 1.6e-4;
 /// Decimations of the two samples (Sect. 4.2: one point every 848, and every 864).
 const Q1: usize = 848;
 const Q2: usize = 864;
-const DAYS_PER_YEAR: f64 = 365.25;
 
-/// A real signal with a 15.95-day line, the free libration φu (2.09773 yr, Table P) and a
+/// A real signal with a 15.95-day line, the free libration φu (2.09773 yr, Table 11 [tab:P]) and a
 /// constant, sampled every `q·h` from t = 0 with `n` points.
 fn titan_like(q: usize, n: usize, short_period_days: f64) -> Series {
     let dt = q as f64 * H_YEARS;
-    let nu_short = TAU * DAYS_PER_YEAR / short_period_days;
+    let nu_short = TAU * naff::JULIAN_YEAR_DAYS / short_period_days;
     let nu_u = TAU / 2.09773;
     let x = (0..n)
         .map(|i| {
@@ -36,70 +35,50 @@ fn decompose(s: &Series) -> Decomposition {
         .unwrap()
 }
 
-/// Writes a decomposition the way `naff decompose --format json` does (with the extra
-/// fields the alias reader must tolerate).
-fn decompose_json(d: &Decomposition) -> serde_json::Value {
-    let terms: Vec<_> = d
-        .terms
-        .iter()
-        .enumerate()
-        .map(|(i, t)| {
-            serde_json::json!({
-                "index": i + 1,
-                "frequency": t.frequency,
-                "frequency_cycles": t.frequency / TAU,
-                "period": TAU / t.frequency,
-                "amplitude": t.amplitude,
-                "phase": t.phase,
-                "phase_deg": t.phase.to_degrees(),
-                "re": t.amplitude * t.phase.cos(),
-                "im": t.amplitude * t.phase.sin(),
-                "frequency_sigma": t.frequency_sigma,
-                "amplitude_sigma": t.amplitude_sigma,
-                "phase_sigma": t.phase_sigma,
-            })
-        })
-        .collect();
-    serde_json::json!({
-        "name": "x",
-        "kind": "real",
-        "series": "cos",
-        "dt": d.dt,
-        "t0": d.t0,
-        "n_samples": d.n_samples,
-        "time_unit": "years",
-        "window_order": d.window_order,
-        "phase_origin": d.phase_origin,
-        "resolution": d.resolution(),
-        "stop_reason": {"code": "max_terms", "text": "maximum number of terms reached"},
-        "refinement": {"iterations": 1, "stop": "converged", "last_max_shift": 0.0},
-        "polished": d.polished,
-        "residual_rms": d.residual_rms,
-        "signal_rms": d.signal_rms,
-        "terms": terms,
-    })
+/// Writes a decomposition the way `naff decompose --format json` does, in `form`.
+fn decompose_json(d: &Decomposition, form: SeriesForm) -> String {
+    let report = naff_io::Report {
+        name: Some("x".into()),
+        decomposition: d,
+        form,
+        labels: None,
+        time_unit: Some("years".into()),
+        period_unit: None,
+    };
+    let mut buf = Vec::new();
+    naff_io::write_json(&mut buf, &[report]).unwrap();
+    String::from_utf8(buf).unwrap()
 }
+
+fn alias(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
+    naff_command()
+        .current_dir(dir)
+        .arg("alias")
+        .args(args)
+        .output()
+        .unwrap()
+}
+
 #[test]
 fn cli_alias_two_json_files() {
     let dir = tempfile::tempdir().unwrap();
     let n = 8192;
-    for (q, file) in [(Q1, "first.json"), (Q2, "second.json")] {
+    for (q, name) in [(Q1, "first"), (Q2, "second")] {
         let d = decompose(&titan_like(q, n, 15.95));
-        std::fs::write(dir.path().join(file), decompose_json(&d).to_string()).unwrap();
+        for (form, suffix) in [
+            (SeriesForm::Cos, ""),
+            (SeriesForm::Sin, "_sin"),
+            (SeriesForm::Exp, "_exp"),
+        ] {
+            let file = dir.path().join(format!("{name}{suffix}.json"));
+            std::fs::write(file, decompose_json(&d, form)).unwrap();
+        }
     }
-    let out = naff_command()
-        .current_dir(dir.path())
-        .args([
-            "alias",
-            "first.json",
-            "second.json",
-            "--format",
-            "json",
-            "--time-unit",
-            "years",
-        ])
-        .output()
-        .unwrap();
+    let json_args = ["--format", "json", "--time-unit", "years"];
+    let out = alias(
+        dir.path(),
+        &[&["first.json", "second.json"][..], &json_args].concat(),
+    );
     assert!(
         out.status.success(),
         "{}",
@@ -114,6 +93,17 @@ fn cli_alias_two_json_files() {
     assert_eq!(short["k1"], -3);
     assert!((v["shortest_period_days"].as_f64().unwrap() - 1.87008).abs() < 1e-5);
     assert_eq!(v["branches_indistinguishable"], true);
+    // The library's reader gives every form back as the same cosines: the same recovery.
+    for (first, second) in [
+        ("first_sin.json", "second_sin.json"),
+        ("first_exp.json", "second_exp.json"),
+    ] {
+        let other = alias(dir.path(), &[&[first, second][..], &json_args].concat());
+        assert!(other.status.success(), "{first}: {other:?}");
+        let mut w: serde_json::Value = serde_json::from_slice(&other.stdout).unwrap();
+        w["sources"] = v["sources"].clone();
+        assert_eq!(w, v, "{first} and {second}");
+    }
     // The table form names the validity limit.
     let out = naff_command()
         .current_dir(dir.path())
@@ -127,7 +117,7 @@ fn cli_alias_two_json_files() {
 #[test]
 fn cli_alias_csv_with_two_decimations_then_identify() {
     // One CSV on the grid of step 16h; decimations 53 and 54 give the paper's 848h, 864h.
-    // The short line is λ6 itself (Table "Proper modes": 143.92404729 rad/yr).
+    // The short line is λ6 itself (Table 10 [tab:propmodes]: 143.92404729 rad/yr).
     let dir = tempfile::tempdir().unwrap();
     let grid = 16.0 * H_YEARS;
     let n_points = 2048;
@@ -212,23 +202,30 @@ fn cli_alias_csv_with_two_decimations_then_identify() {
 #[test]
 fn cli_alias_errors_are_one_line_with_exit_codes() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("bad.json"),
-        r#"{"dt": 1.0, "terms": [{"frequency": 1.0}]}"#,
-    )
-    .unwrap();
-    let out = naff_command()
-        .current_dir(dir.path())
-        .args(["alias", "bad.json", "bad.json"])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    let err = String::from_utf8(out.stderr).unwrap();
-    assert!(
-        err.contains("bad.json, decomposition 1, term 1: missing number `amplitude`"),
-        "{err}"
-    );
-    assert_eq!(err.lines().count(), 1);
+    // A term without its amplitude, and a file cut short: the reader's message, with the
+    // file, the line and the column.
+    let d = decompose(&titan_like(Q1, 1024, 15.95));
+    let mut v: serde_json::Value =
+        serde_json::from_str(&decompose_json(&d, SeriesForm::Cos)).unwrap();
+    v["terms"][1].as_object_mut().unwrap().remove("amplitude");
+    let text = serde_json::to_string_pretty(&v).unwrap();
+    std::fs::write(dir.path().join("bad.json"), &text).unwrap();
+    std::fs::write(dir.path().join("cut.json"), &text[..text.len() / 2]).unwrap();
+    for (file, want) in [
+        ("bad.json", "naff: bad.json: line "),
+        ("cut.json", "naff: cut.json: line "),
+    ] {
+        let out = alias(dir.path(), &[file, file]);
+        assert_eq!(out.status.code(), Some(1), "{out:?}");
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert!(err.starts_with(want), "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        if file == "bad.json" {
+            assert!(err.contains("missing field `amplitude`"), "{err}");
+        } else {
+            assert!(err.contains("EOF while parsing"), "{err}");
+        }
+    }
     let out = naff_command()
         .current_dir(dir.path())
         .args([

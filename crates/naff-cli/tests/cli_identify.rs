@@ -1,24 +1,42 @@
 //! `naff identify`: combination coefficients and residuals in JSON, and bad mode files.
 
 use naff::identify::{Combination, ModeSet, TimeUnit};
+use naff::{Decomposition, SeriesForm, SignalKind, Term};
 
 #[test]
 fn cli_identify_json_gives_combination_coefficients_and_residual() {
     let modes = ModeSet::titan(TimeUnit::Years);
     let freq = |s: &str| Combination::parse(s, &modes).unwrap().frequency(&modes);
-    let terms: Vec<serde_json::Value> = [
+    let terms: Vec<Term> = [
         (freq("φv − 2Φ6 − Φ8"), 1e-3),
         (freq("2λ9 + Φ6"), 5e-4),
         (-freq("Φ6"), 2e-3),
         (1.234_567_89, 1e-4),
     ]
     .iter()
-    .map(|&(f, a)| {
-        serde_json::json!({"frequency": f, "amplitude": a, "phase": 0.1, "frequency_sigma": 1e-10})
+    .map(|&(frequency, amplitude)| Term {
+        frequency,
+        amplitude,
+        phase: 0.1,
+        frequency_sigma: 1e-10,
+        ..Default::default()
     })
     .collect();
-    let doc = serde_json::json!({"kind": "real", "series": "cos", "dt": 0.1, "t0": 0.0,
-        "n_samples": 1000, "phase_origin": 0.0, "terms": terms, "extra": "ignored"});
+    // As `naff decompose --format json` writes it; a field the reader does not know is
+    // ignored.
+    let d = Decomposition::from_terms(SignalKind::Real, terms, 0.1, 0.0, 1000);
+    let report = naff_io::Report {
+        name: None,
+        decomposition: &d,
+        form: SeriesForm::Cos,
+        labels: None,
+        time_unit: None,
+        period_unit: None,
+    };
+    let mut buf = Vec::new();
+    naff_io::write_json(&mut buf, &[report]).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_slice(&buf).unwrap();
+    doc["extra"] = serde_json::json!("ignored");
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("terms.json"), doc.to_string()).unwrap();
     let fixture = concat!(
@@ -86,6 +104,34 @@ fn cli_identify_bad_modes_file_is_a_usage_error() {
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(
         err.contains("m.csv: line 2, column frequency: `abc`"),
+        "{err}"
+    );
+}
+#[test]
+fn cli_identify_reports_a_malformed_decomposition_in_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    // The layout of `naff decompose --format json` with the term's phase missing.
+    std::fs::write(
+        dir.path().join("t.json"),
+        "{\"series\": \"cos\", \"kind\": \"real\", \"dt\": 1, \"t0\": 0, \"n_samples\": 8,\n\
+         \"window_order\": 1, \"phase_origin\": 0, \"stop_reason\": {\"code\": \"max_terms\"},\n\
+         \"refinement\": {\"iterations\": 0, \"stop\": \"disabled\", \"last_max_shift\": 0},\n\
+         \"polished\": false, \"residual_rms\": 0, \"signal_rms\": 1, \"stability\": \"off\",\n\
+         \"terms\": [{\"index\": 1, \"frequency\": 0.5, \"amplitude\": 1,\n\
+         \"frequency_sigma\": 0, \"amplitude_sigma\": 0, \"phase_sigma\": 0,\n\
+         \"unresolved_neighbours\": 0}]}\n",
+    )
+    .unwrap();
+    let out = crate::util::naff_command()
+        .current_dir(dir.path())
+        .args(["identify", "t.json", "--modes", "titan"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1), "{out:?}");
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.starts_with("naff: t.json: line 7, column") && err.contains("missing field `phase`"),
         "{err}"
     );
 }

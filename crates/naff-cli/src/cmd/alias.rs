@@ -9,10 +9,8 @@
 
 use crate::error::CliError;
 use naff::alias::{recover, AliasOptions, AliasReport, AliasedLine};
-use naff::term::{wrap_phase, RefinementReport, RefinementStop, StopReason, Term};
 use naff::{Decomposition, Naff, Series, SignalKind};
 use serde_json::{json, Value};
-use std::f64::consts::FRAC_PI_2;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -124,7 +122,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     };
     let report = recover(&first, &second, &options)?;
     let days = match args.time_unit {
-        Some(TimeUnitArg::Years) => Some(365.25),
+        Some(TimeUnitArg::Years) => Some(naff::JULIAN_YEAR_DAYS),
         Some(TimeUnitArg::Days) => Some(1.0),
         None => None,
     };
@@ -194,23 +192,15 @@ fn read_csv_column(path: &Path, column: &str) -> Result<Vec<f64>, CliError> {
 }
 
 /// Reads the decompositions of a `naff decompose --format json` file (one object or an
-/// array), tolerant of extra fields. Sine-form phases are turned back into cosine phases;
-/// exponential-form terms of a real series are read as a complex decomposition (each
-/// cosine is then a pair of conjugate lines, recovered separately).
+/// array) with the library's reader, in their natural form (cosines for a real series,
+/// whichever form the file was written in), with their names.
 pub(crate) fn read_decompositions(
     path: &Path,
 ) -> Result<Vec<(Option<String>, Decomposition)>, CliError> {
-    let file = path.display().to_string();
-    let value = super::read_json(path)?;
-    let records = match value {
-        Value::Array(v) => v,
-        v => vec![v],
-    };
-    records
-        .iter()
-        .enumerate()
-        .map(|(i, r)| parse_record(r, &format!("{file}, decomposition {}", i + 1)))
-        .collect()
+    Ok(naff_io::read_decompositions_json(path)?
+        .into_iter()
+        .map(|loaded| (loaded.name, loaded.decomposition))
+        .collect())
 }
 
 fn read_one(path: &Path, name: Option<&str>) -> Result<Decomposition, CliError> {
@@ -228,83 +218,6 @@ fn read_one(path: &Path, name: Option<&str>) -> Result<Decomposition, CliError> 
             all.len()
         ))),
     }
-}
-
-fn number(v: &Value, key: &str, at: &str) -> Result<Option<f64>, CliError> {
-    match v.get(key) {
-        None | Some(Value::Null) => Ok(None),
-        Some(x) => x
-            .as_f64()
-            .filter(|x| x.is_finite())
-            .map(Some)
-            .ok_or_else(|| CliError::data(format!("{at}: `{key}` = {x} is not a finite number"))),
-    }
-}
-
-fn required(v: &Value, key: &str, at: &str) -> Result<f64, CliError> {
-    number(v, key, at)?.ok_or_else(|| CliError::data(format!("{at}: missing number `{key}`")))
-}
-
-fn parse_record(r: &Value, at: &str) -> Result<(Option<String>, Decomposition), CliError> {
-    if !r.is_object() {
-        return Err(CliError::data(format!("{at}: not a JSON object")));
-    }
-    let kind_text = r.get("kind").and_then(Value::as_str).unwrap_or("real");
-    let series = r.get("series").and_then(Value::as_str);
-    let kind = match (kind_text, series) {
-        ("real", Some("exp")) | ("complex", _) => SignalKind::Complex,
-        ("real", _) => SignalKind::Real,
-        (k, _) => return Err(CliError::data(format!("{at}: unknown kind `{k}`"))),
-    };
-    let sine = series == Some("sin");
-    let dt = required(r, "dt", at)?;
-    let terms_json = r
-        .get("terms")
-        .and_then(Value::as_array)
-        .ok_or_else(|| CliError::data(format!("{at}: missing array `terms`")))?;
-    let mut terms = Vec::new();
-    for (i, t) in terms_json.iter().enumerate() {
-        let at = format!("{at}, term {}", i + 1);
-        let frequency = required(t, "frequency", &at)?;
-        let amplitude = required(t, "amplitude", &at)?;
-        let phase = required(t, "phase", &at)?;
-        terms.push(Term {
-            frequency,
-            amplitude,
-            // A·sin(x + φ_s) = A·cos(x + φ_s − π/2).
-            phase: if sine {
-                wrap_phase(phase - FRAC_PI_2)
-            } else {
-                phase
-            },
-            frequency_sigma: number(t, "frequency_sigma", &at)?.unwrap_or(0.0),
-            amplitude_sigma: number(t, "amplitude_sigma", &at)?.unwrap_or(0.0),
-            phase_sigma: number(t, "phase_sigma", &at)?.unwrap_or(0.0),
-            ..Default::default()
-        });
-    }
-    let t0 = number(r, "t0", at)?.unwrap_or(0.0);
-    let decomposition = Decomposition {
-        terms,
-        kind,
-        dt,
-        t0,
-        n_samples: number(r, "n_samples", at)?.unwrap_or(0.0) as usize,
-        window_order: number(r, "window_order", at)?.unwrap_or(1.0) as u32,
-        phase_origin: number(r, "phase_origin", at)?.unwrap_or(0.0),
-        stop_reason: StopReason::MaxTerms,
-        refinement: RefinementReport {
-            iterations: 0,
-            stop: RefinementStop::Disabled,
-            last_max_shift: 0.0,
-        },
-        polished: r.get("polished").and_then(Value::as_bool).unwrap_or(false),
-        residual_rms: number(r, "residual_rms", at)?.unwrap_or(0.0),
-        signal_rms: number(r, "signal_rms", at)?.unwrap_or(0.0),
-        stability: naff::Stability::Off,
-    };
-    let name = r.get("name").and_then(Value::as_str).map(str::to_string);
-    Ok((name, decomposition))
 }
 
 // ---------------------------------------------------------------------------------------

@@ -2,6 +2,7 @@
 
 use crate::args::{show_progress, with_spinner, AnalysisArgs, InputArgs, ModesArgs};
 use crate::error::CliError;
+use naff::identify::TermLabel;
 use naff::Decomposition;
 use naff_io::{unit_in_days, write_csv, write_json, write_table, Report, SeriesForm};
 use std::io::Write;
@@ -149,9 +150,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     let decompose_s = clock.elapsed().as_secs_f64();
 
-    // The identifier (src/identify.rs), with --modes.
+    // The identifier (naff::identify), with --modes.
     let clock = Instant::now();
-    let mut labels: Vec<Option<Vec<Option<naff_io::TermLabel>>>> = vec![None; decompositions.len()];
+    let mut labels: Vec<Option<Vec<Option<TermLabel>>>> = vec![None; decompositions.len()];
     if let Some(labeller) = &labeller {
         for ((l, d), s) in labels.iter_mut().zip(&decompositions).zip(&series) {
             *l =
