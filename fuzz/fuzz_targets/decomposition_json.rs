@@ -11,8 +11,8 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use naff_io::{parse_decompositions_json, write_json, LoadedDecomposition, Report, SeriesForm};
 use naff::{Decomposition, StopReason};
+use naff_io::{parse_decompositions_json, write_json, LoadedDecomposition, Report, SeriesForm};
 
 fuzz_target!(|data: &[u8]| {
     let text = String::from_utf8_lossy(data);

@@ -29,25 +29,19 @@ pub enum Format {
     Json,
 }
 
-/// Form of the reported series.
-#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SeriesArg {
-    /// Σ A cos(νt + φ) (real input).
-    Cos,
-    /// Σ A sin(νt + φ) (real input).
-    Sin,
-    /// Σ A exp(i(νt + φ)).
-    Exp,
-}
-
-impl From<SeriesArg> for SeriesForm {
-    fn from(s: SeriesArg) -> Self {
-        match s {
-            SeriesArg::Cos => SeriesForm::Cos,
-            SeriesArg::Sin => SeriesForm::Sin,
-            SeriesArg::Exp => SeriesForm::Exp,
-        }
-    }
+/// `--series`: the names of [`SeriesForm`], with their meaning in the help.
+fn series_form_parser() -> impl clap::builder::TypedValueParser<Value = SeriesForm> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new([
+        PossibleValue::new("cos").help("Σ A cos(νt + φ) (real input)"),
+        PossibleValue::new("sin").help("Σ A sin(νt + φ) (real input)"),
+        PossibleValue::new("exp").help("Σ A exp(i(νt + φ))"),
+    ])
+    .map(|name| match name.as_str() {
+        "cos" => SeriesForm::Cos,
+        "sin" => SeriesForm::Sin,
+        _ => SeriesForm::Exp,
+    })
 }
 
 /// Decompose a series into quasi-periodic terms by NAFF.
@@ -66,8 +60,8 @@ pub struct Args {
     pub output: Option<PathBuf>,
     /// Report a real series as cosines or sines, or any series as exponentials. By
     /// default, cos for real input and exp for complex input.
-    #[arg(long, value_enum, value_name = "FORM")]
-    pub series: Option<SeriesArg>,
+    #[arg(long, value_name = "FORM", value_parser = series_form_parser())]
+    pub series: Option<SeriesForm>,
     /// Table only: show periods in this unit (s, min, h, d, yr); needs a known
     /// --time-unit.
     #[arg(long, value_name = "UNIT", requires = "time_unit")]
@@ -95,7 +89,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         )));
     }
     let complex = args.input.is_complex();
-    let form = args.series.map(SeriesForm::from);
+    let form = args.series;
     if let Some(f) = form {
         if complex && f != SeriesForm::Exp {
             return Err(CliError::usage(
