@@ -4,7 +4,7 @@
 //! Every format reports the terms in one of three forms ([`SeriesForm`]):
 //! - `cos`: `A·cos(ν(t − t_origin) + φ)` (real input only),
 //! - `sin`: `A·sin(ν(t − t_origin) + φ_s)` with `φ_s = φ + π/2` (real input only; the
-//!   paper's tables for σ and ρ, Tables 14 and 15 [tab:sig, tab:rho], use it),
+//!   paper's tables for σ and ρ, Tables 14 and 15 \[tab:sig, tab:rho\], use it),
 //! - `exp`: `A·exp(i(ν(t − t_origin) + φ))`. For real input each cosine of frequency ν > 0
 //!   becomes two exponentials, at `+ν` with phase `φ` and at `−ν` with phase `−φ`, each of
 //!   amplitude `A/2`.

@@ -1,5 +1,5 @@
 //! Two-sample recovery of frequencies above the Nyquist limit (Laskar 2004, as used by
-//! Noyelles, Lemaître & Vienne 2008, Sect. 4.2, eqs. 56–62 [equ:nu1–equ:k11]).
+//! Noyelles, Lemaître & Vienne 2008, Sect. 4.2, eqs. 56–62 \[equ:nu1–equ:k11\]).
 //!
 //! # The method
 //! The same signal is sampled twice, with close steps `h1` and `h2` (the paper: `h1 = 848·h`,
@@ -12,32 +12,35 @@
 //! ```
 //!
 //! for unknown integers `k1`, `k2`. Subtracting gives `(ν2 − ν1)·h2 = k2 − k1·h2/h1`
-//! (eq. 58 [equ:diff1]) and `ν2·h2 − ν1·h1 = ν·(h2 − h1) + k2 − k1` (eq. 59 [equ:diff2]). With `[x]` the
-//! nearest integer and `m = [ν·(h2 − h1)]` (the *branch*), `k2 − k1 = [ν2·h2 − ν1·h1] − m`
-//! (eq. 60 [equ:diff3] is the case `m = 0`). Putting `k2 = k1 + [ν2h2 − ν1h1] − m` into eq. 58:
+//! (eq. 58 \[equ:diff1\]) and `ν2·h2 − ν1·h1 = ν·(h2 − h1) + k2 − k1`
+//! (eq. 59 \[equ:diff2\]). With `[x]` the nearest integer and `m = [ν·(h2 − h1)]` (the
+//! *branch*), `k2 − k1 = [ν2·h2 − ν1·h1] − m` (eq. 60 \[equ:diff3\] is the case `m = 0`).
+//! Putting `k2 = k1 + [ν2h2 − ν1h1] − m` into eq. 58:
 //!
 //! ```text
 //! k1 = h1/(h1 − h2) · ((ν2 − ν1)·h2 − [ν2·h2 − ν1·h1] + m)
 //! k2 = h2/(h1 − h2) · ((ν2 − ν1)·h1 − [ν2·h2 − ν1·h1] + m)
 //! ```
 //!
-//! **Paper typo.** The paper's eq. 61 [equ:k1] reads `k1 = h2/(h1 − h2)·(…)`: the sign (the
-//! `h1 − h2` denominator) is right, but the prefactor must be `h1`, not `h2`. With the
+//! **Paper typo.** The paper's eq. 61 \[equ:k1\] reads `k1 = h2/(h1 − h2)·(…)`: the sign
+//! (the `h1 − h2` denominator) is right, but the prefactor must be `h1`, not `h2`. With the
 //! printed form `k1` comes out as `(h2/h1)·k1 = 1.0189·k1`, never an integer. Used without
-//! rounding, it reproduces the paper's "15.6612 days" for the third term of its Table 11 [tab:P]
-//! (T1 = 1.25952 y, T2 = 0.83097 y); the correct form gives k1 = −3.000 and 15.946 days,
-//! Titan's orbital period λ6 (the integration test `alias::paper_table_p_*` checks both).
+//! rounding, it reproduces the paper's "15.6612 days" for the third term of its
+//! Table 11 \[tab:P\] (T1 = 1.25952 y, T2 = 0.83097 y); the correct form gives
+//! k1 = −3.000 and 15.946 days, Titan's orbital period λ6 (the integration test
+//! `alias::paper_table_p_*` checks both).
 //!
-//! **The next branch (paper eq. 62 [equ:k11]).** If `|ν·(h2 − h1)| ≥ 1/2`, then `m = ±1, …`. The
-//! paper's eq. 62 adds 1 to `k1`; the correct shift, from the formula above, is
-//! `Δk1 = m·h1/(h1 − h2)` and `Δk2 = m·h2/(h1 − h2)`, which moves `ν` by `m/(h2 − h1)`.
-//! When `h1/(h2 − h1)` is an integer (848/16 = 53 in the paper), both samples lie on the
-//! common grid of step `h2 − h1` and **every branch gives exact integers**: the data cannot
-//! choose, and branch 0 is the only one inside the validity limit. Otherwise the other
-//! branches leave a non-integer `k1` and are rejected by the integer test. Both cases are
-//! reported ([`AliasBranch::consistent`], [`AliasReport::branches_indistinguishable`]).
-//! (The paper's "5.22008 days" for term 5 of σ (Table 14 [tab:sig]) is `2π/55.1128` rad/d plus `54/h1`
-//! cycles/d: rad and cycles mixed; see `tests/alias.rs`.)
+//! **The next branch (paper eq. 62 \[equ:k11\]).** If `|ν·(h2 − h1)| ≥ 1/2`, then
+//! `m = ±1, …`. The paper's eq. 62 adds 1 to `k1`; the correct shift, from the formula
+//! above, is `Δk1 = m·h1/(h1 − h2)` and `Δk2 = m·h2/(h1 − h2)`, which moves `ν` by
+//! `m/(h2 − h1)`. When `h1/(h2 − h1)` is an integer (848/16 = 53 in the paper), both
+//! samples lie on the common grid of step `h2 − h1` and **every branch gives exact
+//! integers**: the data cannot choose, and branch 0 is the only one inside the validity
+//! limit. Otherwise the other branches leave a non-integer `k1` and are rejected by the
+//! integer test. Both cases are reported ([`AliasBranch::consistent`],
+//! [`AliasReport::branches_indistinguishable`]).
+//! (The paper's "5.22008 days" for term 5 of σ, Table 14 \[tab:sig\], is `2π/55.1128`
+//! rad/d plus `54/h1` cycles/d: rad and cycles mixed; see `tests/alias.rs`.)
 //! The validity limit `|ν·(h2 − h1)| < 1/2` means periods longer than `2·|h2 − h1|`
 //! (1.87 days for the paper's steps; the paper's "0.54 d⁻¹ … 11.75 days" reads the
 //! limit in cycles as if it were in rad, which is 2π too strict).
@@ -57,10 +60,10 @@
 //! `2π·k1·(t₀ − t0)/h1`. So each decomposition's phases are first moved, with its own
 //! (aliased) frequency, to its own first sample `t0`, where aliased and true phases agree.
 //! If both series start at the same `t0` (the paper's case: both start at the origin of the
-//! analysis, and Table 9 [tab:Ptits1] shows 144.00° in both), those phases are compared directly;
-//! otherwise the second is carried to the first `t0` with the recovered true frequency of
-//! the candidate pair. Recovered phases are then referred to the requested origin with the
-//! **true** frequency.
+//! analysis, and Table 9 \[tab:Ptits1\] shows 144.00° in both), those phases are compared
+//! directly; otherwise the second is carried to the first `t0` with the recovered true
+//! frequency of the candidate pair. Recovered phases are then referred to the requested
+//! origin with the **true** frequency.
 //!
 //! For a real series a line is detected at `|ν + k/h|`: when `ν + k/h < 0` the cosine is
 //! mirrored and its phase negated. Each pairing is therefore tried with the second line both
@@ -133,7 +136,7 @@ impl AliasBuilder {
         self
     }
     /// Largest `|m|` of the other branches `[ν(h2 − h1)] = m` that are reported as
-    /// alternatives. By default, 1 (the paper's eq. 62 [equ:k11]). At most 16.
+    /// alternatives. By default, 1 (the paper's eq. 62 \[equ:k11\]). At most 16.
     pub fn max_branch(mut self, m: u32) -> Self {
         self.options.max_branch = m;
         self
@@ -247,7 +250,7 @@ pub struct AliasedLine {
     pub integer_threshold: f64,
     /// `k1 ≠ 0` or `k2 ≠ 0`: the line was aliased in at least one sample.
     pub aliased: bool,
-    /// The other branches `m = ±1, …` (paper eq. 62 [equ:k11]), consistent or not.
+    /// The other branches `m = ±1, …` (paper eq. 62 \[equ:k11\]), consistent or not.
     pub alternatives: Vec<AliasBranch>,
     /// Relative amplitude difference `|A1 − A2|/max(A1, A2)` (NaN when both are zero).
     #[cfg_attr(feature = "serde", serde(with = "crate::term::non_finite_as_null"))]
