@@ -555,6 +555,27 @@ fn data_errors_name_file_line_column_and_text() {
     // Fewer samples than the engine's minimum of 16: a data error.
     let e = written("short.csv", "t,x\n0,1\n1,2\n2,3\n");
     assert!(e.contains("short.csv: series too short: 3 samples"), "{e}");
+    // A window longer than the series: the spectrum is a data error too, not a panic.
+    let rows: String = (0..20)
+        .map(|n| format!("{n},{}\n", (0.3 * n as f64).cos()))
+        .collect();
+    naff.write("twenty.csv", format!("t,x\n{rows}"));
+    let e = naff
+        .run(&[
+            "spectrum",
+            "twenty.csv",
+            "--time",
+            "t",
+            "-c",
+            "x",
+            "-p",
+            "12",
+            "--no-lines",
+            "--png",
+            "s.png",
+        ])
+        .failure(1);
+    assert!(e.contains("twenty.csv") && e.contains("window"), "{e}");
     let e = naff
         .run(&["decompose", "missing.csv", "-c", "x"])
         .failure(1);

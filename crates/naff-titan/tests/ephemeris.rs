@@ -1,6 +1,5 @@
 //! TASS1.7, compact and circular ephemerides, and the fast stepper.
 
-use std::path::PathBuf;
 
 use naff_titan::ephemeris::interpolated;
 use naff_titan::ephemeris::tass::TassTheory;
@@ -9,23 +8,11 @@ use naff_titan::ephemeris::{
     OrbitState, SeriesEphemeris,
 };
 
-/// The TASS1.7 data folder; the tests that need it are `#[ignore]`d and panic when run
-/// without it.
-fn tass_dir() -> PathBuf {
-    let dir = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/tass17"
-    ));
-    assert!(
-        dir.join("tass17_terms.csv").exists(),
-        "this test needs the TASS1.7 series in {} (tass17_terms.csv not found)",
-        dir.display()
-    );
-    dir
-}
-
 fn tass_titan() -> SeriesEphemeris {
-    TassTheory::load(tass_dir()).unwrap().titan().unwrap()
+    TassTheory::load(crate::util::tass_dir())
+        .unwrap()
+        .titan()
+        .unwrap()
 }
 
 /// Dekker's exact product, for building double-double grid times in tests.
@@ -51,7 +38,7 @@ fn diff(a: [f64; 3], b: [f64; 3]) -> f64 {
 #[test]
 #[ignore = "needs ../shared/data/tass17 (TASS1.7 series); 10 positions, under 1 s in release; run by name in .ci/run"]
 fn tass_reproduces_imcce_examp7_for_every_satellite() {
-    let dir = tass_dir();
+    let dir = crate::util::tass_dir();
     let theory = TassTheory::load(&dir).unwrap();
     let text = std::fs::read_to_string(dir.join("tass17_examp7_reference.csv")).unwrap();
     let mut checked = 0;
@@ -375,7 +362,7 @@ fn missing_tass_files_are_one_line_typed_errors() {
 #[ignore = "needs ../shared/data/tass17 (TASS1.7 series); copies and corrupts the CSV files, under 1 s in release; run by name in .ci/run"]
 fn partial_or_malformed_tass_files_are_one_line_typed_errors() {
     let dir = tempfile::tempdir().unwrap();
-    let src = tass_dir();
+    let src = crate::util::tass_dir();
     for f in [
         "tass17_constants.csv",
         "tass17_satellites.csv",
@@ -536,7 +523,9 @@ fn ephemerides_are_built_from_their_command_line_names() {
 #[test]
 #[ignore = "needs ../shared/data/tass17 (TASS1.7 series); loads the series, under 1 s in release; run by name in .ci/run"]
 fn tass_ephemeris_is_built_from_its_command_line_name() {
-    let e = naff_titan::ephemeris::from_spec(&format!("tass:{}", tass_dir().display())).unwrap();
+    let e =
+        naff_titan::ephemeris::from_spec(&format!("tass:{}", crate::util::tass_dir().display()))
+            .unwrap();
     assert_eq!(e.name(), "tass");
 }
 

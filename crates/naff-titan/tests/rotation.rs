@@ -593,21 +593,6 @@ fn system_fast_path_matches_direct_vector_field() {
     }
 }
 
-/// The TASS1.7 data folder; the test that needs it is `#[ignore]`d and panics when run
-/// without it.
-fn tass_dir() -> std::path::PathBuf {
-    let dir = std::path::PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/tass17"
-    ));
-    assert!(
-        dir.join("tass17_terms.csv").exists(),
-        "this test needs the TASS1.7 series in {} (tass17_terms.csv not found)",
-        dir.display()
-    );
-    dir
-}
-
 /// Sect. 4.2 of the paper on `compact`: see [`check_full_span_against_the_paper`].
 #[test]
 #[ignore = "the full 9059.6-year run with compact, ~30 s in release on a loaded 2-core machine; run by name in .ci/run"]
@@ -620,7 +605,12 @@ fn full_span_against_the_paper_compact() {
 #[ignore = "needs ../shared/data/tass17 (TASS1.7 series); the full 9059.6-year run with tass, ~30 s in release on a loaded 2-core machine; run by name in .ci/run"]
 fn full_span_against_the_paper_tass() {
     use naff_titan::ephemeris::tass::TassTheory;
-    check_full_span_against_the_paper(&TassTheory::load(tass_dir()).unwrap().titan().unwrap());
+    check_full_span_against_the_paper(
+        &TassTheory::load(crate::util::tass_dir())
+            .unwrap()
+            .titan()
+            .unwrap(),
+    );
 }
 
 /// Sect. 4.2 of the paper on `eph`: the free periods, the constant term of K and its

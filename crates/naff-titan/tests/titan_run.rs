@@ -418,15 +418,7 @@ fn run_too_short_for_a_free_mode_is_an_error_not_a_nan_period() {
 #[ignore = "needs ../shared/data/tass17 (TASS1.7 series); full 9059.6-year run with tass, ~30 s in release on a loaded 2-core machine; run by name in .ci/run"]
 fn titan_full_run_tass_periods_within_0_2_percent() {
     use naff_titan::pipeline::EphemerisChoice;
-    let dir = std::path::PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/tass17"
-    ));
-    assert!(
-        dir.join("tass17_terms.csv").exists(),
-        "this test needs the TASS1.7 series in {} (tass17_terms.csv not found)",
-        dir.display()
-    );
+    let dir = crate::util::tass_dir();
     let output = pipeline::run(
         &PipelineSettings {
             ephemeris: EphemerisChoice::Tass(dir),

@@ -2,7 +2,7 @@
 //! second sample again with the alternate window of the reliability test.
 
 use super::reliability;
-use super::{PipelineError, Variable};
+use crate::pipeline::settings::{PipelineError, Variable};
 use crate::rotation::run::RunOutput;
 use naff::term::Decomposition;
 use naff::Naff;

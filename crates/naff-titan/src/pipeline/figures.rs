@@ -2,8 +2,9 @@
 //! P and σ, ρ, J, K against time; Fig. 3 \[fig:titdr\] with C/MR² = 0.35) and one amplitude spectrum
 //! per decomposed variable with the identified lines labelled.
 
-use super::{PipelineError, PipelineOutput, Variable};
-use crate::pipeline::combination_text;
+use crate::pipeline::results::combination_text;
+use crate::pipeline::results::PipelineOutput;
+use crate::pipeline::settings::{PipelineError, Variable};
 use crate::rotation::run::Column;
 use naff::identify::JULIAN_YEAR_DAYS;
 use naff_plot::{

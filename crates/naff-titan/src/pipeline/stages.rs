@@ -6,14 +6,15 @@ use super::constant_distance;
 use super::decompose::VariableDecompositions;
 use super::modes::ModeSource;
 use super::reliability::{self, FreeModeMeasurement};
-use super::{
-    io_error, label_of, table_phase, to_deg, Comparison, EphemerisChoice, PipelineError,
-    PipelineEvent, PipelineSettings, ShortPeriod, TermResult, Variable, VariableResult,
-};
 use crate::analytic::AnalyticTheory;
 use crate::ephemeris::tass::TassTheory;
 use crate::ephemeris::{compact, SeriesEphemeris};
 use crate::paper_results::SeriesForm;
+use crate::pipeline::results::{
+    io_error, label_of, table_phase, to_deg, Comparison, PipelineEvent, ShortPeriod, TermResult,
+    VariableResult,
+};
+use crate::pipeline::settings::{EphemerisChoice, PipelineError, PipelineSettings, Variable};
 use crate::rotation::run::{integrate, Column, RunOutput, RunSettings, SampleSeries};
 use crate::rotation::{GridOrbit, RotationModel};
 use naff::alias::{recover, AliasOptions, AliasReport, AliasedLine};

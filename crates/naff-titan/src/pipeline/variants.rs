@@ -2,7 +2,9 @@
 //! which choices move which figures of the comparison and decomposition tables.
 
 use super::report::match_rows;
-use super::{run, Comparison, EphemerisChoice, PipelineOutput, PipelineSettings};
+use super::run;
+use crate::pipeline::results::{Comparison, PipelineOutput};
+use crate::pipeline::settings::{EphemerisChoice, PipelineSettings};
 use crate::rotation::run::ObliquityFormula;
 use crate::rotation::{DistanceFactor, FreeRotation};
 use std::path::PathBuf;

@@ -1,7 +1,7 @@
 //! Number and row formatting shared by the tables and `report.md`.
 
 use crate::paper_results::PaperTerm;
-use crate::pipeline::TermResult;
+use crate::pipeline::results::TermResult;
 use std::fmt::Write as _;
 
 pub(super) fn relative(run: f64, paper: f64) -> f64 {

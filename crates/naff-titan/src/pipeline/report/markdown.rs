@@ -5,9 +5,11 @@
 use super::format::{paper_period_text, period_text, phase_difference_deg, relative};
 use super::rows::{match_rows, mode_set, variable, Agreement, AMPLITUDE_THRESHOLD};
 use crate::paper_results::{self, PaperComparison};
-use crate::pipeline::combination_text;
 use crate::pipeline::reliability::ALTERNATE_WINDOW_ORDER;
-use crate::pipeline::{PipelineOutput, Variable, MIN_SEPARATION_BINS};
+use crate::pipeline::results::combination_text;
+use crate::pipeline::results::PipelineOutput;
+use crate::pipeline::settings::Variable;
+use crate::pipeline::MIN_SEPARATION_BINS;
 use naff::identify::{ModeSet, JULIAN_YEAR_DAYS};
 use std::f64::consts::TAU;
 use std::fmt::Write as _;

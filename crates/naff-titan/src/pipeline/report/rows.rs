@@ -1,8 +1,9 @@
 //! The matching of the paper's rows to the run's terms, shared by the three outputs.
 
 use crate::paper_results::{PaperTable, PaperTerm, SeriesForm};
-use crate::pipeline::combination_text;
-use crate::pipeline::{PipelineOutput, Variable, VariableResult};
+use crate::pipeline::results::combination_text;
+use crate::pipeline::results::{PipelineOutput, VariableResult};
+use crate::pipeline::settings::Variable;
 use naff::identify::{Combination, ModeSet, NameStyle};
 use std::collections::BTreeMap;
 use std::f64::consts::TAU;

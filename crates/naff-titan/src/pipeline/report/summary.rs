@@ -1,8 +1,8 @@
 //! `summary.json`: every term of every variable, the comparison and the run's metadata.
 
 use crate::paper_results::SeriesForm;
-use crate::pipeline::combination_text;
-use crate::pipeline::PipelineOutput;
+use crate::pipeline::results::combination_text;
+use crate::pipeline::results::PipelineOutput;
 use std::collections::BTreeMap;
 
 #[derive(serde::Serialize)]

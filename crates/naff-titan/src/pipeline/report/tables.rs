@@ -3,8 +3,9 @@
 use super::format::{paper_row, period_text, scale_text};
 use super::rows::{match_rows, mode_set, variable};
 use crate::paper_results::{self, SeriesForm};
-use crate::pipeline::combination_text;
-use crate::pipeline::{PipelineOutput, Variable};
+use crate::pipeline::results::combination_text;
+use crate::pipeline::results::PipelineOutput;
+use crate::pipeline::settings::Variable;
 use naff::identify::JULIAN_YEAR_DAYS;
 use std::f64::consts::TAU;
 use std::fmt::Write as _;
