@@ -11,4 +11,3 @@ pub mod paper_results;
 pub mod pipeline;
 pub mod rotation;
 pub mod scalar;
-pub mod simd;

@@ -1,6 +1,5 @@
 //! TASS1.7, compact and circular ephemerides, and the fast stepper.
 
-
 use naff_titan::ephemeris::interpolated;
 use naff_titan::ephemeris::tass::TassTheory;
 use naff_titan::ephemeris::{

@@ -273,7 +273,7 @@ fn fused_step_matches_portable_step() {
         "{e_portable:e} {e_fused:e}"
     );
     assert!(apart < 1e-13, "{apart:e}");
-    if !naff_titan::simd::avx2_fma_detected() {
+    if !naff::simd::avx2_fma_detected() {
         println!("note: this CPU lacks AVX2/FMA; the compiled fused step is not compared");
         return;
     }

@@ -755,7 +755,7 @@ fn printed_variants_change_the_run_only_where_they_should() {
 #[test]
 fn avx2_fma_run_loop_matches_portable_loop() {
     use naff_titan::ode::{Abm, AbmOptions};
-    if !naff_titan::simd::avx2_fma_detected() {
+    if !naff::simd::avx2_fma_detected() {
         println!("note: this CPU lacks AVX2/FMA; the run's fused loop is not compared");
         return;
     }

@@ -28,8 +28,8 @@
 //! # Environment
 //!
 //! On x86-64 the data sums of the frequency refinement run an AVX2/FMA kernel when the CPU
-//! has both. `NAFF_FORCE_PORTABLE=1` (read once, at the first decomposition) forces the
-//! portable kernel instead; FMA rounds once where the portable kernel rounds twice, so the
+//! has both. `NAFF_FORCE_PORTABLE=1` (read once; [`simd`]) forces the
+//! portable kernel instead, here and in the crates that use [`simd::use_avx2_fma`]; FMA rounds once where the portable kernel rounds twice, so the
 //! two agree to rounding, not bit for bit.
 
 pub mod alias;
@@ -43,7 +43,7 @@ pub use engine::{
     decompose, decompose_complex, decompose_real, default_min_separation_bins,
     default_min_signal_to_noise, Naff, NaffBuilder, NaffOptions, Polish,
 };
-pub use engine::{spectrum, stability, window};
+pub use engine::{simd, spectrum, stability, window};
 pub use error::{Error, Result};
 pub use identify::JULIAN_YEAR_DAYS;
 pub use num_complex::Complex64;

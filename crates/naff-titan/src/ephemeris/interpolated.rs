@@ -102,7 +102,7 @@ pub struct InterpolatedStepper<'a> {
     /// Weights per fraction j (entry 0 unused).
     weights: Vec<[f64; NODES]>,
     value: [f64; 4],
-    /// Whether the weighted sums use AVX2 and FMA ([`crate::simd::use_avx2_fma`]).
+    /// Whether the weighted sums use AVX2 and FMA ([`naff::simd::use_avx2_fma`]).
     avx2_fma: bool,
 }
 
@@ -138,7 +138,7 @@ impl<'a> InterpolatedStepper<'a> {
             first: 0,
             weights,
             value: [0.0; 4],
-            avx2_fma: crate::simd::use_avx2_fma(),
+            avx2_fma: naff::simd::use_avx2_fma(),
         };
         s.seek(0);
         s
@@ -287,7 +287,7 @@ mod tests {
     /// AVX2 and FMA; elsewhere the test says so and checks the portable sum alone).
     #[test]
     fn weights_reproduce_low_degree_polynomials_on_both_paths() {
-        let simd = crate::simd::avx2_fma_detected();
+        let simd = naff::simd::avx2_fma_detected();
         if !simd {
             println!("note: this CPU lacks AVX2/FMA; the fused weighted sum is not compared");
         }

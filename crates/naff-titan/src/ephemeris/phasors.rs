@@ -84,7 +84,7 @@ impl PhasorBank {
     #[inline]
     pub(super) fn advance_and_sum(&mut self, values: &[f64], rotate: bool) -> [Complex64; 4] {
         #[cfg(target_arch = "x86_64")]
-        if crate::simd::use_avx2_fma() {
+        if naff::simd::use_avx2_fma() {
             // SAFETY: the CPU supports AVX2 and FMA (`use_avx2_fma` checks it).
             return unsafe { self.advance_and_sum_avx2_fma(values, rotate) };
         }
@@ -262,7 +262,7 @@ mod tests {
         for e in 0..4 {
             assert!((c[e] - a[e]).norm() < 1e-13);
         }
-        if !crate::simd::avx2_fma_detected() {
+        if !naff::simd::avx2_fma_detected() {
             println!("note: this CPU lacks AVX2/FMA; the fused phasor advance is not compared");
             return;
         }

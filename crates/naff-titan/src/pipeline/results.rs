@@ -45,7 +45,7 @@ pub struct TermResult {
     pub frequency: f64,
     /// Its formal standard error, rad/yr.
     pub frequency_sigma: f64,
-    /// Its window shift (see [`reliability`]): `|ν(p = 1) − ν(p = 2)|`, rad/yr; none for a
+    /// Its window shift (see [`reliability`](super::reliability)): `|ν(p = 1) − ν(p = 2)|`, rad/yr; none for a
     /// recovered short period or a term the second window does not confirm.
     pub window_shift_rad_per_year: Option<f64>,
     /// 2π/ν, years.

@@ -103,7 +103,7 @@ pub struct PipelineSettings {
     pub run: RunSettings,
     /// Model variants. By default, the corrected forms ([`ModelVariants::default`]).
     pub variants: ModelVariants,
-    /// Hold Saturn's distance at d0 (the d = d0 variant, [`constant_distance`]). By
+    /// Hold Saturn's distance at d0 (the d = d0 variant, [`constant_distance`](super::constant_distance)). By
     /// default, false (the orbit's true distance).
     pub constant_distance: bool,
     /// Reuse the run written in this directory instead of integrating. By default, none.
@@ -115,7 +115,7 @@ pub struct PipelineSettings {
     /// Absolute floor of the σ-based identification tolerance for long-period terms,
     /// rad/yr. A term is accepted by a combination within 3·√(σ_t² + Σ (k_i σ_i)²), where
     /// σ_t is the term's formal standard error and window shift in quadrature and σ_i the
-    /// uncertainties of the measured modes ([`reliability`]). By default, 0.
+    /// uncertainties of the measured modes ([`reliability`](super::reliability)). By default, 0.
     pub identify_tolerance_rad_per_year: f64,
     /// Two frequencies closer than this fraction of the resolution 2π/T cannot be told
     /// apart by the run (lines that close blend into one; e.g. k·(φ6 + Φ6), 2.6e-6 rad/yr,

@@ -644,7 +644,7 @@ fn sample<O: OrbitSource>(system: &mut RotationSystem<O>, t: f64, y: &[f64]) -> 
 /// loop by rounding only (~1e-16 per step).
 pub fn step_n<O: OrbitSource>(abm: &mut Abm<RotationSystem<O>>, n: u64) {
     #[cfg(target_arch = "x86_64")]
-    if crate::simd::use_avx2_fma() {
+    if naff::simd::use_avx2_fma() {
         // SAFETY: the CPU supports AVX2 and FMA (`use_avx2_fma` checks it).
         unsafe { step_n_avx2_fma(abm, n) };
         return;

@@ -28,7 +28,7 @@ pub(crate) mod plan;
 pub(crate) mod polish;
 pub(crate) mod refine;
 pub(crate) mod search;
-pub(crate) mod simd;
+pub mod simd;
 pub mod spectrum;
 pub mod stability;
 pub mod window;

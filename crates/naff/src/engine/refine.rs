@@ -284,11 +284,8 @@ fn accumulate(
     gi: Option<&[f64]>,
 ) -> [[f64; 2]; 3] {
     #[cfg(target_arch = "x86_64")]
-    if crate::engine::simd::simd_allowed()
-        && std::arch::is_x86_feature_detected!("avx2")
-        && std::arch::is_x86_feature_detected!("fma")
-    {
-        // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+    if crate::engine::simd::use_avx2_fma() {
+        // SAFETY: the CPU supports AVX2 and FMA (`use_avx2_fma` detects them).
         return unsafe { accumulate_avx2_fma(anchor, first_index, tr, ti, gr, gi) };
     }
     accumulate_body(anchor, first_index, tr, ti, gr, gi)

@@ -1,29 +1,60 @@
-//! The switch of the SIMD kernels: with the environment variable `NAFF_FORCE_PORTABLE`
-//! set to `1`, the engine runs its portable kernels even where runtime CPU detection would
-//! choose an AVX2/FMA one (to test the portable paths on any machine, or to get the
-//! results of a machine without AVX2/FMA).
+//! Run-time choice between the AVX2/FMA kernels and their portable twins, for this crate
+//! and for the crates built on it (the Titan model's stepper and integrator use the same
+//! switch).
+//!
+//! Every kernel with an AVX2/FMA form asks [`use_avx2_fma`]. Setting the environment
+//! variable [`FORCE_PORTABLE_VAR`] (`NAFF_FORCE_PORTABLE=1`; any value but empty or `0`)
+//! makes every one of them take its portable path, so that a whole run or test suite can
+//! be checked on the code that CPUs without AVX2/FMA execute. The variable is read once
+//! per process.
 
 use std::sync::OnceLock;
 
-/// The environment variable that forces the portable kernels.
-#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
-pub(crate) const FORCE_PORTABLE_VAR: &str = "NAFF_FORCE_PORTABLE";
+/// The environment variable that forces the portable paths.
+pub const FORCE_PORTABLE_VAR: &str = "NAFF_FORCE_PORTABLE";
 
-/// False when `NAFF_FORCE_PORTABLE=1`: read once per process, on first use.
-#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
-pub(crate) fn simd_allowed() -> bool {
+/// Whether SIMD paths may be used: false when [`FORCE_PORTABLE_VAR`] is set (read once).
+pub fn simd_allowed() -> bool {
     static ALLOWED: OnceLock<bool> = OnceLock::new();
-    *ALLOWED.get_or_init(|| std::env::var_os(FORCE_PORTABLE_VAR).is_none_or(|v| v != "1"))
+    *ALLOWED.get_or_init(|| !portable_forced_by_environment())
+}
+
+/// Whether the environment asks for the portable paths now (not cached).
+fn portable_forced_by_environment() -> bool {
+    std::env::var(FORCE_PORTABLE_VAR).is_ok_and(|v| !v.is_empty() && v != "0")
+}
+
+/// Whether this CPU has AVX2 and FMA (regardless of [`simd_allowed`]); tests use it to
+/// compare a kernel with its portable twin.
+pub fn avx2_fma_detected() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Whether the AVX2/FMA kernels are used: the CPU has them and [`simd_allowed`] (cached
+/// after the first call: it is on per-step paths).
+#[inline]
+pub fn use_avx2_fma() -> bool {
+    static USE: OnceLock<bool> = OnceLock::new();
+    *USE.get_or_init(|| simd_allowed() && avx2_fma_detected())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    /// The choice follows the environment of the test process: CI runs the suites once
+    /// more with `NAFF_FORCE_PORTABLE=1`, where every kernel takes its portable path.
     #[test]
-    fn the_switch_follows_the_environment() {
-        // The variable is read once; this process's value decides both sides.
-        let forced = std::env::var_os(FORCE_PORTABLE_VAR).is_some_and(|v| v == "1");
+    fn the_environment_variable_forces_the_portable_paths() {
+        let forced = portable_forced_by_environment();
         assert_eq!(simd_allowed(), !forced);
+        assert_eq!(use_avx2_fma(), !forced && avx2_fma_detected());
     }
 }

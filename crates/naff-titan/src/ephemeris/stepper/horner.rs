@@ -1,5 +1,5 @@
 //! Evaluation of the node polynomials at one τ: Horner's scheme on groups of four
-//! quantities, with an AVX2/FMA kernel chosen at run time ([`crate::simd`]) and its
+//! quantities, with an AVX2/FMA kernel chosen at run time ([`naff::simd`]) and its
 //! portable twin.
 
 use super::taylor::{MAX_DEGREE, TERMS};
@@ -27,7 +27,7 @@ pub(super) fn evaluate_polynomials(
     tau: f64,
 ) {
     #[cfg(target_arch = "x86_64")]
-    if crate::simd::use_avx2_fma() {
+    if naff::simd::use_avx2_fma() {
         // SAFETY: the CPU supports AVX2 and FMA (`use_avx2_fma` checks it).
         return unsafe { evaluate_polynomials_avx2_fma(vals, rows, group_degrees, tau) };
     }
@@ -180,7 +180,7 @@ mod tests {
             assert!((portable[i] - h).abs() <= 1e-15, "{i}");
         }
         assert!(portable[degrees.len()..].iter().all(|&v| v == 0.0));
-        if !crate::simd::avx2_fma_detected() {
+        if !naff::simd::avx2_fma_detected() {
             println!("note: this CPU lacks AVX2/FMA; the fused Horner kernel is not compared");
             return;
         }
