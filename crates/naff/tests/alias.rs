@@ -3,7 +3,7 @@
 
 use naff::alias::{recover, AliasOptions};
 use naff::term::{SignalKind, Term};
-use naff::{Decomposition, Naff, Series};
+use naff::{Decomposition, Naff, Series, JULIAN_YEAR_DAYS};
 use std::f64::consts::TAU;
 
 /// The paper's integration step (Sect. 4.2), years.
@@ -11,13 +11,12 @@ const H_YEARS: f64 = 1.6e-4;
 /// Decimations of the two samples (Sect. 4.2: one point every 848, and every 864).
 const Q1: usize = 848;
 const Q2: usize = 864;
-const DAYS_PER_YEAR: f64 = 365.25;
 
 /// A real signal with a 15.95-day line, the free libration φu (2.09773 yr, Table P) and a
 /// constant, sampled every `q·h` from t = 0 with `n` points.
 fn titan_like(q: usize, n: usize, short_period_days: f64) -> Series {
     let dt = q as f64 * H_YEARS;
-    let nu_short = TAU * DAYS_PER_YEAR / short_period_days;
+    let nu_short = TAU * JULIAN_YEAR_DAYS / short_period_days;
     let nu_u = TAU / 2.09773;
     let x = (0..n)
         .map(|i| {
@@ -48,7 +47,7 @@ fn fifteen_day_line_recovered_from_steps_848h_and_864h() {
     let short: Vec<_> = r.lines.iter().filter(|l| l.aliased).collect();
     assert_eq!(short.len(), 1, "{r:#?}");
     let l = short[0];
-    let period = l.solution.period * DAYS_PER_YEAR;
+    let period = l.solution.period * JULIAN_YEAR_DAYS;
     let rel = (period - period_days).abs() / period_days;
     eprintln!(
         "15.95-d line: period {period:.12} d, relative error {rel:.2e}, k1 = {} (residual {:.2e}), k2 = {} (residual {:.2e}), threshold {:.2e}",
@@ -67,7 +66,8 @@ fn fifteen_day_line_recovered_from_steps_848h_and_864h() {
     assert!((u.solution.period - 2.09773).abs() < 1e-9 * 2.09773);
     // Validity limit: periods longer than 2·16h = 1.87 days.
     assert!(
-        (r.shortest_period * DAYS_PER_YEAR - 2.0 * 16.0 * H_YEARS * DAYS_PER_YEAR).abs() < 1e-12
+        (r.shortest_period * JULIAN_YEAR_DAYS - 2.0 * 16.0 * H_YEARS * JULIAN_YEAR_DAYS).abs()
+            < 1e-12
     );
     assert!(r.branches_indistinguishable);
 }
@@ -149,7 +149,7 @@ fn noisy_samples_recover_the_period_within_its_uncertainty() {
     let (a, b) = (noisy(Q1), noisy(Q2));
     let r = recover(&a, &b, &AliasOptions::default()).unwrap();
     let l = r.lines.iter().find(|l| l.aliased).expect("the short line");
-    let nu_true = DAYS_PER_YEAR / 15.95;
+    let nu_true = JULIAN_YEAR_DAYS / 15.95;
     let z = (l.solution.frequency_cycles - nu_true).abs() / (l.frequency_sigma / TAU);
     eprintln!(
         "noisy: k1 = {} residual {:.2e} (threshold {:.2e}), period error {:.2e} relative, {z:.2} σ",
@@ -188,8 +188,8 @@ fn table(dt: f64, lines: &[(f64, f64, f64)]) -> Decomposition {
 /// The paper's Table "Ptits1" (decomposition of P with both steps; phases at the origin of
 /// the analysis, which is the first sample of both).
 fn paper_table_p() -> (Decomposition, Decomposition) {
-    let h1 = 49.55712 / DAYS_PER_YEAR;
-    let h2 = 50.49216 / DAYS_PER_YEAR;
+    let h1 = 49.55712 / JULIAN_YEAR_DAYS;
+    let h2 = 50.49216 / JULIAN_YEAR_DAYS;
     let first = table(
         h1,
         &[(2.09773, 0.000099514, 0.76), (1.25952, 0.000025104, 144.00)],
@@ -214,7 +214,7 @@ fn paper_table_p_corrected_k1_gives_titan_period_and_literal_gives_15_6612_days(
     assert_eq!(r.lines.len(), 2, "{r:#?}");
     let l = r.lines.iter().find(|l| l.aliased).unwrap();
     assert_eq!((l.solution.k1, l.solution.k2), (-3, -3));
-    let period_days = l.solution.period * DAYS_PER_YEAR;
+    let period_days = l.solution.period * JULIAN_YEAR_DAYS;
     eprintln!(
         "Table P term 3: k1 residual {:.2e}, period {period_days:.5} d",
         l.solution.k1_residual
@@ -222,7 +222,7 @@ fn paper_table_p_corrected_k1_gives_titan_period_and_literal_gives_15_6612_days(
     assert!(l.solution.k1_residual.abs() < 2e-4);
     assert!((period_days - 15.9464).abs() < 1e-3, "{period_days}");
     // λ6 = 143.92404729 rad/yr (Table "Proper modes") is 15.9455 d: within 6e-5.
-    let lambda6_days = TAU / 143.92404729 * DAYS_PER_YEAR;
+    let lambda6_days = TAU / 143.92404729 * JULIAN_YEAR_DAYS;
     assert!((period_days - lambda6_days).abs() / lambda6_days < 1e-4);
 
     // The paper's printed eq. (k1), prefactor h2/(h1 − h2), used without rounding,
@@ -232,7 +232,7 @@ fn paper_table_p_corrected_k1_gives_titan_period_and_literal_gives_15_6612_days(
     let bracket = (nu2 * h2 - nu1 * h1).round();
     let k1_literal = h2 / (h1 - h2) * ((nu2 - nu1) * h2 - bracket);
     assert!((k1_literal + 3.0566).abs() < 1e-3, "{k1_literal}");
-    let literal_days = DAYS_PER_YEAR / (nu1 - k1_literal / h1);
+    let literal_days = JULIAN_YEAR_DAYS / (nu1 - k1_literal / h1);
     assert!((literal_days - 15.6612).abs() < 1e-3, "{literal_days}");
 }
 
