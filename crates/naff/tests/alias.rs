@@ -1,5 +1,5 @@
 //! Two-sample alias recovery: synthetic signals through the engine, the paper's
-//! and the paper's Table P numbers.
+//! and the paper's Table 11 [tab:P] numbers.
 
 use naff::alias::{recover, AliasOptions};
 use naff::term::{SignalKind, Term};
@@ -12,7 +12,7 @@ const H_YEARS: f64 = 1.6e-4;
 const Q1: usize = 848;
 const Q2: usize = 864;
 
-/// A real signal with a 15.95-day line, the free libration φu (2.09773 yr, Table P) and a
+/// A real signal with a 15.95-day line, the free libration φu (2.09773 yr, Table 11 [tab:P]) and a
 /// constant, sampled every `q·h` from t = 0 with `n` points.
 fn titan_like(q: usize, n: usize, short_period_days: f64) -> Series {
     let dt = q as f64 * H_YEARS;
@@ -216,7 +216,7 @@ fn paper_table_p_corrected_k1_gives_titan_period_and_literal_gives_15_6612_days(
     assert_eq!((l.solution.k1, l.solution.k2), (-3, -3));
     let period_days = l.solution.period * JULIAN_YEAR_DAYS;
     eprintln!(
-        "Table P term 3: k1 residual {:.2e}, period {period_days:.5} d",
+        "Table 11 [tab:P] term 3: k1 residual {:.2e}, period {period_days:.5} d",
         l.solution.k1_residual
     );
     assert!(l.solution.k1_residual.abs() < 2e-4);
@@ -225,8 +225,8 @@ fn paper_table_p_corrected_k1_gives_titan_period_and_literal_gives_15_6612_days(
     let lambda6_days = TAU / 143.92404729 * JULIAN_YEAR_DAYS;
     assert!((period_days - lambda6_days).abs() / lambda6_days < 1e-4);
 
-    // The paper's printed eq. (k1), prefactor h2/(h1 − h2), used without rounding,
-    // reproduces its "15.6612 days": the number in its Tables P and σ is this typo.
+    // The paper's printed eq. (61) [equ:k1], prefactor h2/(h1 − h2), used without rounding,
+    // reproduces its "15.6612 days": the number in its Tables 11 [tab:P] and 14 [tab:sig] is this typo.
     let (h1, h2) = (first.dt, second.dt);
     let (nu1, nu2) = (1.0 / 1.25952, 1.0 / 0.83097);
     let bracket = (nu2 * h2 - nu1 * h1).round();
@@ -246,8 +246,8 @@ fn next_branch_moves_by_one_over_h2_minus_h1() {
     let r = recover(&first, &second, &opts).unwrap();
     let l = r.lines.iter().find(|l| l.aliased).unwrap();
     // 848/16 = 53: the branch m = ±1 gives exact integers too (k1 − 53m, k2 − 54m) and a
-    // frequency shifted by m/(h2 − h1); the data cannot choose (paper eq. k11 adds 1 to k1,
-    // which is not a solution of eqs. nu1–nu2).
+    // frequency shifted by m/(h2 − h1); the data cannot choose (paper eq. (62) [equ:k11] adds 1 to k1,
+    // which is not a solution of eqs. (56)–(57) [equ:nu1, equ:nu2]).
     for alt in &l.alternatives {
         assert!(alt.consistent, "{alt:?}");
         assert!(!alt.within_validity_limit);
@@ -260,7 +260,7 @@ fn next_branch_moves_by_one_over_h2_minus_h1() {
 
 #[test]
 fn paper_k11_value_5_22008_days_mixes_rad_and_cycles() {
-    // The paper's σ term 5: 55.1128 d with eq. (k1), "5.22008 days" with eq. (k11). That
+    // The paper's σ term 5: 55.1128 d with eq. (61) [equ:k1], "5.22008 days" with eq. (62) [equ:k11]. That
     // number is reproduced by adding 54/h1 (the k1 shift of the printed h2/(h1 − h2) form,
     // in cycles per day) to the frequency 2π/55.1128 in rad per day: the two are mixed.
     // The consistent branch shift is 1/(h2 − h1) in cycles (module docs of naff::alias),
