@@ -19,8 +19,16 @@ pub struct InputArgs {
     /// Real part of a complex series (with --im).
     #[arg(long, value_name = "COL", requires = "im", conflicts_with_all = ["columns", "polar"])]
     pub re: Option<String>,
-    /// Imaginary part of a complex series (with --re).
-    #[arg(long, value_name = "COL", requires = "re")]
+    /// Imaginary part of a complex series (with --re). A leading minus negates the column:
+    /// `--re x --im -px` analyses z = x − i·px, the accelerator convention of nafflib,
+    /// PyNAFF and harpy, in which a betatron oscillation has a positive tune; `--im px`
+    /// gives z = x + i·px, whose tune is the negative of that.
+    #[arg(
+        long,
+        value_name = "[-]COL",
+        requires = "re",
+        allow_hyphen_values = true
+    )]
     pub im: Option<String>,
     /// A complex series in polar form, `AMP_COL,ANGLE_COL` (angle in rad, or degrees with
     /// --degrees).
@@ -127,7 +135,7 @@ impl InputArgs {
 
     /// The value columns to read, before the time column.
     fn value_columns(&self) -> Result<Vec<ColumnRef>, CliError> {
-        if let (Some(re), Some(im)) = (&self.re, &self.im) {
+        if let (Some(re), Some((im, _))) = (&self.re, self.imaginary_part()) {
             return Ok(vec![ColumnRef::parse(re), ColumnRef::parse(im)]);
         }
         if let Some(polar) = &self.polar {
@@ -171,6 +179,15 @@ impl InputArgs {
         })
     }
 
+    /// The --im column and its sign: `-COL` is the column COL negated.
+    fn imaginary_part(&self) -> Option<(&str, f64)> {
+        let im = self.im.as_deref()?;
+        Some(match im.strip_prefix('-') {
+            Some(column) if !column.is_empty() => (column, -1.0),
+            _ => (im, 1.0),
+        })
+    }
+
     /// Whether the selection is one complex series.
     pub fn is_complex(&self) -> bool {
         self.re.is_some() || self.polar.is_some()
@@ -183,11 +200,12 @@ impl InputArgs {
         let names = &loaded.columns.names[offset..];
         let at = |e: naff::Error| CliError::data(format!("{}: {e}", loaded.file));
         if self.re.is_some() || self.polar.is_some() {
+            let im_sign = self.imaginary_part().map_or(1.0, |(_, sign)| sign);
             let z: Vec<Complex64> = if self.re.is_some() {
                 values[0]
                     .iter()
                     .zip(&values[1])
-                    .map(|(&re, &im)| Complex64::new(re, im))
+                    .map(|(&re, &im)| Complex64::new(re, im_sign * im))
                     .collect()
             } else {
                 let scale = if self.degrees { 1f64.to_radians() } else { 1.0 };
@@ -197,7 +215,8 @@ impl InputArgs {
                     .map(|(&a, &angle)| Complex64::from_polar(a, angle * scale))
                     .collect()
             };
-            let name = format!("{} + i·{}", names[0], names[1]);
+            let plus_or_minus = if im_sign < 0.0 { '−' } else { '+' };
+            let name = format!("{} {plus_or_minus} i·{}", names[0], names[1]);
             let name = if self.polar.is_some() {
                 format!("{}·exp(i·{})", names[0], names[1])
             } else {

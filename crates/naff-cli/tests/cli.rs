@@ -962,3 +962,50 @@ fn stability_and_resolution_options_reach_every_output() {
     assert_eq!(v["terms"].as_array().unwrap().len(), 1, "{v}");
     assert!((v["terms"][0]["frequency_cycles"].as_f64().unwrap() - 0.31).abs() < 1e-12);
 }
+
+/// The accelerator convention: a betatron oscillation x = cos(2πQn), px = −sin(2πQn) has the
+/// tune +Q in z = x − i·px (`--im -px`, as nafflib, PyNAFF and harpy analyse it) and −Q in
+/// z = x + i·px (`--im px`).
+#[test]
+fn im_with_a_leading_minus_is_the_accelerator_sign() {
+    let naff = Naff::new();
+    let tune = 0.31;
+    let rows: String = (0..1024)
+        .map(|n| {
+            let phase = std::f64::consts::TAU * tune * n as f64 + 0.4;
+            format!("{:.17e},{:.17e}\n", phase.cos(), -phase.sin())
+        })
+        .collect();
+    naff.write("turns.csv", format!("x,px\n{rows}"));
+    let first_tune = |im: &str| {
+        let out = naff
+            .run(&[
+                "decompose",
+                "turns.csv",
+                "--re",
+                "x",
+                "--im",
+                im,
+                "--format",
+                "json",
+            ])
+            .success();
+        let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
+        assert_eq!(
+            v["name"],
+            if im.starts_with('-') {
+                "x − i·px"
+            } else {
+                "x + i·px"
+            }
+        );
+        v["terms"][0]["frequency_cycles"].as_f64().unwrap()
+    };
+    assert_close("tune of x − i·px", first_tune("-px"), tune, 1e-12);
+    assert_close("tune of x + i·px", first_tune("px"), -tune, 1e-12);
+    // The same with `--im=-px`, and a missing column after the minus is a usage error.
+    let out = naff
+        .run(&["decompose", "turns.csv", "--re", "x", "--im=-nope"])
+        .failure(2);
+    assert!(out.contains("nope"), "{out}");
+}
