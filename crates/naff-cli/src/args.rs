@@ -12,8 +12,7 @@ pub struct InputArgs {
     /// Input CSV/TSV/whitespace table, or `-` for standard input.
     #[arg(value_name = "INPUT")]
     pub input: String,
-    /// A real series: column header name or 1-based column number. Repeat it with
-    /// --batch to decompose several columns in one call.
+    /// A real series: column header name or 1-based column number.
     #[arg(short = 'c', long = "column", value_name = "NAME|INDEX")]
     pub columns: Vec<String>,
     /// Real part of a complex series (with --im).

@@ -1009,3 +1009,60 @@ fn im_with_a_leading_minus_is_the_accelerator_sign() {
         .failure(2);
     assert!(out.contains("nope"), "{out}");
 }
+
+/// Every subcommand's help is self-consistent: no "By default" sentence beside clap's own
+/// `[default: …]`, and the same short flags for the same things (`-f` format, `-c` column,
+/// `-k` terms, `-p` window order).
+#[test]
+fn help_of_every_subcommand_is_consistent() {
+    let naff = Naff::new();
+    for command in ["decompose", "spectrum", "plot", "alias", "identify"] {
+        let help = naff.run(&[command, "--help"]).success().stdout;
+        // One block per option: from a line that starts with `-` to the next one.
+        let mut blocks: Vec<String> = Vec::new();
+        for line in help.lines() {
+            let trimmed = line.trim_start();
+            if trimmed.starts_with('-') && line.len() - trimmed.len() <= 6 || blocks.is_empty() {
+                blocks.push(String::new());
+            }
+            let block = blocks.last_mut().expect("one block");
+            block.push_str(line);
+            block.push('\n');
+        }
+        for block in &blocks {
+            assert!(
+                !(block.contains("By default") && block.contains("[default:")),
+                "{command} --help states a default twice:\n{block}"
+            );
+        }
+        let shorts: &[&str] = match command {
+            "decompose" => &[
+                "-f, --format",
+                "-c, --column",
+                "-k, --terms",
+                "-p, --window-order",
+            ],
+            "spectrum" => &["-c, --column", "-k, --terms", "-p, --window-order"],
+            "plot" => &["-c, --column"],
+            "alias" => &[
+                "-f, --format",
+                "-c, --column",
+                "-k, --max-terms",
+                "-p, --window",
+            ],
+            _ => &["-f, --format"],
+        };
+        for flag in shorts {
+            assert!(
+                help.contains(flag),
+                "{command} --help has no `{flag}`:\n{help}"
+            );
+        }
+        if command != "decompose" {
+            assert!(
+                !help.contains("--batch"),
+                "{command} --help mentions --batch:\n{help}"
+            );
+        }
+    }
+}

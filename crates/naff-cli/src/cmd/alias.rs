@@ -49,7 +49,7 @@ pub struct Args {
     #[arg(long, requires_all = ["column", "decimations", "dt"])]
     pub csv: Option<PathBuf>,
     /// CSV column: header name or 1-based index.
-    #[arg(long)]
+    #[arg(short = 'c', long)]
     pub column: Option<String>,
     /// The two decimation factors q1,q2 (steps h1 = q1·dt, h2 = q2·dt), e.g. 848,864.
     #[arg(long, value_delimiter = ',')]
@@ -57,28 +57,28 @@ pub struct Args {
     /// Time step of the CSV rows.
     #[arg(long)]
     pub dt: Option<f64>,
-    /// Time of the first CSV row. By default, 0.
+    /// Time of the first CSV row.
     #[arg(long, default_value_t = 0.0)]
     pub t0: f64,
     /// Use at most this many points per decimated sample. By default, all.
     #[arg(long)]
     pub points: Option<usize>,
-    /// Terms to extract per sample (CSV input). By default, 20.
-    #[arg(long, default_value_t = 20)]
+    /// Terms to extract per sample (CSV input).
+    #[arg(short = 'k', long, default_value_t = 20)]
     pub max_terms: usize,
-    /// Hann window order (CSV input). By default, 1.
-    #[arg(long, default_value_t = 1)]
+    /// Hann window order (CSV input).
+    #[arg(short = 'p', long, default_value_t = 1)]
     pub window: u32,
-    /// Standard errors allowed in the amplitude, phase and integer tests. By default, 3.
+    /// Standard errors allowed in the amplitude, phase and integer tests.
     #[arg(long, default_value_t = 3.0)]
     pub n_sigma: f64,
-    /// Floor of the amplitude test, relative. By default, 1e-3.
+    /// Floor of the amplitude test, relative.
     #[arg(long, default_value_t = 1e-3)]
     pub amplitude_tolerance: f64,
-    /// Floor of the phase test, rad. By default, 1e-2.
+    /// Floor of the phase test, rad.
     #[arg(long, default_value_t = 1e-2)]
     pub phase_tolerance: f64,
-    /// Floor of the integer test (distance of k1 from an integer). By default, 1e-3.
+    /// Floor of the integer test (distance of k1 from an integer).
     #[arg(long, default_value_t = 1e-3)]
     pub integer_tolerance: f64,
     /// Refer recovered phases to this time. By default, the first input's phase origin.
@@ -88,7 +88,7 @@ pub struct Args {
     #[arg(long, value_enum)]
     pub time_unit: Option<TimeUnitArg>,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    #[arg(short = 'f', long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
 }
 

@@ -68,7 +68,7 @@ pub struct Args {
     pub period_unit: Option<String>,
     #[command(flatten)]
     pub modes: ModesArgs,
-    /// Decompose every --column, in parallel (one result per column).
+    /// Decompose every --column (repeat it: -c x -c y), in parallel, one result per column.
     #[arg(long)]
     pub batch: bool,
     /// Print the wall time of each stage (read, decompose, identify, write) to stderr.

@@ -24,30 +24,30 @@ pub struct Args {
     /// Time unit of the data (converts rad/yr, rad/d and periods of the modes file).
     #[arg(long, value_enum, default_value_t = TimeUnitArg::Years)]
     pub time_unit: TimeUnitArg,
-    /// Largest total order |k|₁. By default, 8.
+    /// Largest total order |k|₁.
     #[arg(long, default_value_t = 8)]
     pub max_order: u32,
-    /// Largest number of modes in a combination. By default, 3.
+    /// Largest number of modes in a combination.
     #[arg(long, default_value_t = 3)]
     pub max_modes: usize,
-    /// Absolute floor of the tolerance, rad per time unit. By default, 0 (only the terms'
-    /// frequency_sigma, the modes' sigma and --relative-tolerance count).
+    /// Absolute floor of the tolerance, rad per time unit; at 0 only the terms'
+    /// frequency_sigma, the modes' sigma and --relative-tolerance count.
     #[arg(long, default_value_t = 0.0)]
     pub tolerance: f64,
-    /// Floor of the tolerance relative to |ν|. By default, 1e-10.
+    /// Floor of the tolerance relative to |ν|.
     #[arg(long, default_value_t = 1e-10)]
     pub relative_tolerance: f64,
-    /// Standard errors accepted. By default, 3.
+    /// Standard errors accepted.
     #[arg(long, default_value_t = 3.0)]
     pub n_sigma: f64,
-    /// Runners-up reported per term. By default, 3.
+    /// Runners-up reported per term.
     #[arg(long, default_value_t = 3)]
     pub runners_up: usize,
     /// ASCII names in the table and CSV (`phi_v - 2*Phi_6`).
     #[arg(long)]
     pub ascii: bool,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    #[arg(short = 'f', long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
 }
 
