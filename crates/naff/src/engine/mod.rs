@@ -31,6 +31,8 @@ pub(crate) mod search;
 pub mod simd;
 pub mod spectrum;
 pub mod stability;
+#[cfg(test)]
+mod test_rng;
 pub mod window;
 
 pub use crate::engine::options::{

@@ -293,21 +293,7 @@ fn columns(a: Complex64) -> [(Complex64, u32); 3] {
 mod tests {
     use super::*;
 
-    /// SplitMix64 with Box–Muller: deterministic Gaussian noise without an RNG crate.
-    struct SplitMix(u64);
-    impl SplitMix {
-        fn uniform(&mut self) -> f64 {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-        }
-        fn normal(&mut self) -> f64 {
-            let u1 = self.uniform().max(1e-300);
-            (-2.0 * u1.ln()).sqrt() * (TAU * self.uniform()).cos()
-        }
-    }
+    use crate::engine::test_rng::SplitMix;
 
     /// Unweighted least squares of `Σ a_j e^{iω_j n_c}` to `z`, by Gauss–Newton on the
     /// full `2N × 3K` real Jacobian (solved by SVD), from `start` until the steps stop

@@ -409,21 +409,7 @@ mod tests {
     use super::*;
     use crate::engine::window::HannWindow;
 
-    /// SplitMix64: deterministic inputs without an RNG crate.
-    struct SplitMix(u64);
-    impl SplitMix {
-        fn next(&mut self) -> f64 {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-        }
-        /// Uniform in [−1, 1).
-        fn signed(&mut self) -> f64 {
-            2.0 * self.next() - 1.0
-        }
-    }
+    use crate::engine::test_rng::SplitMix;
 
     /// `Σ_n |n_c|^k (|g_re| + |g_im|) (|a_re| + |a_im|) (|t_re| + |t_im|)` for k = 0, 1, 2:
     /// the sum of the moduli bound of the terms of each accumulated sum.
@@ -460,12 +446,12 @@ mod tests {
         let mut rng = SplitMix(7);
         for &n in &[1usize, 3, 4, 5, 16, 63, 64, 257, 1000, 4096] {
             for complex in [false, true] {
-                let angle = std::f64::consts::TAU * rng.next();
+                let angle = std::f64::consts::TAU * rng.uniform();
                 let anchor = (angle.cos(), -angle.sin());
                 let first = -0.5 * (n as f64 - 1.0) + (8.0 * rng.signed()).round();
                 let (tr, ti): (Vec<f64>, Vec<f64>) = (0..n)
                     .map(|_| {
-                        let a = std::f64::consts::TAU * rng.next();
+                        let a = std::f64::consts::TAU * rng.uniform();
                         (a.cos(), -a.sin())
                     })
                     .unzip();

@@ -1282,20 +1282,8 @@ mod tests {
         // (`default_min_signal_to_noise`): this seeded draw fails with that probability,
         // and always when the floor or the noise estimate is wrong.
         let len = 2048;
-        let mut state = 5u64;
-        let mut uniform = || {
-            state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = state;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let x: Vec<f64> = (0..len)
-            .map(|_| {
-                let u1: f64 = uniform().max(1e-300);
-                (-2.0 * u1.ln()).sqrt() * (TAU * uniform()).cos()
-            })
-            .collect();
+        let mut rng = crate::engine::test_rng::SplitMix(5);
+        let x: Vec<f64> = (0..len).map(|_| rng.normal()).collect();
         let series = SeriesRef::real(&x, 1.0, 0.0).unwrap();
         let d = run(&plan(NaffBuilder::default(), len), series, 20).unwrap();
         assert!(d.terms.is_empty(), "{:?}", d.terms);

@@ -547,17 +547,7 @@ mod tests {
     use crate::engine::model::synthesize;
     use crate::series::SeriesRef;
 
-    /// SplitMix64: deterministic inputs without an RNG crate; uniform in [−1, 1).
-    struct SplitMix(u64);
-    impl SplitMix {
-        fn signed(&mut self) -> f64 {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            2.0 * (((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64) - 1.0
-        }
-    }
+    use crate::engine::test_rng::SplitMix;
 
     /// `Σ_n g_n e^{−2πi m n / M}` summed directly, the angle reduced exactly in integers.
     fn brute_force_dft(g: &[Complex64], m: usize, fft_len: usize) -> Complex64 {
