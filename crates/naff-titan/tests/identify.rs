@@ -271,13 +271,7 @@ fn paper_tables_at_printed_precision() {
             .chain(&got.equally_good)
             .map(|c| &c.combination)
             .collect();
-        let accepted: Vec<&Combination> = got
-            .best
-            .iter()
-            .chain(&got.equally_good)
-            .chain(&got.runners_up)
-            .map(|c| &c.combination)
-            .collect();
+        let accepted = accepted_combinations(&got);
         let ours = got.best.as_ref().map_or("unidentified", |c| &c.label);
         let Some(label) = row.label else {
             eprintln!(
@@ -469,13 +463,7 @@ fn synthetic_terms_are_identified(modes: &ModeSet, sigma_term: f64, count: usize
         let nu = truth.frequency(modes) + noise;
         let got: Identification = id.identify_frequency(nu, sigma_term, false).unwrap();
         let text = truth.format(modes, NameStyle::Unicode);
-        let accepted: Vec<&Combination> = got
-            .best
-            .iter()
-            .chain(&got.equally_good)
-            .chain(&got.runners_up)
-            .map(|c| &c.combination)
-            .collect();
+        let accepted = accepted_combinations(&got);
         // With σ_i = 0 the tolerance is n_σ·σ_t (or the relative floor): the truth is
         // accepted exactly when the noise is within it (99.7 % of the draws).
         let within = noise.abs() <= (N_SIGMA * sigma_term).max(RELATIVE_FLOOR * nu.abs());
@@ -650,4 +638,15 @@ fn engine_terms_of_known_combinations_are_identified() {
             "{c:?} not among {class:?}"
         );
     }
+}
+
+/// Every combination the identifier accepted for a term: the best, the equally good ones
+/// and the runners-up.
+fn accepted_combinations(id: &Identification) -> Vec<&Combination> {
+    id.best
+        .iter()
+        .chain(&id.equally_good)
+        .chain(&id.runners_up)
+        .map(|c| &c.combination)
+        .collect()
 }
