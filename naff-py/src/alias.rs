@@ -32,12 +32,20 @@ impl AliasReport {
     /// True frequencies of the paired lines, rad per time unit.
     #[getter]
     fn frequency(&self) -> Vec<f64> {
-        self.inner.lines.iter().map(|l| l.solution.frequency).collect()
+        self.inner
+            .lines
+            .iter()
+            .map(|l| l.solution.frequency)
+            .collect()
     }
     /// True frequencies, cycles per time unit.
     #[getter]
     fn frequency_cycles(&self) -> Vec<f64> {
-        self.inner.lines.iter().map(|l| l.solution.frequency_cycles).collect()
+        self.inner
+            .lines
+            .iter()
+            .map(|l| l.solution.frequency_cycles)
+            .collect()
     }
     /// True periods, time units.
     #[getter]
@@ -150,8 +158,7 @@ pub fn recover_aliases(
     }
     let options = b.build().map_err(|e| to_py(&e, None))?;
     let (a, c) = (&first.inner, &second.inner);
-    let inner = py.detach(|| {
-        guarded(|| naff::alias::recover(a, c, &options).map_err(|e| to_py(&e, None)))
-    })?;
+    let inner = py
+        .detach(|| guarded(|| naff::alias::recover(a, c, &options).map_err(|e| to_py(&e, None))))?;
     Ok(AliasReport { inner })
 }

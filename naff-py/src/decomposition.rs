@@ -21,7 +21,11 @@ pub struct Decomposition {
 }
 
 impl Decomposition {
-    fn column<'py>(&self, py: Python<'py>, f: impl Fn(&naff::Term) -> f64) -> Bound<'py, PyArray1<f64>> {
+    fn column<'py>(
+        &self,
+        py: Python<'py>,
+        f: impl Fn(&naff::Term) -> f64,
+    ) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_vec(py, self.inner.terms.iter().map(f).collect())
     }
 }
@@ -71,7 +75,14 @@ impl Decomposition {
     /// Complex amplitudes A·exp(iφ).
     #[getter]
     fn complex_amplitude<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<Complex64>> {
-        PyArray1::from_vec(py, self.inner.terms.iter().map(|t| t.complex_amplitude()).collect())
+        PyArray1::from_vec(
+            py,
+            self.inner
+                .terms
+                .iter()
+                .map(|t| t.complex_amplitude())
+                .collect(),
+        )
     }
     /// Standard errors of ``frequency`` (rad per time unit), from the residual.
     #[getter]
@@ -112,7 +123,14 @@ impl Decomposition {
     /// Peaks closer to each term than the resolution rule, merged into it (non-zero: a blend).
     #[getter]
     fn unresolved_neighbours<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u32>> {
-        PyArray1::from_vec(py, self.inner.terms.iter().map(|t| t.unresolved_neighbours).collect())
+        PyArray1::from_vec(
+            py,
+            self.inner
+                .terms
+                .iter()
+                .map(|t| t.unresolved_neighbours)
+                .collect(),
+        )
     }
     /// ``"real"`` (cosine series, ν ≥ 0) or ``"complex"`` (exponential series, signed ν).
     #[getter]
@@ -190,7 +208,12 @@ impl Decomposition {
         let d = PyDict::new(py);
         let r = &self.inner.refinement;
         d.set_item("iterations", r.iterations)?;
-        d.set_item("stop", serde_json::to_value(r.stop).map(|v| v.as_str().unwrap_or("").to_string()).unwrap_or_default())?;
+        d.set_item(
+            "stop",
+            serde_json::to_value(r.stop)
+                .map(|v| v.as_str().unwrap_or("").to_string())
+                .unwrap_or_default(),
+        )?;
         d.set_item("last_max_shift", r.last_max_shift)?;
         Ok(d)
     }

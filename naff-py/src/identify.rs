@@ -3,8 +3,8 @@
 use crate::decomposition::{guarded, Decomposition};
 use crate::errors::{to_py, ModesError, NaffError};
 use naff::identify::{
-    CauseOrderRule, Identification, ModeSet, NameStyle, ProperMode,
-    SampledRecord, TermLabel, TimeUnit,
+    CauseOrderRule, Identification, ModeSet, NameStyle, ProperMode, SampledRecord, TermLabel,
+    TimeUnit,
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyType};
@@ -39,7 +39,11 @@ fn modes_err(message: String) -> PyErr {
     ModesError::new_err(message)
 }
 
-fn mode_set(py: Python<'_>, modes: &Bound<'_, PyAny>, time_unit: Option<&str>) -> PyResult<ModeSet> {
+fn mode_set(
+    py: Python<'_>,
+    modes: &Bound<'_, PyAny>,
+    time_unit: Option<&str>,
+) -> PyResult<ModeSet> {
     if let Ok(d) = modes.cast::<PyDict>() {
         let mut list = Vec::with_capacity(d.len());
         for (k, v) in d.iter() {
@@ -64,17 +68,25 @@ fn mode_set(py: Python<'_>, modes: &Bound<'_, PyAny>, time_unit: Option<&str>) -
         return ModeSet::new(list).map_err(|e| to_py(&e, None));
     }
     let os = py.import("os")?;
-    let path: std::path::PathBuf = os.call_method1("fspath", (modes,))?.extract().map_err(|_| {
-        modes_err("modes must be a dict {name: frequency} or the path of a mode file".into())
-    })?;
+    let path: std::path::PathBuf =
+        os.call_method1("fspath", (modes,))?
+            .extract()
+            .map_err(|_| {
+                modes_err(
+                    "modes must be a dict {name: frequency} or the path of a mode file".into(),
+                )
+            })?;
     let unit = time_unit.ok_or_else(|| {
         modes_err(format!(
             "{}: a mode file needs time_unit (the data's time unit, such as \"yr\" or \"turns\")",
             path.display()
         ))
     })?;
-    let unit = TimeUnit::parse(unit)
-        .ok_or_else(|| modes_err(format!("unknown time_unit {unit:?} (s, min, h, d, yr, kyr, Myr or turns)")))?;
+    let unit = TimeUnit::parse(unit).ok_or_else(|| {
+        modes_err(format!(
+            "unknown time_unit {unit:?} (s, min, h, d, yr, kyr, Myr or turns)"
+        ))
+    })?;
     ModeSet::from_path(&path, unit).map_err(|e| to_py(&e, None))
 }
 
@@ -248,7 +260,13 @@ impl Identifier {
     }
 
     fn __repr__(&self) -> String {
-        let names: Vec<&str> = self.inner.modes().modes().iter().map(|m| m.name.as_str()).collect();
+        let names: Vec<&str> = self
+            .inner
+            .modes()
+            .modes()
+            .iter()
+            .map(|m| m.name.as_str())
+            .collect();
         format!(
             "Identifier({} modes: {}; max_order = {}, max_modes = {}, n_sigma = {})",
             names.len(),
@@ -261,6 +279,12 @@ impl Identifier {
 }
 
 fn labels_of(ids: &[Identification], modes: &ModeSet, ascii: bool) -> Vec<TermLabel> {
-    let style = if ascii { NameStyle::Ascii } else { NameStyle::Unicode };
-    ids.iter().map(|id| TermLabel::new(id, modes, style)).collect()
+    let style = if ascii {
+        NameStyle::Ascii
+    } else {
+        NameStyle::Unicode
+    };
+    ids.iter()
+        .map(|id| TermLabel::new(id, modes, style))
+        .collect()
 }

@@ -23,8 +23,14 @@ fn naff_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("NaffError", py.get_type::<errors::NaffError>())?;
-    m.add("InvalidSeriesError", py.get_type::<errors::InvalidSeriesError>())?;
-    m.add("InvalidOptionError", py.get_type::<errors::InvalidOptionError>())?;
+    m.add(
+        "InvalidSeriesError",
+        py.get_type::<errors::InvalidSeriesError>(),
+    )?;
+    m.add(
+        "InvalidOptionError",
+        py.get_type::<errors::InvalidOptionError>(),
+    )?;
     m.add("AliasError", py.get_type::<errors::AliasError>())?;
     m.add("ModesError", py.get_type::<errors::ModesError>())?;
     m.add_class::<decomposition::Decomposition>()?;
@@ -33,6 +39,7 @@ fn naff_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::decompose, m)?)?;
     m.add_function(wrap_pyfunction!(run::decompose_many, m)?)?;
     m.add_function(wrap_pyfunction!(run::tunes, m)?)?;
+    m.add_function(wrap_pyfunction!(run::fundamental, m)?)?;
     m.add_function(wrap_pyfunction!(alias::recover_aliases, m)?)?;
     m.add_function(wrap_pyfunction!(run::max_supported_terms, m)?)?;
     Ok(())

@@ -4,9 +4,9 @@
 
 use crate::arrays::{rows, same_shape, Rows, Samples1, Series1, Series2};
 use crate::decomposition::{guarded, Decomposition};
-use crate::errors::{invalid_option, invalid_series, to_py, NaffError};
+use crate::errors::{invalid_option, invalid_series, to_py, InvalidSeriesError, NaffError};
 use crate::options::builder;
-use naff::{Complex64, Naff};
+use naff::{Complex64, FundamentalPlan, Naff};
 use numpy::{PyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -64,7 +64,9 @@ pub fn decompose_many(
         Series2::Complex(a) => {
             let r = rows(a);
             py.detach(|| {
-                run_rows(&b, &r, n_threads, |naff, s| naff.decompose_complex(s, dt, t0))
+                run_rows(&b, &r, n_threads, |naff, s| {
+                    naff.decompose_complex(s, dt, t0)
+                })
             })?
         }
     };
@@ -85,10 +87,12 @@ fn run_rows<T: Clone + Sync>(
             return Ok(Vec::new());
         }
         let naff = b.clone().build(r.len).map_err(|e| to_py(&e, None))?;
-        let out: Vec<naff::Result<naff::Decomposition>> =
-            in_pool(n_threads, || {
-                (0..r.rows).into_par_iter().map(|i| f(&naff, r.row(i))).collect()
-            })?;
+        let out: Vec<naff::Result<naff::Decomposition>> = in_pool(n_threads, || {
+            (0..r.rows)
+                .into_par_iter()
+                .map(|i| f(&naff, r.row(i)))
+                .collect()
+        })?;
         out.into_iter()
             .enumerate()
             .map(|(i, d)| d.map_err(|e| to_py(&e, Some(&format!("row {i}")))))
@@ -104,7 +108,9 @@ fn in_pool<R: Send>(n_threads: Option<usize>, work: impl FnOnce() -> R + Send) -
         return Ok(work());
     };
     if n == 0 {
-        return Err(invalid_option("n_threads = 0: must be ≥ 1 (or None for every core)"));
+        return Err(invalid_option(
+            "n_threads = 0: must be ≥ 1 (or None for every core)",
+        ));
     }
     let pool = {
         let mut pools = POOLS
@@ -128,9 +134,108 @@ fn in_pool<R: Send>(n_threads: Option<usize>, work: impl FnOnce() -> R + Send) -
     Ok(pool.install(work))
 }
 
-/// The tune of every row: the frequency, in cycles per sample, of the strongest line, with
-/// its standard error and amplitude (the Python `naff_rs.tunes`). With `px`, the series is
-/// `x − i·px`.
+/// One row as the engine takes it.
+enum Row<'a> {
+    Real(&'a [f64]),
+    Complex(&'a [Complex64]),
+}
+
+/// `f` on every row of `x` (or of `x − i·px`), in parallel, with the GIL released; each
+/// row's error names the row.
+fn per_row<T: Send>(
+    py: Python<'_>,
+    x: &Series2<'_>,
+    px: Option<&PyReadonlyArray2<'_, f64>>,
+    n_threads: Option<usize>,
+    f: impl Fn(Row<'_>) -> naff::Result<Option<T>> + Sync,
+    none: impl Fn() -> String + Sync,
+) -> PyResult<Vec<PyResult<T>>> {
+    let finish = |i: usize, r: naff::Result<Option<T>>| -> PyResult<T> {
+        match r {
+            Ok(Some(v)) => Ok(v),
+            Ok(None) => Err(InvalidSeriesError::new_err(format!("row {i}: {}", none()))),
+            Err(e) => Err(to_py(&e, Some(&format!("row {i}")))),
+        }
+    };
+    match (x, px) {
+        (Series2::Real(xa), None) => {
+            let r = rows(xa);
+            py.detach(|| {
+                guarded(|| {
+                    in_pool(n_threads, || {
+                        (0..r.rows)
+                            .into_par_iter()
+                            .map(|i| finish(i, f(Row::Real(r.row(i)))))
+                            .collect()
+                    })
+                })
+            })
+        }
+        (Series2::Complex(za), None) => {
+            let r = rows(za);
+            py.detach(|| {
+                guarded(|| {
+                    in_pool(n_threads, || {
+                        (0..r.rows)
+                            .into_par_iter()
+                            .map(|i| finish(i, f(Row::Complex(r.row(i)))))
+                            .collect()
+                    })
+                })
+            })
+        }
+        (Series2::Real(xa), Some(pa)) => {
+            let r = rows(xa);
+            same_shape("px", (r.rows, r.len), pa.shape())?;
+            let p = rows(pa);
+            py.detach(|| {
+                guarded(|| {
+                    in_pool(n_threads, || {
+                        (0..r.rows)
+                            .into_par_iter()
+                            .map_init(Vec::new, |z: &mut Vec<Complex64>, i| {
+                                z.clear();
+                                z.extend(
+                                    r.row(i)
+                                        .iter()
+                                        .zip(p.row(i))
+                                        .map(|(&x, &px)| Complex64::new(x, -px)),
+                                );
+                                finish(i, f(Row::Complex(z)))
+                            })
+                            .collect()
+                    })
+                })
+            })
+        }
+        (Series2::Complex(_), Some(_)) => Err(invalid_series(
+            "x is complex and px is given: pass either z = x − i·px alone, or real x and px",
+        )),
+    }
+}
+
+/// `(values, or NaN for the rows that failed)`, or the first row's error.
+fn collect_rows<const K: usize>(
+    rows: Vec<PyResult<[f64; K]>>,
+    nan_on_error: bool,
+) -> PyResult<[Vec<f64>; K]> {
+    let mut out: [Vec<f64>; K] = std::array::from_fn(|_| Vec::with_capacity(rows.len()));
+    for row in rows {
+        let values = match row {
+            Ok(v) => v,
+            Err(_) if nan_on_error => [f64::NAN; K],
+            Err(e) => return Err(e),
+        };
+        for (column, v) in out.iter_mut().zip(values) {
+            column.push(v);
+        }
+    }
+    Ok(out)
+}
+
+/// The tune of every row by a one-term decomposition: the frequency, in cycles per
+/// sample, of the strongest line, with its standard error and amplitude (the Python
+/// `naff_rs.tunes`). With `px`, the series is `x − i·px`.
 #[allow(clippy::type_complexity)]
 #[pyfunction]
 #[pyo3(signature = (x, px = None, options = None, n_threads = None, nan_on_error = false))]
@@ -146,90 +251,95 @@ pub fn tunes<'py>(
     Bound<'py, PyArray1<f64>>,
     Bound<'py, PyArray1<f64>>,
 )> {
-    let b = builder(options)?;
-    let lines: Vec<PyResult<(f64, f64, f64)>> = match (&x, &px) {
-        (Series2::Real(xa), None) => {
-            let r = rows(xa);
-            py.detach(|| tune_rows(&b, &r, n_threads, |naff, s, _| naff.decompose_real(s, 1.0, 0.0)))?
-        }
-        (Series2::Complex(za), None) => {
-            let r = rows(za);
-            py.detach(|| {
-                tune_rows(&b, &r, n_threads, |naff, s, _| naff.decompose_complex(s, 1.0, 0.0))
-            })?
-        }
-        (Series2::Real(xa), Some(pa)) => {
-            let r = rows(xa);
-            same_shape("px", (r.rows, r.len), pa.shape())?;
-            let p = rows(pa);
-            py.detach(|| {
-                tune_rows(&b, &r, n_threads, |naff, s, i| {
-                    thread_local! {
-                        static Z: std::cell::RefCell<Vec<Complex64>> = const { std::cell::RefCell::new(Vec::new()) };
-                    }
-                    Z.with_borrow_mut(|z| {
-                        z.clear();
-                        z.extend(s.iter().zip(p.row(i)).map(|(&x, &px)| Complex64::new(x, -px)));
-                        naff.decompose_complex(z, 1.0, 0.0)
-                    })
-                })
-            })?
-        }
-        (Series2::Complex(_), Some(_)) => {
-            return Err(invalid_series(
-                "x is complex and px is given: pass either z = x − i·px alone, or real x and px",
-            ))
-        }
+    let len = match &x {
+        Series2::Real(a) => a.shape()[1],
+        Series2::Complex(a) => a.shape()[1],
     };
-    let n = lines.len();
-    let (mut q, mut sigma, mut amp) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
-    for line in lines {
-        let (a, b, c) = match line {
-            Ok(v) => v,
-            Err(e) if nan_on_error => {
-                drop(e);
-                (f64::NAN, f64::NAN, f64::NAN)
-            }
-            Err(e) => return Err(e),
-        };
-        q.push(a);
-        sigma.push(b);
-        amp.push(c);
-    }
+    let naff = builder(options)?.build(len).map_err(|e| to_py(&e, None))?;
+    let stop = std::sync::Mutex::new(String::new());
+    let lines = per_row(
+        py,
+        &x,
+        px.as_ref(),
+        n_threads,
+        |row| {
+            let d = match row {
+                Row::Real(s) => naff.decompose_real(s, 1.0, 0.0),
+                Row::Complex(s) => naff.decompose_complex(s, 1.0, 0.0),
+            }?;
+            Ok(match d.terms.first() {
+                Some(t) => Some([
+                    t.frequency_cycles(),
+                    t.frequency_sigma_cycles(),
+                    t.amplitude,
+                ]),
+                None => {
+                    *stop.lock().unwrap_or_else(|p| p.into_inner()) = d.stop_reason.to_string();
+                    None
+                }
+            })
+        },
+        || {
+            format!(
+                "no line ({})",
+                stop.lock().map(|s| s.clone()).unwrap_or_default()
+            )
+        },
+    )?;
+    let [q, sigma, amplitude] = collect_rows(lines, nan_on_error)?;
     Ok((
         PyArray1::from_vec(py, q),
         PyArray1::from_vec(py, sigma),
-        PyArray1::from_vec(py, amp),
+        PyArray1::from_vec(py, amplitude),
     ))
 }
 
-fn tune_rows<T: Clone + Sync>(
-    b: &naff::NaffBuilder,
-    r: &Rows<'_, T>,
+/// The strongest line of every row alone (`naff::FundamentalPlan`, what nafflib computes
+/// for a tune): its frequency in cycles per sample, in (−½, ½] (complex) or [0, ½]
+/// (real), and its complex amplitude `A·exp(iφ)`, φ at the first sample. With `px`, the
+/// series is `x − i·px`. A row of zeros has no line: an error, or NaN with
+/// `nan_on_error`.
+#[allow(clippy::type_complexity)]
+#[pyfunction]
+#[pyo3(signature = (x, px = None, window_order = 1, padding = 2, n_threads = None, nan_on_error = false))]
+pub fn fundamental<'py>(
+    py: Python<'py>,
+    x: Series2<'py>,
+    px: Option<PyReadonlyArray2<'py, f64>>,
+    window_order: u32,
+    padding: usize,
     n_threads: Option<usize>,
-    f: impl Fn(&Naff, &[T], usize) -> naff::Result<naff::Decomposition> + Sync,
-) -> PyResult<Vec<PyResult<(f64, f64, f64)>>> {
-    guarded(|| {
-        if r.rows == 0 {
-            return Ok(Vec::new());
-        }
-        let naff = b.clone().build(r.len).map_err(|e| to_py(&e, None))?;
-        in_pool(n_threads, || {
-            (0..r.rows)
-                .into_par_iter()
-                .map(|i| {
-                    let d = f(&naff, r.row(i), i).map_err(|e| to_py(&e, Some(&format!("row {i}"))))?;
-                    let t = d.terms.first().ok_or_else(|| {
-                        crate::errors::InvalidSeriesError::new_err(format!(
-                            "row {i}: no line: {}",
-                            d.stop_reason
-                        ))
-                    })?;
-                    Ok((t.frequency_cycles(), t.frequency_sigma_cycles(), t.amplitude))
-                })
-                .collect()
-        })
-    })
+    nan_on_error: bool,
+) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<Complex64>>)> {
+    let len = match &x {
+        Series2::Real(a) => a.shape()[1],
+        Series2::Complex(a) => a.shape()[1],
+    };
+    let plan = FundamentalPlan::new(len, window_order, padding).map_err(|e| to_py(&e, None))?;
+    let lines = per_row(
+        py,
+        &x,
+        px.as_ref(),
+        n_threads,
+        |row| {
+            let line = match row {
+                Row::Real(s) => plan.real(s, 1.0, 0.0),
+                Row::Complex(s) => plan.complex(s, 1.0, 0.0),
+            }?;
+            Ok(line.map(|l| {
+                let a = l.complex_amplitude();
+                [l.frequency_cycles(), a.re, a.im]
+            }))
+        },
+        || "every sample is zero: there is no line".to_string(),
+    )?;
+    let [q, re, im] = collect_rows(lines, nan_on_error)?;
+    let amplitude: Vec<Complex64> = re
+        .into_iter()
+        .zip(im)
+        .map(|(r, i)| Complex64::new(r, i))
+        .collect();
+    Ok((PyArray1::from_vec(py, q), PyArray1::from_vec(py, amplitude)))
 }
 
 /// The most terms a series of `n_samples` supports with a window of order `window_order`.

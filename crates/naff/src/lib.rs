@@ -40,11 +40,12 @@ pub mod series;
 pub mod term;
 pub mod units;
 
+pub use engine::fundamental::{FundamentalPlan, Line};
 pub use engine::{
     decompose, decompose_complex, decompose_real, default_min_separation_bins,
     default_min_signal_to_noise, Naff, NaffBuilder, NaffOptions, Polish,
 };
-pub use engine::{simd, spectrum, stability, window};
+pub use engine::{fundamental, simd, spectrum, stability, window};
 pub use error::{Error, Result};
 pub use num_complex::Complex64;
 pub use series::{Samples, SamplesRef, Series, SeriesRef};

@@ -20,6 +20,7 @@
 //! - `search`: the term loop (all of the above);
 //! - this file: [`Naff`] and [`NaffBuilder`] (options, plan, search, stability).
 
+pub mod fundamental;
 pub(crate) mod jet;
 pub(crate) mod model;
 pub mod options;

@@ -420,29 +420,79 @@ impl CoarseSpectrum {
 
     /// Sub-bin offset of the peak at `m` by a parabola through the log power (in bins).
     pub fn interpolate(&self, m: usize) -> f64 {
-        let n = self.power.len();
-        if n < 3 {
+        interpolate_peak(&self.power, self.real, m)
+    }
+}
+
+/// Sub-bin offset of the peak of `power` at bin `m` by a parabola through the log power
+/// (in bins, within ±½). A complex spectrum wraps around; a real one (bins 0..=N/2) does
+/// not, and its end bins are not interpolated.
+fn interpolate_peak(power: &[f64], real: bool, m: usize) -> f64 {
+    let n = power.len();
+    if n < 3 {
+        return 0.0;
+    }
+    let (prev, next) = if real {
+        if m == 0 || m + 1 >= n {
             return 0.0;
         }
-        let (prev, next) = if self.real {
-            if m == 0 || m + 1 >= n {
-                return 0.0;
+        (m - 1, m + 1)
+    } else {
+        ((m + n - 1) % n, (m + 1) % n)
+    };
+    let floor = f64::MIN_POSITIVE;
+    let (a, b, c) = (
+        power[prev].max(floor).ln(),
+        power[m].max(floor).ln(),
+        power[next].max(floor).ln(),
+    );
+    let denom = a - 2.0 * b + c;
+    if denom >= 0.0 {
+        return 0.0;
+    }
+    (0.5 * (a - c) / denom).clamp(-0.5, 0.5)
+}
+
+impl SpectrumPlan {
+    /// The strongest bin of the windowed, zero-padded spectrum of `samples`, interpolated:
+    /// its frequency in rad per sample and the spacing of the padded bins; `None` when the
+    /// spectrum is zero. One FFT, no copy of the spectrum kept.
+    pub(crate) fn strongest(
+        &self,
+        window: &HannWindow,
+        samples: SamplesRef<'_>,
+    ) -> Option<(f64, f64)> {
+        let real = matches!(samples, SamplesRef::Real(_));
+        let spectrum = self.transform(real, &weighted_samples(window, samples));
+        let (m, top) = spectrum.iter().enumerate().fold((0, -1.0), |best, (i, c)| {
+            let p = c.norm_sqr();
+            if p > best.1 {
+                (i, p)
+            } else {
+                best
             }
-            (m - 1, m + 1)
-        } else {
-            ((m + n - 1) % n, (m + 1) % n)
-        };
-        let floor = f64::MIN_POSITIVE;
-        let (a, b, c) = (
-            self.power[prev].max(floor).ln(),
-            self.power[m].max(floor).ln(),
-            self.power[next].max(floor).ln(),
-        );
-        let denom = a - 2.0 * b + c;
-        if denom >= 0.0 {
-            return 0.0;
+        });
+        if !(top > 0.0) {
+            return None;
         }
-        (0.5 * (a - c) / denom).clamp(-0.5, 0.5)
+        let n = spectrum.len();
+        let near = |i: usize| spectrum[i % n].norm_sqr();
+        let around = [near(m + n - 1), top, near(m + 1)];
+        let offset = if real && (m == 0 || m + 1 >= n) {
+            0.0
+        } else {
+            interpolate_peak(&around, false, 1)
+        };
+        let width = TAU / self.fft_len as f64;
+        let at = width * (m as f64 + offset);
+        Some((
+            if at > std::f64::consts::PI {
+                at - TAU
+            } else {
+                at
+            },
+            width,
+        ))
     }
 }
 
