@@ -208,6 +208,7 @@ def tunes(
     px: Optional[ArrayLike] = None,
     *,
     window_order: int = 1,
+    method: Literal["decompose", "fundamental"] = "decompose",
     n_threads: Optional[int] = None,
     on_error: Literal["raise", "nan"] = "raise",
     full_output: bool = False,
@@ -224,6 +225,13 @@ def tunes(
         gives the tune in [0, 0.5].
     window_order : int, default 1
         Hann order of the window.
+    method : {"decompose", "fundamental"}
+        ``"decompose"``: a one-term decomposition (``naff tune`` on the command line gives
+        the same numbers), with the line's standard error from the residual.
+        ``"fundamental"``: the strongest windowed line alone (one FFT and a Newton
+        refinement, what nafflib and SUSSIX compute), several times faster, with no
+        standard error (NaN in ``full_output``). Both agree to round-off on an isolated
+        line.
     n_threads : int, optional
         Threads (``None``: every core).
     on_error : {"raise", "nan"}
@@ -247,8 +255,14 @@ def tunes(
         p = as_samples(p[np.newaxis, :] if single else p, 2, "px")
         if p.dtype.kind == "c":
             raise InvalidSeriesError("px is complex: momenta must be real")
-    options = engine_options(terms=1, window_order=window_order)
-    q, sigma, amplitude = _naff.tunes(z, p, options, _threads(n_threads), on_error == "nan")
+    if method == "decompose":
+        options = engine_options(terms=1, window_order=window_order)
+        q, sigma, amplitude = _naff.tunes(z, p, options, _threads(n_threads), on_error == "nan")
+    elif method == "fundamental":
+        q, a = _naff.fundamental(z, p, int(window_order), 2, _threads(n_threads), on_error == "nan")
+        sigma, amplitude = np.full(q.shape, np.nan), np.abs(a)
+    else:
+        raise InvalidOptionError(f'method = {method!r}: must be "decompose" or "fundamental"')
     if single:
         q, sigma, amplitude = float(q[0]), float(sigma[0]), float(amplitude[0])
     return (q, sigma, amplitude) if full_output else q

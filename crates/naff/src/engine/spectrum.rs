@@ -472,7 +472,7 @@ impl SpectrumPlan {
                 best
             }
         });
-        if !(top > 0.0) {
+        if top.is_nan() || top <= 0.0 {
             return None;
         }
         let n = spectrum.len();
