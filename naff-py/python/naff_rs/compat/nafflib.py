@@ -59,6 +59,12 @@ Differences from nafflib (also in ``docs/compat_nafflib.md``):
   separated lines both agree with the truth (and each other) to the leakage of the
   window, ~1e-10 in frequency; on lines closer than a few bins the engine's joint fit is
   the more accurate.
+- Order of the lines: strongest fitted amplitude first. nafflib takes the peak of a
+  coarse FFT of the first ``2^⌊log2 N⌋`` windowed samples, so lines of similar amplitude
+  can come out in the other order; the two members ``±f`` of a cosine (a real ``x`` on the
+  complex path: ``get_tunes``, ``get_tunes_all``, ``naff``) have equal amplitudes and
+  nafflib orders them by round-off, so when ``N`` cuts a pair the member returned may
+  differ (``get_tunes``' split by sign is not affected).
 - Only the analysis functions (and :func:`hann`) are provided: ``henon_map``,
   ``henon_map_4D``, ``generate_signal``, ``generate_pure_KAM``, ``dfft``, ``naff_dfft``,
   ``fundamental_frequency`` and ``linear_combinations`` raise ``AttributeError``; import
