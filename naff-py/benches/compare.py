@@ -266,23 +266,28 @@ def measure_tunes(n_rounds):
     calls["naff_rs.tunes(x, px, window_order=2, n_threads=1)"] = (
         lambda: naff_rs.tunes(x, px, window_order=2, n_threads=1)
     )
-    diagnostics = {
-        "numpy: z = x − 1j·px": lambda: x - 1j * px,
-    }
+    # Where the compat's time goes: the numpy work of its wrapper (z = x − i·px, then a
+    # copy of the selected rows) and the engine on a ready z; and the engine without the
+    # zero padding of its coarse FFT (nafflib pads none; the engine's default is 2).
     z = x - 1j * px
     every_row = np.arange(PARTICLES)
-    diagnostics["numpy: z[np.arange(particles)] (a copy)"] = lambda: z[every_row]
-    diagnostics["naff_rs._naff.fundamental(z, None, 2, 2, 1, False)"] = (
-        lambda: _naff.fundamental(z, None, 2, 2, 1, False)[0]
-    )
+    diagnostics = {
+        "numpy: z = x − 1j·px": lambda: x - 1j * px,
+        "numpy: z[np.arange(particles)] (a copy)": lambda: z[every_row],
+        "naff_rs._naff.fundamental(z, None, 2, 2, 1, False)": (
+            lambda: _naff.fundamental(z, None, 2, 2, 1, False)[0]
+        ),
+        "naff_rs._naff.fundamental(x, px, 2, 1, 1, False)": (
+            lambda: _naff.fundamental(x, px, 2, 1, 1, False)[0]
+        ),
+    }
 
-    tunes = {name: f() for name, f in calls.items()}  # also the warm-up of every row
-    tunes["naff_rs._naff.fundamental(z, None, 2, 2, 1, False)"] = (
-        diagnostics["naff_rs._naff.fundamental(z, None, 2, 2, 1, False)"]()
-    )
+    # The first call of every row is its warm-up, and gives the tunes compared.
+    tunes = {name: f() for name, f in calls.items()}
     for name, f in diagnostics.items():
-        if name.startswith("numpy"):
-            f()
+        q = f()
+        if name.startswith("naff_rs"):
+            tunes[name] = q
     rows = {name: (lambda f=f: timed(f)) for name, f in {**calls, **diagnostics}.items()}
     times = rounds(rows, n_rounds, "tunes")
 
@@ -423,7 +428,7 @@ def measure_decompose(n_rounds, reps, workdir):
 
 
 def fmt_s(s):
-    return f"{s * 1e3:.1f} ms" if s < 10 else f"{s:.2f} s"
+    return f"{s * 1e3:.1f} ms" if s < 1 else f"{s:.3f} s"
 
 
 def report(tun, dec, n_tunes, n_dec, command, load_start, load_end, elapsed) -> str:

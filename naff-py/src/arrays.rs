@@ -1,7 +1,8 @@
 //! numpy arrays in: float64 or complex128 (the Python layer converts other dtypes), one
-//! series (1-D) or one per row (2-D). A C-contiguous array is read where it lies; any
-//! other layout (a Fortran-ordered or strided array, for which `as_slice` would give the
-//! samples in the wrong order or fail) is copied once into row-major order.
+//! series (1-D) or one per row (2-D). A C-contiguous, aligned array is read where it lies;
+//! any other (a Fortran-ordered or strided array, for which `as_slice` would give the
+//! samples in the wrong order or fail, or one whose data are not aligned) is copied once
+//! into row-major order.
 
 use crate::errors::invalid_series;
 use naff::Complex64;
@@ -62,10 +63,11 @@ impl<T: Clone> Rows<'_, T> {
 pub fn rows<'a, T: numpy::Element + Clone>(a: &'a PyReadonlyArray2<'_, T>) -> Rows<'a, T> {
     let shape = a.shape();
     let (rows, len) = (shape[0], shape[1]);
-    let data = if a.is_c_contiguous() {
-        Cow::Borrowed(a.as_slice().expect("a C-contiguous array is a slice"))
-    } else {
-        Cow::Owned(a.as_array().iter().cloned().collect())
+    // `as_slice` also fails on a C-contiguous array whose data are not aligned for `T`
+    // (numpy allows it; Dask's deserialisation produces such blocks): copy those too.
+    let data = match a.as_slice() {
+        Ok(s) if a.is_c_contiguous() => Cow::Borrowed(s),
+        _ => Cow::Owned(a.as_array().iter().cloned().collect()),
     };
     Rows { data, rows, len }
 }

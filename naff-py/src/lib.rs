@@ -15,6 +15,15 @@ mod run;
 
 use pyo3::prelude::*;
 
+/// The engine's buffers (≈ 12 MB for N = 65536 and 30 terms) come from mimalloc, which
+/// keeps freed memory for the next call. With glibc's malloc inside a Python process the
+/// top of the heap is returned to the kernel after every call and faulted back in by the
+/// next: 3150 page faults a call, +38 % on the time of the Rust call (measured with
+/// naff-py/benches/compare.py); with mimalloc, none. Only this extension's allocations
+/// are affected, not the interpreter's.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// The extension module. Classes carry `module = "naff_rs._naff"`, so that pickle finds
 /// them on a worker that imports the package.
 #[pymodule]

@@ -264,3 +264,16 @@ def test_the_module_states_its_conventions():
         assert words in doc
     assert "rad per time unit" in naff_rs.decompose.__doc__
     assert "min_signal_to_noise" in naff_rs.decompose.__doc__
+
+
+def test_misaligned_arrays_are_read_correctly():
+    # numpy allows float64 data one byte off an 8-byte boundary (Dask's deserialisation
+    # makes such blocks): the extension copies them instead of failing.
+    x = np.array([cosines(512, [(0.4 + 0.01 * k, 1.0, 0.2)]) for k in range(3)])
+    raw = np.zeros(x.nbytes + 1, dtype=np.uint8)
+    shifted = raw[1:].view(np.float64).reshape(x.shape)
+    shifted[...] = x
+    assert not shifted.flags.aligned and shifted.flags.c_contiguous
+    np.testing.assert_array_equal(naff_rs.tunes(shifted), naff_rs.tunes(x))
+    assert naff_rs.decompose_many(shifted, terms=1) == naff_rs.decompose_many(x, terms=1)
+    assert naff_rs.decompose(shifted[1], terms=1) == naff_rs.decompose(x[1], terms=1)

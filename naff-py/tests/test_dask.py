@@ -207,6 +207,29 @@ def test_threads_per_task(monkeypatch):
         nd.task_threads(0)
 
 
+def misaligned(a):
+    """A copy of ``a`` at an address one byte past an 8-byte boundary (numpy: not ALIGNED),
+    as distributed's deserialisation can deliver a block."""
+    buf = np.zeros(a.nbytes + 1, dtype=np.uint8)
+    out = np.frombuffer(buf.data, dtype=a.dtype, count=a.size, offset=1).reshape(a.shape)
+    out[...] = a
+    assert not out.flags.aligned and out.flags.c_contiguous
+    return out
+
+
+def test_misaligned_blocks():
+    # The block functions as a worker runs them, on blocks as deserialisation can leave them.
+    x, px, z = misaligned(X[:64]), misaligned(PX[:64]), misaligned(Z[:64])
+    q = nd._tunes_block(x, px, window_order=1, on_error="raise", n_threads=None)
+    np.testing.assert_array_equal(q, naff_rs.tunes(X[:64], PX[:64]))
+    f = nd._fundamental_block(z, window_order=1, padding=2, n_threads=None, nan_on_error=False, amplitude=False)
+    np.testing.assert_array_equal(f, _naff.fundamental(Z[:64], None, 1, 2, None, False)[0])
+    d = nd._decompose_block(x, dt=1.0, t0=0.0, n_threads=None, options={"terms": 2, "window_order": 1})
+    assert all(g == r for g, r in zip(d, naff_rs.decompose_many(X[:64], terms=2)))
+    h = nd._harmonics_block(z, terms=2, dt=1.0, t0=0.0, cycles=False, n_threads=None, options={"window_order": 1})
+    np.testing.assert_array_equal(h[:, :2].real, _harmonics_reference(Z[:64], 2, 1.0, False)[0])
+
+
 def test_lost_particle():
     x = X.copy()
     x[123, 400] = np.nan  # in the block of rows 100..149
@@ -304,6 +327,7 @@ def test_cluster_one_thread_per_task(client):
     assert nd.task_threads() is None  # here, in the client's main thread
     futures = [client.submit(nd.task_threads, pure=False, workers=[w]) for w in client.scheduler_info()["workers"]]
     assert client.gather(futures) == [1, 1]
+    assert list(client.run(nd.task_threads).values()) == [1, 1]
     assert client.submit(nd.task_threads, 4, pure=False).result() == 4
 
 

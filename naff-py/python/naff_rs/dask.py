@@ -178,6 +178,15 @@ def _with_px(x, px):
     return x, px
 
 
+def _samples(block, name: str) -> np.ndarray:
+    """A block as the engine takes it: float64 or complex128.
+
+    Blocks deserialised on a distributed worker can sit at an address that is not a
+    multiple of 8 (numpy flags them not ALIGNED); the extension copies those once.
+    """
+    return as_samples(block, 2, name)
+
+
 def _row_offset(block_info) -> int:
     if not block_info:
         return 0
@@ -223,6 +232,8 @@ def _map_rows(block, x, px, *, dtype, meta, chunks=None, token, **kwargs):
 def _tunes_block(x, px=None, *, window_order, on_error, n_threads, block_info=None):
     if x.shape[0] == 0:
         return np.empty((0,), dtype=float)
+    x = _samples(x, "x")
+    px = None if px is None else _samples(px, "px")
     with _global_rows(_row_offset(block_info)):
         return _tunes(x, px, window_order=window_order, on_error=on_error, n_threads=task_threads(n_threads))
 
@@ -278,8 +289,8 @@ def _fundamental_block(x, px=None, *, window_order, padding, n_threads, nan_on_e
     n = x.shape[0]
     if n == 0:
         return np.empty((0, 2) if amplitude else (0,), dtype=complex if amplitude else float)
-    z = as_samples(x, 2, "x")
-    p = None if px is None else as_samples(px, 2, "px")
+    z = _samples(x, "x")
+    p = None if px is None else _samples(px, "px")
     with _global_rows(_row_offset(block_info)):
         f, a = _naff.fundamental(z, p, int(window_order), int(padding), task_threads(n_threads),
                                  bool(nan_on_error))
@@ -354,7 +365,7 @@ def _decompose_block(x, *, dt, t0, n_threads, options, block_info=None):
     if x.shape[0] == 0:
         return out
     with _global_rows(_row_offset(block_info)):
-        decs = _decompose_many(x, dt, t0, n_threads=task_threads(n_threads), **options)
+        decs = _decompose_many(_samples(x, "x"), dt, t0, n_threads=task_threads(n_threads), **options)
     for i, d in enumerate(decs):
         out[i] = d
     return out
@@ -396,7 +407,7 @@ def _harmonics_block(x, *, terms, dt, t0, cycles, n_threads, options, block_info
     if n == 0:
         return out
     with _global_rows(_row_offset(block_info)):
-        decs = _decompose_many(x, dt, t0, n_threads=task_threads(n_threads), terms=terms, **options)
+        decs = _decompose_many(_samples(x, "x"), dt, t0, n_threads=task_threads(n_threads), terms=terms, **options)
     for i, d in enumerate(decs):
         m = len(d)
         out[i, :m] = d.frequency_cycles if cycles else d.frequency

@@ -25,6 +25,12 @@ use crate::term::{phase_advance, wrap_phase};
 use num_complex::Complex64;
 use std::f64::consts::{PI, TAU};
 
+/// Newton stops when its step is below this many resolution bins. It converges
+/// quadratically, and the error left after a step of `s` bins is of order `s²` bins: here
+/// 1e-16 bins, below the round-off of the frequency, one iteration sooner than the
+/// decomposition's 1e-10 (whose first pass is re-refined later anyway).
+const ACCEPT_BINS: f64 = 1e-8;
+
 /// The strongest line of a series, in the units of the input.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Line {
@@ -134,7 +140,7 @@ impl FundamentalPlan {
                 start: start.clamp(lowest, highest),
                 lower: (start - 1.5 * padded).max(lowest),
                 upper: (start + 1.5 * padded).min(highest),
-                accept_bins: 1e-10,
+                accept_bins: ACCEPT_BINS,
             },
         );
         let omega = refined.omega;

@@ -49,22 +49,32 @@ impl SpectrumPlan {
     /// The uncentred spectrum `Σ_n g_n e^{−iω_m n}` of `weighted` (zero-padded), on bins
     /// `0..=fft_len/2` for real input (imaginary parts ignored), on all bins otherwise.
     fn transform(&self, real: bool, weighted: &[Complex64]) -> Vec<Complex64> {
-        if real {
-            let mut input = vec![0.0; self.fft_len];
-            for (i, v) in weighted.iter().enumerate() {
-                input[i] = v.re;
-            }
-            let fft = self.real();
-            let mut output = fft.make_output_vec();
-            fft.process(&mut input, &mut output)
-                .expect("FFT buffers sized by the plan");
-            output
-        } else {
-            let mut buffer = vec![Complex64::new(0.0, 0.0); self.fft_len];
-            buffer[..weighted.len()].copy_from_slice(weighted);
-            self.complex().process(&mut buffer);
-            buffer
+        // The FFT's scratch space is kept per thread: many short series in a row (the tunes
+        // of a beam) would otherwise allocate and free it at every call.
+        thread_local! {
+            static SCRATCH: std::cell::RefCell<Vec<Complex64>> = const { std::cell::RefCell::new(Vec::new()) };
         }
+        SCRATCH.with_borrow_mut(|scratch| {
+            if real {
+                let mut input = vec![0.0; self.fft_len];
+                for (i, v) in weighted.iter().enumerate() {
+                    input[i] = v.re;
+                }
+                let fft = self.real();
+                let mut output = fft.make_output_vec();
+                scratch.resize(fft.get_scratch_len(), Complex64::new(0.0, 0.0));
+                fft.process_with_scratch(&mut input, &mut output, scratch)
+                    .expect("FFT buffers sized by the plan");
+                output
+            } else {
+                let mut buffer = vec![Complex64::new(0.0, 0.0); self.fft_len];
+                buffer[..weighted.len()].copy_from_slice(weighted);
+                let fft = self.complex();
+                scratch.resize(fft.get_inplace_scratch_len(), Complex64::new(0.0, 0.0));
+                fft.process_with_scratch(&mut buffer, scratch);
+                buffer
+            }
+        })
     }
 }
 

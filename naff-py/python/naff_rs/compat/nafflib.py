@@ -109,8 +109,10 @@ _NOT_PROVIDED = (
     "linear_combinations",
 )
 
-# The zero-padding factor of the coarse FFT of the single-line estimate.
-_PADDING = 2
+# The zero-padding factor of the coarse FFT of the single-line estimate: none, as in
+# nafflib (the Newton refinement starts within half a bin of the peak either way and
+# converges to the same maximum).
+_PADDING = 1
 # Rows named in full in a warning.
 _MAX_ROWS_NAMED = 20
 
@@ -212,7 +214,8 @@ def _fundamental_rows(z, real, window_order, n_threads):
         idx = np.flatnonzero(real == group_real)
         if idx.size == 0:
             continue
-        block = np.real(z[idx]) if group_real else z[idx].astype(np.complex128, copy=False)
+        rows = z if idx.size == n_rows else z[idx]
+        block = np.real(rows) if group_real else rows.astype(np.complex128, copy=False)
         fq, fa = _naff.fundamental(as_samples(block, 2, "x"), None, order, _PADDING, threads, True)
         q[idx] = fq if group_real else _fold_complex(fq)
         a[idx] = fa
@@ -448,8 +451,16 @@ def multiparticle_tunes(x, px=None, window_order=2, window_type="hann", processe
         one ``RuntimeWarning`` naming the rows.
     """
     _check_window(window_type)
-    z, real = _rows(x, px)
-    q, _, failed = _fundamental_rows(z, real, window_order, processes)
+    if px is not None and np.ndim(x) == 2 and not np.iscomplexobj(x):
+        # x − i·px is built row by row in Rust, not as a whole complex array here.
+        xs, ps = as_samples(x, 2, "x"), as_samples(px, 2, "px")
+        q, _ = _naff.fundamental(xs, ps, int(window_order), _PADDING, _threads(processes), True)
+        q = _fold_complex(q)
+        z = xs + ps  # non-finite exactly where x − i·px is
+        failed = np.flatnonzero(~np.isfinite(q))
+    else:
+        z, real = _rows(x, px)
+        q, _, failed = _fundamental_rows(z, real, window_order, processes)
     if failed.size:
         lost = [r for r in failed if not np.isfinite(z[r]).all()]
         zero = [r for r in failed if np.isfinite(z[r]).all()]
