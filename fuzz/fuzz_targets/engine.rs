@@ -3,14 +3,15 @@
 //! Twelve leading bytes choose the options (real or complex input, how the rest is read
 //! as samples, the length 16 ≤ N ≤ 4096, dt, window order, max_terms, padding, polish,
 //! the stopping thresholds and the phase origin); the rest gives the samples, repeated
-//! if it is shorter than N. Checked: no panic; on `Ok`, every term's frequency,
+//! if it is shorter than N. The strongest line alone (`FundamentalPlan`) runs on the same
+//! samples first. Checked: no panic; on `Ok`, the line's and every term's frequency,
 //! amplitude, phase and standard errors are finite, as are `dt`, `t0` and the phase
 //! origin, and the decomposition records the planned length and window. `Err` is fine.
 
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use naff::{Complex64, Naff, Polish, Series, SignalKind};
+use naff::{Complex64, FundamentalPlan, Naff, Polish, Samples, Series, SignalKind};
 
 /// Longest series: keeps one run well under a second.
 const MAX_LEN: usize = 4096;
@@ -82,6 +83,20 @@ fuzz_target!(|data: &[u8]| {
         // Known engine bug 3 (fuzz/README.md): the phase is NaN when the phase origin is
         // more samples away from t0 than f64 holds.
         return;
+    }
+    // The strongest line alone, on the same samples: no panic, and a line is finite.
+    if let Ok(plan) = FundamentalPlan::new(series.len(), window_order, padding) {
+        let line = match series.samples() {
+            Samples::Real(x) => plan.real(x, dt, t0),
+            Samples::Complex(z) => plan.complex(z, dt, t0),
+        };
+        if let Ok(Some(l)) = line {
+            assert!(
+                l.frequency.is_finite() && l.amplitude.is_finite() && l.phase.is_finite(),
+                "fundamental {l:?}: complex {complex}, N {len}, dt {dt:e}, t0 {t0}, \
+                 window {window_order}, padding {padding}"
+            );
+        }
     }
     let Ok(naff) = builder.build(series.len()) else {
         return;

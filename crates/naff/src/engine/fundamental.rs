@@ -3,10 +3,11 @@
 //! the first step of NAFF), with no other term fitted.
 //!
 //! The coarse peak of the windowed, zero-padded FFT is refined to machine precision by the
-//! safeguarded Newton of [`refine`](super::refine) on `dE/dν`, and the amplitude is the
-//! windowed projection at the refined frequency: for complex input `a = ψ(ν)`, for real
-//! input the cosine and sine coefficients `c/C`, `s/S` of the projection on
-//! `{cos νt, sin νt}` (so the line's own mirror image at `−ν` is accounted for).
+//! safeguarded Newton of the engine's refinement (`engine/refine.rs`) on `dE/dν`, and the
+//! amplitude is the windowed projection at the refined frequency: for complex input
+//! `a = ψ(ν)`, for real input the cosine and sine coefficients `c/C`, `s/S` of the
+//! projection on `{cos νt, sin νt}` (so the line's own mirror image at `−ν` is accounted
+//! for).
 //!
 //! This is what nafflib, PyNAFF and SUSSIX compute for a tune; it costs one FFT and a few
 //! O(N) sums, several times less than a [`Naff`](crate::Naff) decomposition of one term,
@@ -20,7 +21,7 @@ use crate::engine::refine::{maximize, Bracket, Projector};
 use crate::engine::spectrum::SpectrumPlan;
 use crate::engine::window::HannWindow;
 use crate::error::{Error, Result};
-use crate::series::{SeriesRef, MIN_SAMPLES};
+use crate::series::{binary_exponent, ldexp, SeriesRef, MIN_SAMPLES};
 use crate::term::{phase_advance, wrap_phase};
 use num_complex::Complex64;
 use std::f64::consts::{PI, TAU};
@@ -30,6 +31,11 @@ use std::f64::consts::{PI, TAU};
 /// 1e-16 bins, below the round-off of the frequency, one iteration sooner than the
 /// decomposition's 1e-10 (whose first pass is re-refined later anyway).
 const ACCEPT_BINS: f64 = 1e-8;
+
+/// Samples whose largest part lies within `2^±SCALE_FREE_EXPONENT` are analysed as they
+/// are, without the copy of a scaled series: the energy is of order the square of the
+/// samples (times `N²` in its second derivative), far from overflow there.
+const SCALE_FREE_EXPONENT: i32 = 400;
 
 /// The strongest line of a series, in the units of the input.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -126,11 +132,33 @@ impl FundamentalPlan {
             });
         }
         let real = series.is_real();
-        let Some((start, padded)) = self.spectrum.strongest(&self.window, series.samples()) else {
+        // Powers and their derivatives overflow (or underflow) for samples far from 1: such
+        // data are scaled by a power of two, exactly, as the decomposition scales them
+        // (`engine/search.rs`), and the amplitude back.
+        let largest = series.max_abs();
+        if largest == 0.0 {
+            return Ok(None);
+        }
+        let exponent = binary_exponent(largest);
+        let normalised;
+        let samples = if exponent.abs() <= SCALE_FREE_EXPONENT {
+            series.samples()
+        } else {
+            normalised = series.scaled_by_power_of_two(-exponent);
+            normalised.samples().view()
+        };
+        let rescale = |a: f64| {
+            if exponent.abs() <= SCALE_FREE_EXPONENT {
+                a
+            } else {
+                ldexp(a, exponent)
+            }
+        };
+        let Some((start, padded)) = self.spectrum.strongest(&self.window, samples) else {
             return Ok(None);
         };
         let (lowest, highest) = if real { (0.0, PI) } else { (-PI, PI) };
-        let projector = Projector::new(self.window.weights(), series.samples());
+        let projector = Projector::new(self.window.weights(), samples);
         let refined = maximize(
             &projector,
             &self.window,
@@ -159,12 +187,21 @@ impl FundamentalPlan {
             Component::Exponential { omega, a: psi }
         };
         let (amplitude, centre_phase) = match component {
-            Component::Exponential { a, .. } => (a.norm(), a.arg()),
-            Component::Sinusoid { alpha, beta, .. } => (alpha.hypot(beta), (-beta).atan2(alpha)),
+            Component::Exponential { a, .. } => (rescale(a.norm()), a.arg()),
+            Component::Sinusoid { alpha, beta, .. } => {
+                (rescale(alpha.hypot(beta)), (-beta).atan2(alpha))
+            }
         };
         // The projections are in centred time n_c = n − (N − 1)/2: carry the phase to t = 0.
         let dt = series.dt();
         let to_origin = -series.t0() / dt - 0.5 * (len as f64 - 1.0);
+        if !to_origin.is_finite() {
+            return Err(Error::PhaseOriginTooFar {
+                origin: 0.0,
+                t0: series.t0(),
+                dt,
+            });
+        }
         Ok(Some(Line {
             frequency: omega / dt,
             amplitude,
@@ -239,6 +276,26 @@ mod tests {
     }
 
     #[test]
+    fn the_scale_of_the_data_does_not_matter() {
+        let z = tones(512, &[(0.9, 1.0, 0.3), (-2.0, 0.1, 1.0)]);
+        let plan = FundamentalPlan::new(z.len(), 2, 2).unwrap();
+        let unit = plan.complex(&z, 1.0, 0.0).unwrap().unwrap();
+        for scale in [1e-300, 1e-200, 1e200, 1e300] {
+            let scaled: Vec<Complex64> = z.iter().map(|v| v * scale).collect();
+            let l = plan.complex(&scaled, 1.0, 0.0).unwrap().unwrap();
+            assert!(
+                (l.frequency - unit.frequency).abs() < 1e-15,
+                "scale {scale:e}"
+            );
+            assert!(
+                (l.amplitude / scale - unit.amplitude).abs() < 1e-12,
+                "scale {scale:e}"
+            );
+            assert!((l.phase - unit.phase).abs() < 1e-12, "scale {scale:e}");
+        }
+    }
+
+    #[test]
     fn a_zero_series_has_no_line_and_bad_input_is_an_error() {
         let plan = FundamentalPlan::new(64, 1, 2).unwrap();
         assert_eq!(plan.real(&[0.0; 64], 1.0, 0.0).unwrap(), None);
@@ -255,5 +312,10 @@ mod tests {
         assert!(FundamentalPlan::new(64, 17, 2).is_err());
         assert!(FundamentalPlan::new(64, 1, 0).is_err());
         assert!(FundamentalPlan::new(3, 1, 2).is_err());
+        // t = 0, where phases refer, is more steps from t0 than f64 counts.
+        assert!(matches!(
+            plan.real(&[1.0; 64], 1e-308, -1e5),
+            Err(Error::PhaseOriginTooFar { .. })
+        ));
     }
 }
