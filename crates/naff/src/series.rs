@@ -178,26 +178,30 @@ impl<'a> From<&'a Series> for SeriesRef<'a> {
 impl<'a> SeriesRef<'a> {
     /// A real series `x_n = x(t0 + n·dt)` on borrowed samples.
     pub fn real(samples: &'a [f64], dt: f64, t0: f64) -> Result<Self> {
-        if let Some((index, v)) = samples.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(Error::NonFinite {
-                index,
-                value: v.to_string(),
-            });
+        if !all_finite(samples) {
+            if let Some((index, v)) = samples.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                return Err(Error::NonFinite {
+                    index,
+                    value: v.to_string(),
+                });
+            }
         }
         Self::new(SamplesRef::Real(samples), dt, t0)
     }
 
     /// A complex series `z_n = z(t0 + n·dt)` on borrowed samples.
     pub fn complex(samples: &'a [Complex64], dt: f64, t0: f64) -> Result<Self> {
-        if let Some((index, v)) = samples
-            .iter()
-            .enumerate()
-            .find(|(_, v)| !(v.re.is_finite() && v.im.is_finite()))
-        {
-            return Err(Error::NonFinite {
-                index,
-                value: v.to_string(),
-            });
+        if !all_finite(parts(samples)) {
+            if let Some((index, v)) = samples
+                .iter()
+                .enumerate()
+                .find(|(_, v)| !(v.re.is_finite() && v.im.is_finite()))
+            {
+                return Err(Error::NonFinite {
+                    index,
+                    value: v.to_string(),
+                });
+            }
         }
         Self::new(SamplesRef::Complex(samples), dt, t0)
     }
@@ -287,8 +291,77 @@ impl<'a> SeriesRef<'a> {
     /// The largest absolute value of a sample (of a real or imaginary part).
     pub(crate) fn max_abs(&self) -> f64 {
         match self.samples {
-            SamplesRef::Real(x) => x.iter().fold(0.0, |m, v| m.max(v.abs())),
-            SamplesRef::Complex(z) => z.iter().fold(0.0, |m, v| m.max(v.re.abs()).max(v.im.abs())),
+            SamplesRef::Real(x) => max_abs(x),
+            SamplesRef::Complex(z) => max_abs(parts(z)),
         }
+    }
+}
+
+/// The real and imaginary parts of `z`, in order, as one slice.
+fn parts(z: &[Complex64]) -> &[f64] {
+    // SAFETY: `Complex64` is `#[repr(C)]` with two `f64` fields (num-complex documents the
+    // layout), so `z` is `2·len` contiguous, aligned `f64`s, borrowed for as long as `z`.
+    unsafe { std::slice::from_raw_parts(z.as_ptr().cast::<f64>(), 2 * z.len()) }
+}
+
+/// Lanes of the two reductions below: independent accumulators the compiler vectorises
+/// (one running maximum or sum would be a chain of dependent operations).
+const LANES: usize = 8;
+
+/// Whether every value is finite: `x·0` is 0 for a finite `x` and NaN for an infinite or
+/// NaN one, so their sum is 0 exactly when all are finite. No early exit: the common case
+/// (all finite) runs at the speed of a vectorised sum.
+fn all_finite(x: &[f64]) -> bool {
+    let mut lanes = [0.0f64; LANES];
+    let mut chunks = x.chunks_exact(LANES);
+    for c in &mut chunks {
+        for (lane, v) in lanes.iter_mut().zip(c) {
+            *lane += v * 0.0;
+        }
+    }
+    let rest: f64 = chunks.remainder().iter().map(|v| v * 0.0).sum();
+    lanes.iter().sum::<f64>() + rest == 0.0
+}
+
+/// The largest `|x|` (0 for an empty slice), for finite values.
+fn max_abs(x: &[f64]) -> f64 {
+    let mut lanes = [0.0f64; LANES];
+    let mut chunks = x.chunks_exact(LANES);
+    for c in &mut chunks {
+        for (lane, v) in lanes.iter_mut().zip(c) {
+            let a = v.abs();
+            *lane = if a > *lane { a } else { *lane };
+        }
+    }
+    lanes
+        .iter()
+        .chain(chunks.remainder())
+        .fold(0.0, |m, v| if v.abs() > m { v.abs() } else { m })
+}
+
+#[cfg(test)]
+mod reduction_tests {
+    use super::*;
+
+    #[test]
+    fn the_vectorised_checks_agree_with_the_plain_ones() {
+        for len in [0, 1, 7, 8, 9, 16, 17, 100] {
+            let x: Vec<f64> = (0..len)
+                .map(|i| ((i * 37 % 11) as f64 - 5.0) * 1e300)
+                .collect();
+            let plain = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert_eq!(max_abs(&x), plain, "len {len}");
+            assert!(all_finite(&x), "len {len}");
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                for at in 0..len {
+                    let mut y = x.clone();
+                    y[at] = bad;
+                    assert!(!all_finite(&y), "len {len}, {bad} at {at}");
+                }
+            }
+        }
+        let z = [Complex64::new(1.0, -3.0), Complex64::new(-2.0, 0.5)];
+        assert_eq!(parts(&z), &[1.0, -3.0, -2.0, 0.5]);
+        assert_eq!(max_abs(parts(&z)), 3.0);
     }
 }
