@@ -1,6 +1,6 @@
 //! The two-sample alias recovery (`naff::alias::recover`) for Python.
 
-use crate::decomposition::{guarded, Decomposition};
+use crate::decomposition::{guarded, to_python, Decomposition};
 use crate::errors::{to_py, NaffError};
 use pyo3::prelude::*;
 use pyo3::types::PyType;
@@ -17,17 +17,12 @@ pub struct AliasReport {
     inner: naff::alias::AliasReport,
 }
 
-fn json_to_py<'py>(py: Python<'py>, value: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
-    let text = serde_json::to_string(value).map_err(|e| NaffError::new_err(e.to_string()))?;
-    py.import("json")?.call_method1("loads", (text,))
-}
-
 #[pymethods]
 impl AliasReport {
     /// The paired lines, as dicts.
     #[getter]
     fn lines<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(py, &self.inner.lines)
+        to_python(py, &self.inner.lines)
     }
     /// True frequencies of the paired lines, rad per time unit.
     #[getter]
@@ -79,7 +74,7 @@ impl AliasReport {
     }
     /// The whole report as a dict.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(py, &self.inner)
+        to_python(py, &self.inner)
     }
     /// The exact JSON form.
     fn to_json(&self) -> PyResult<String> {

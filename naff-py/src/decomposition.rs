@@ -299,6 +299,16 @@ fn json_eq(a: &naff::Decomposition, b: &naff::Decomposition) -> bool {
     }
 }
 
+/// A serde value of the engine as Python data (dicts, lists, floats; a NaN is `None`), by
+/// its JSON form: the same field names as the command line's JSON output.
+pub fn to_python<'py>(
+    py: Python<'py>,
+    value: &impl serde::Serialize,
+) -> PyResult<Bound<'py, PyAny>> {
+    let text = serde_json::to_string(value).map_err(|e| NaffError::new_err(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (text,))
+}
+
 /// Runs `f`, turning a panic into a `NaffError`.
 pub fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|p| Err(internal(p)))

@@ -1,6 +1,6 @@
 //! The proper-mode identifier (`naff::identify`) for Python.
 
-use crate::decomposition::{guarded, Decomposition};
+use crate::decomposition::{guarded, to_python, Decomposition};
 use crate::errors::{to_py, ModesError, NaffError};
 use naff::identify::{
     CauseOrderRule, Identification, ModeSet, NameStyle, ProperMode, SampledRecord, TermLabel,
@@ -101,11 +101,6 @@ fn build(modes: ModeSet, s: Settings) -> PyResult<naff::identify::Identifier> {
         b = b.modulo_sampling(j);
     }
     b.build().map_err(|e| to_py(&e, None))
-}
-
-fn to_python<'py>(py: Python<'py>, value: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
-    let text = serde_json::to_string(value).map_err(|e| NaffError::new_err(e.to_string()))?;
-    py.import("json")?.call_method1("loads", (text,))
 }
 
 #[pymethods]
