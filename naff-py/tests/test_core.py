@@ -154,7 +154,7 @@ def test_results_pickle_and_round_trip_through_json_exactly():
 
 def test_the_gil_is_released_while_the_engine_runs():
     # While one thread decomposes a large batch, another must keep running Python code.
-    rows = np.array([cosines(8192, [(0.3 + 1e-3 * k, 1.0, 0.0), (1.1, 0.3, 0.0)]) for k in range(64)])
+    rows = np.array([cosines(8192, [(0.3 + 1e-3 * k, 1.0, 0.0), (1.1, 0.3, 0.0)]) for k in range(128)])
     done = threading.Event()
     elapsed = {}
 
@@ -171,10 +171,10 @@ def test_the_gil_is_released_while_the_engine_runs():
         ticks += 1
         time.sleep(0.001)
     worker.join()
-    # With the GIL held for the whole call this thread would tick about once; released, it
-    # ticks every millisecond or so.
-    assert elapsed["call"] > 0.05
-    assert ticks > 0.2 * elapsed["call"] / 0.001
+    # With the GIL held for the whole call this thread would tick once or twice (before
+    # and after it); released, it ticks every millisecond or so (every 20 ms would do).
+    assert elapsed["call"] > 0.2
+    assert ticks >= 10, (ticks, elapsed)
 
 
 def test_tunes_follow_the_accelerator_sign_and_units():
