@@ -1,6 +1,7 @@
 """The package against analytic signals: units, signs, phases, errors, layouts, threads."""
 
 import math
+from pathlib import Path
 import pickle
 import threading
 import time
@@ -277,3 +278,18 @@ def test_misaligned_arrays_are_read_correctly():
     np.testing.assert_array_equal(naff_rs.tunes(shifted), naff_rs.tunes(x))
     assert naff_rs.decompose_many(shifted, terms=1) == naff_rs.decompose_many(x, terms=1)
     assert naff_rs.decompose(shifted[1], terms=1) == naff_rs.decompose(x[1], terms=1)
+
+
+def test_tunes_with_every_line_fitted_match_the_command_line():
+    # `naff tune examples/tbt.csv --pair x,px` prints 0.280179637366 with σ 8.5e-11 (the
+    # README's quick start, checked by the CLI tests); fitting every line gives the same.
+    path = Path(__file__).resolve().parents[2] / "examples" / "tbt.csv"
+    if not path.exists():
+        pytest.skip("examples/tbt.csv is not beside the tests")
+    data = np.genfromtxt(path, delimiter=",", names=True, skip_header=1)
+    q, sigma, _ = naff_rs.tunes(data["x"], data["px"], terms=None, full_output=True)
+    assert abs(q - 0.280179637366) < 1e-12
+    assert 8.0e-11 < sigma < 9.0e-11
+    # One line fitted: the same tune, a σ that counts the other lines as noise.
+    q1, sigma1, _ = naff_rs.tunes(data["x"], data["px"], full_output=True)
+    assert abs(q1 - q) < 1e-11 and sigma1 > 100 * sigma

@@ -209,6 +209,7 @@ def tunes(
     *,
     window_order: int = 1,
     method: Literal["decompose", "fundamental"] = "decompose",
+    terms: Optional[int] = 1,
     n_threads: Optional[int] = None,
     on_error: Literal["raise", "nan"] = "raise",
     full_output: bool = False,
@@ -226,12 +227,18 @@ def tunes(
     window_order : int, default 1
         Hann order of the window.
     method : {"decompose", "fundamental"}
-        ``"decompose"``: a one-term decomposition (``naff tune`` on the command line gives
-        the same numbers), with the line's standard error from the residual.
-        ``"fundamental"``: the strongest windowed line alone (one FFT and a Newton
-        refinement, what nafflib and SUSSIX compute), several times faster, with no
-        standard error (NaN in ``full_output``). Both agree to round-off on an isolated
-        line.
+        ``"decompose"``: a decomposition of ``terms`` lines, the tune being the strongest,
+        with its standard error from the residual. ``"fundamental"``: the strongest
+        windowed line alone (one FFT and a Newton refinement, what nafflib and SUSSIX
+        compute), several times faster, with no standard error (NaN in
+        ``full_output``). Both agree to round-off on an isolated line.
+    terms : int or None, default 1
+        Lines fitted by ``"decompose"``. With 1, the other lines of the orbit (harmonics,
+        the other plane) are part of the residual, so the standard error is an upper
+        bound, often by orders of magnitude (4.7e-7 against 2.4e-10 cycles for the Hénon
+        orbit of ``examples/tbt.csv``), while the tune moves by less than 1e-12. ``None``
+        fits as many lines as the record supports, up to 20, as ``naff tune`` on the
+        command line does (the same tune and σ), at several times the cost.
     n_threads : int, optional
         Threads (``None``: every core).
     on_error : {"raise", "nan"}
@@ -256,7 +263,9 @@ def tunes(
         if p.dtype.kind == "c":
             raise InvalidSeriesError("px is complex: momenta must be real")
     if method == "decompose":
-        options = engine_options(terms=1, window_order=window_order)
+        if terms is not None and int(terms) < 1:
+            raise InvalidOptionError(f"terms = {terms}: must be ≥ 1 (or None)")
+        options = engine_options(terms=terms, window_order=window_order)
         q, sigma, amplitude = _naff.tunes(z, p, options, _threads(n_threads), on_error == "nan")
     elif method == "fundamental":
         q, a = _naff.fundamental(z, p, int(window_order), 2, _threads(n_threads), on_error == "nan")
