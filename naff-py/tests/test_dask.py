@@ -220,7 +220,7 @@ def misaligned(a):
 def test_misaligned_blocks():
     # The block functions as a worker runs them, on blocks as deserialisation can leave them.
     x, px, z = misaligned(X[:64]), misaligned(PX[:64]), misaligned(Z[:64])
-    q = nd._tunes_block(x, px, window_order=1, on_error="raise", n_threads=None)
+    q = nd._tunes_block(x, px, window_order=1, terms=1, on_error="raise", n_threads=None)
     np.testing.assert_array_equal(q, naff_rs.tunes(X[:64], PX[:64]))
     f = nd._fundamental_block(z, window_order=1, padding=2, n_threads=None, nan_on_error=False, amplitude=False)
     np.testing.assert_array_equal(f, _naff.fundamental(Z[:64], None, 1, 2, None, False)[0])

@@ -229,13 +229,14 @@ def _map_rows(block, x, px, *, dtype, meta, chunks=None, token, **kwargs):
 # --------------------------------------------------------------------------- tunes
 
 
-def _tunes_block(x, px=None, *, window_order, on_error, n_threads, block_info=None):
+def _tunes_block(x, px=None, *, window_order, terms, on_error, n_threads, block_info=None):
     if x.shape[0] == 0:
         return np.empty((0,), dtype=float)
     x = _samples(x, "x")
     px = None if px is None else _samples(px, "px")
     with _global_rows(_row_offset(block_info)):
-        return _tunes(x, px, window_order=window_order, on_error=on_error, n_threads=task_threads(n_threads))
+        return _tunes(x, px, window_order=window_order, terms=terms, on_error=on_error,
+                      n_threads=task_threads(n_threads))
 
 
 def tunes(
@@ -243,6 +244,7 @@ def tunes(
     px=None,
     *,
     window_order: int = 1,
+    terms: Optional[int] = 1,
     on_error: Literal["raise", "nan"] = "raise",
     n_threads: Optional[int] = None,
 ) -> da.Array:
@@ -259,6 +261,8 @@ def tunes(
         gives the tune in [0, 0.5].
     window_order : int, default 1
         Hann order of the window.
+    terms : int or None, default 1
+        Lines fitted before the tune is read, as in :func:`naff_rs.tunes`.
     on_error : {"raise", "nan"}
         A particle whose series cannot be analysed raises at compute time, naming its row
         in the whole array, or gets NaN.
@@ -268,8 +272,8 @@ def tunes(
     Returns
     -------
     dask.array.Array, float64, (particles,)
-        The tune (cycles per turn) of the strongest line of each particle: a one-term
-        decomposition, equal to ``naff_rs.tunes`` on the computed arrays.
+        The tune (cycles per turn) of the strongest line of each particle, equal to
+        ``naff_rs.tunes`` on the computed arrays.
     """
     if on_error not in ("raise", "nan"):
         raise InvalidOptionError(f'on_error = {on_error!r}: must be "raise" or "nan"')
@@ -277,7 +281,8 @@ def tunes(
     x, px = _with_px(x, px)
     return _map_rows(
         _tunes_block, x, px, dtype=np.float64, meta=np.empty((0,), dtype=np.float64),
-        token="naff-rs-tunes", window_order=window_order, on_error=on_error, n_threads=n_threads,
+        token="naff-rs-tunes", window_order=window_order, terms=terms, on_error=on_error,
+        n_threads=n_threads,
     )
 
 
