@@ -100,8 +100,8 @@ fn run_rows<T: Clone + Sync>(
     })
 }
 
-/// Runs `work` on rayon's global pool (`None`), on the calling thread alone (`Some(1)`),
-/// or on a pool of `n` threads, made once per `n` and kept.
+/// Runs `work` on rayon's global pool (`None`: every core, or `RAYON_NUM_THREADS`) or on a
+/// pool of `n` threads (`Some(1)`: one thread), made once per `n` and kept.
 fn in_pool<R: Send>(n_threads: Option<usize>, work: impl FnOnce() -> R + Send) -> PyResult<R> {
     static POOLS: OnceLock<Mutex<HashMap<usize, Arc<rayon::ThreadPool>>>> = OnceLock::new();
     let Some(n) = n_threads else {
