@@ -59,6 +59,11 @@ Start a scheduler (``dask scheduler``) and, on each node, workers sized to its c
 on every worker. Results come back by pickle: floats, and :class:`naff_rs.Decomposition`
 objects (which pickle) for :func:`decompose`.
 
+Ray, or any other engine that ships Python objects between processes, works the same way
+(``ray.remote(naff_rs.decompose_many)``, with ``n_threads`` set to the task's CPUs): every
+result class and exception of ``naff_rs`` pickles by its module path. Ray is not among the
+test dependencies.
+
 Errors
 ------
 A particle that cannot be analysed raises when the graph is computed, with the error of
