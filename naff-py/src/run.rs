@@ -87,12 +87,8 @@ fn run_rows<T: Clone + Sync>(
             return Ok(Vec::new());
         }
         let naff = b.clone().build(r.len).map_err(|e| to_py(&e, None))?;
-        let out: Vec<naff::Result<naff::Decomposition>> = in_pool(n_threads, || {
-            (0..r.rows)
-                .into_par_iter()
-                .map(|i| f(&naff, r.row(i)))
-                .collect()
-        })?;
+        let out: Vec<naff::Result<naff::Decomposition>> =
+            map_rows(r.rows, n_threads, || (), |_, i| f(&naff, r.row(i)))?;
         out.into_iter()
             .enumerate()
             .map(|(i, d)| d.map_err(|e| to_py(&e, Some(&format!("row {i}")))))
@@ -100,8 +96,32 @@ fn run_rows<T: Clone + Sync>(
     })
 }
 
+/// `g(scratch, i)` for every row `i < rows`, each thread with its own `scratch` from
+/// `init`: on the calling thread for one row or `n_threads = Some(1)` (a hop to a pool's
+/// thread and back costs more than a short series: ~1 ms against 20 µs for one tune),
+/// otherwise in parallel ([`in_pool`]).
+fn map_rows<S, T: Send>(
+    rows: usize,
+    n_threads: Option<usize>,
+    init: impl Fn() -> S + Sync + Send,
+    g: impl Fn(&mut S, usize) -> T + Sync + Send,
+) -> PyResult<Vec<T>> {
+    if n_threads == Some(0) {
+        return Err(invalid_option(
+            "n_threads = 0: must be ≥ 1 (or None for every core)",
+        ));
+    }
+    if rows <= 1 || n_threads == Some(1) {
+        let mut scratch = init();
+        return Ok((0..rows).map(|i| g(&mut scratch, i)).collect());
+    }
+    in_pool(n_threads, || {
+        (0..rows).into_par_iter().map_init(&init, &g).collect()
+    })
+}
+
 /// Runs `work` on rayon's global pool (`None`: every core, or `RAYON_NUM_THREADS`) or on a
-/// pool of `n` threads (`Some(1)`: one thread), made once per `n` and kept.
+/// pool of `n` threads, made once per `n` and kept.
 fn in_pool<R: Send>(n_threads: Option<usize>, work: impl FnOnce() -> R + Send) -> PyResult<R> {
     static POOLS: OnceLock<Mutex<HashMap<usize, Arc<rayon::ThreadPool>>>> = OnceLock::new();
     let Some(n) = n_threads else {
@@ -162,12 +182,12 @@ fn per_row<T: Send>(
             let r = rows(xa);
             py.detach(|| {
                 guarded(|| {
-                    in_pool(n_threads, || {
-                        (0..r.rows)
-                            .into_par_iter()
-                            .map(|i| finish(i, f(Row::Real(r.row(i)))))
-                            .collect()
-                    })
+                    map_rows(
+                        r.rows,
+                        n_threads,
+                        || (),
+                        |_, i| finish(i, f(Row::Real(r.row(i)))),
+                    )
                 })
             })
         }
@@ -175,12 +195,12 @@ fn per_row<T: Send>(
             let r = rows(za);
             py.detach(|| {
                 guarded(|| {
-                    in_pool(n_threads, || {
-                        (0..r.rows)
-                            .into_par_iter()
-                            .map(|i| finish(i, f(Row::Complex(r.row(i)))))
-                            .collect()
-                    })
+                    map_rows(
+                        r.rows,
+                        n_threads,
+                        || (),
+                        |_, i| finish(i, f(Row::Complex(r.row(i)))),
+                    )
                 })
             })
         }
@@ -190,20 +210,15 @@ fn per_row<T: Send>(
             let p = rows(pa);
             py.detach(|| {
                 guarded(|| {
-                    in_pool(n_threads, || {
-                        (0..r.rows)
-                            .into_par_iter()
-                            .map_init(Vec::new, |z: &mut Vec<Complex64>, i| {
-                                z.clear();
-                                z.extend(
-                                    r.row(i)
-                                        .iter()
-                                        .zip(p.row(i))
-                                        .map(|(&x, &px)| Complex64::new(x, -px)),
-                                );
-                                finish(i, f(Row::Complex(z)))
-                            })
-                            .collect()
+                    map_rows(r.rows, n_threads, Vec::new, |z: &mut Vec<Complex64>, i| {
+                        z.clear();
+                        z.extend(
+                            r.row(i)
+                                .iter()
+                                .zip(p.row(i))
+                                .map(|(&x, &px)| Complex64::new(x, -px)),
+                        );
+                        finish(i, f(Row::Complex(z)))
                     })
                 })
             })
