@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+import textwrap
 from typing import Literal, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -150,7 +152,18 @@ def decompose(
     return _naff.decompose(as_samples(x, 1), float(dt), float(t0), options)
 
 
-decompose.__doc__ = decompose.__doc__.replace("    {options}\n", _OPTIONS_DOC)
+def _with_options_doc(doc: str) -> str:
+    """``doc`` with its ``{options}`` line replaced by the options' documentation, at the
+    line's indentation (Python ≥ 3.13 strips docstrings' common indentation when it
+    compiles them; older versions keep it)."""
+    match = re.search(r"^([ \t]*)\{options\}\n", doc, flags=re.M)
+    if match is None:
+        return doc
+    options = textwrap.indent(textwrap.dedent(_OPTIONS_DOC).lstrip("\n"), match.group(1))
+    return doc[: match.start()] + options + doc[match.end():]
+
+
+decompose.__doc__ = _with_options_doc(decompose.__doc__)
 
 
 
