@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import re
 import textwrap
 from typing import Literal, Optional, Sequence, Tuple, Union
@@ -65,6 +66,14 @@ def engine_options(
         frequency_band=frequency_band,
     )
     return {k: v for k, v in options.items() if v is not None}
+
+
+_OPTION_NAMES = tuple(inspect.signature(engine_options).parameters)
+
+
+def _options_of(arguments: dict) -> dict:
+    """The engine options among a function's arguments (its ``locals()``)."""
+    return engine_options(**{name: arguments[name] for name in _OPTION_NAMES})
 
 
 _OPTIONS_DOC = """
@@ -144,11 +153,7 @@ def decompose(
     InvalidOptionError
         An option out of range.
     """
-    options = engine_options(
-        terms, window_order, min_signal_to_noise, min_separation, min_relative_amplitude,
-        duplicate_tolerance, max_refinement_iterations, refinement_tolerance, phase_origin,
-        padding, polish, stability, frequency_band,
-    )
+    options = _options_of(locals())
     return _naff.decompose(as_samples(x, 1), float(dt), float(t0), options)
 
 
@@ -199,11 +204,7 @@ def decompose_many(
     list of Decomposition
         One per row, in order.
     """
-    options = engine_options(
-        terms, window_order, min_signal_to_noise, min_separation, min_relative_amplitude,
-        duplicate_tolerance, max_refinement_iterations, refinement_tolerance, phase_origin,
-        padding, polish, stability, frequency_band,
-    )
+    options = _options_of(locals())
     return _naff.decompose_many(as_samples(x, 2), float(dt), float(t0), options, _threads(n_threads))
 
 
