@@ -24,6 +24,17 @@ pub enum Series2<'py> {
     Complex(PyReadonlyArray2<'py, Complex64>),
 }
 
+impl Series2<'_> {
+    /// `(rows, samples per row)`.
+    pub fn shape(&self) -> (usize, usize) {
+        let shape = match self {
+            Series2::Real(a) => a.shape(),
+            Series2::Complex(a) => a.shape(),
+        };
+        (shape[0], shape[1])
+    }
+}
+
 /// The samples of a 1-D series, borrowed when contiguous.
 pub enum Samples1<'a> {
     Real(Cow<'a, [f64]>),

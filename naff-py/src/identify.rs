@@ -1,19 +1,20 @@
 //! The proper-mode identifier (`naff::identify`) for Python.
 
 use crate::decomposition::{guarded, to_python, Decomposition};
-use crate::errors::{to_py, ModesError, NaffError};
+use crate::errors::{to_py, ModesError};
 use naff::identify::{
     CauseOrderRule, Identification, ModeSet, NameStyle, ProperMode, SampledRecord, TermLabel,
     TimeUnit,
 };
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyType};
+use pyo3::types::{PyDict, PyList};
 
 /// Names terms as integer combinations ``k·ν`` of named fundamental frequencies.
 ///
 /// ``modes`` is a dict ``{name: frequency}`` or ``{name: (frequency, sigma)}``, in rad per
-/// time unit of the data, or the path of a mode file (``.csv`` or ``.toml``, the format of
-/// ``naff identify --modes``) whose units are converted to ``time_unit`` (``"yr"``,
+/// time unit of the data, a list of modes as :attr:`modes` gives them, or the path of a
+/// mode file (``.csv`` or ``.toml``, the format of ``naff identify --modes``) whose units
+/// are converted to ``time_unit`` (``"yr"``,
 /// ``"d"``, ``"turns"``, …). A term is accepted within ``n_sigma`` combined standard errors
 /// (floored by ``tolerance`` and ``relative_tolerance·|ν|``), with total order at most
 /// ``max_order`` and at most ``max_modes`` modes; ``modulo_sampling = J`` adds multiples
@@ -44,6 +45,19 @@ fn mode_set(
     modes: &Bound<'_, PyAny>,
     time_unit: Option<&str>,
 ) -> PyResult<ModeSet> {
+    if modes.cast::<PyList>().is_ok() {
+        // The form of `Identifier.modes`: dicts with the fields of `ProperMode`.
+        let text: String = py
+            .import("json")?
+            .call_method1("dumps", (modes,))?
+            .extract()?;
+        let list: Vec<ProperMode> = serde_json::from_str(&text).map_err(|e| {
+            modes_err(format!(
+                "not a list of modes as Identifier.modes gives them: {e}"
+            ))
+        })?;
+        return ModeSet::new(list).map_err(|e| to_py(&e, None));
+    }
     if let Ok(d) = modes.cast::<PyDict>() {
         let mut list = Vec::with_capacity(d.len());
         for (k, v) in d.iter() {
@@ -199,59 +213,21 @@ impl Identifier {
         to_python(py, &label[0])
     }
 
-    /// A copy from its pickled state.
-    #[classmethod]
-    #[allow(clippy::too_many_arguments)]
-    fn _from_state(
-        _cls: &Bound<'_, PyType>,
-        modes_json: &str,
-        max_order: u32,
-        max_modes: usize,
-        n_sigma: f64,
-        tolerance: f64,
-        relative_tolerance: f64,
-        modulo_sampling: Option<u32>,
-    ) -> PyResult<Self> {
-        let modes: Vec<ProperMode> = serde_json::from_str(modes_json)
-            .map_err(|e| modes_err(format!("not a mode list: {e}")))?;
-        let settings = Settings {
-            max_order,
-            max_modes,
-            n_sigma,
-            tolerance,
-            relative_tolerance,
-            modulo_sampling,
-        };
-        let set = ModeSet::new(modes).map_err(|e| to_py(&e, None))?;
-        Ok(Identifier {
-            inner: build(set, settings)?,
-            settings,
-        })
-    }
-
-    #[allow(clippy::type_complexity)]
-    fn __reduce__<'py>(
-        slf: &Bound<'py, Self>,
-    ) -> PyResult<(
-        Bound<'py, PyAny>,
-        (String, u32, usize, f64, f64, f64, Option<u32>),
-    )> {
-        let this = slf.get();
-        let modes = serde_json::to_string(this.inner.modes().modes())
-            .map_err(|e| NaffError::new_err(e.to_string()))?;
-        let s = this.settings;
-        Ok((
-            slf.get_type().getattr("_from_state")?,
-            (
-                modes,
-                s.max_order,
-                s.max_modes,
-                s.n_sigma,
-                s.tolerance,
-                s.relative_tolerance,
-                s.modulo_sampling,
-            ),
-        ))
+    /// The constructor's arguments, for pickling: the modes as :attr:`modes` gives them
+    /// (causes included) and the settings.
+    fn __getnewargs_ex__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<((Bound<'py, PyAny>,), Bound<'py, PyDict>)> {
+        let s = self.settings;
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("max_order", s.max_order)?;
+        kwargs.set_item("max_modes", s.max_modes)?;
+        kwargs.set_item("n_sigma", s.n_sigma)?;
+        kwargs.set_item("tolerance", s.tolerance)?;
+        kwargs.set_item("relative_tolerance", s.relative_tolerance)?;
+        kwargs.set_item("modulo_sampling", s.modulo_sampling)?;
+        Ok(((self.modes(py)?,), kwargs))
     }
 
     fn __repr__(&self) -> String {

@@ -2,11 +2,11 @@
 //! Each runs with the GIL released (`Python::detach`): rayon's threads never touch Python,
 //! so they cannot wait on a GIL held by the caller.
 
-use crate::arrays::{rows, same_shape, Rows, Samples1, Series1, Series2};
+use crate::arrays::{rows, same_shape, Samples1, Series1, Series2};
 use crate::decomposition::{guarded, Decomposition};
 use crate::errors::{invalid_option, invalid_series, to_py, InvalidSeriesError, NaffError};
 use crate::options::builder;
-use naff::{Complex64, FundamentalPlan, Naff};
+use naff::{Complex64, FundamentalPlan};
 use numpy::{PyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -56,44 +56,20 @@ pub fn decompose_many(
     n_threads: Option<usize>,
 ) -> PyResult<Vec<Decomposition>> {
     let b = builder(options)?;
-    let results: Vec<naff::Decomposition> = match &x {
-        Series2::Real(a) => {
-            let r = rows(a);
-            py.detach(|| run_rows(&b, &r, n_threads, |naff, s| naff.decompose_real(s, dt, t0)))?
-        }
-        Series2::Complex(a) => {
-            let r = rows(a);
-            py.detach(|| {
-                run_rows(&b, &r, n_threads, |naff, s| {
-                    naff.decompose_complex(s, dt, t0)
-                })
-            })?
-        }
-    };
-    Ok(results
-        .into_iter()
-        .map(|inner| Decomposition { inner })
-        .collect())
-}
-
-fn run_rows<T: Clone + Sync>(
-    b: &naff::NaffBuilder,
-    r: &Rows<'_, T>,
-    n_threads: Option<usize>,
-    f: impl Fn(&Naff, &[T]) -> naff::Result<naff::Decomposition> + Sync,
-) -> PyResult<Vec<naff::Decomposition>> {
-    guarded(|| {
-        if r.rows == 0 {
-            return Ok(Vec::new());
-        }
-        let naff = b.clone().build(r.len).map_err(|e| to_py(&e, None))?;
-        let out: Vec<naff::Result<naff::Decomposition>> =
-            map_rows(r.rows, n_threads, || (), |_, i| f(&naff, r.row(i)))?;
-        out.into_iter()
-            .enumerate()
-            .map(|(i, d)| d.map_err(|e| to_py(&e, Some(&format!("row {i}")))))
-            .collect()
-    })
+    let (n_rows, len) = x.shape();
+    if n_rows == 0 {
+        return Ok(Vec::new());
+    }
+    let naff = b.build(len).map_err(|e| to_py(&e, None))?;
+    let rows = per_row(py, &x, None, n_threads, |row| {
+        Ok(Ok(match row {
+            Row::Real(s) => naff.decompose_real(s, dt, t0)?,
+            Row::Complex(s) => naff.decompose_complex(s, dt, t0)?,
+        }))
+    })?;
+    rows.into_iter()
+        .map(|d| d.map(|inner| Decomposition { inner }))
+        .collect()
 }
 
 /// `g(scratch, i)` for every row `i < rows`, each thread with its own `scratch` from
@@ -161,19 +137,19 @@ enum Row<'a> {
 }
 
 /// `f` on every row of `x` (or of `x − i·px`), in parallel, with the GIL released; each
-/// row's error names the row.
+/// row's error, an engine error or the row's own reason for having no result
+/// (`Ok(Err(why))`), names the row.
 fn per_row<T: Send>(
     py: Python<'_>,
     x: &Series2<'_>,
     px: Option<&PyReadonlyArray2<'_, f64>>,
     n_threads: Option<usize>,
-    f: impl Fn(Row<'_>) -> naff::Result<Option<T>> + Sync,
-    none: impl Fn() -> String + Sync,
+    f: impl Fn(Row<'_>) -> naff::Result<Result<T, String>> + Sync,
 ) -> PyResult<Vec<PyResult<T>>> {
-    let finish = |i: usize, r: naff::Result<Option<T>>| -> PyResult<T> {
+    let finish = |i: usize, r: naff::Result<Result<T, String>>| -> PyResult<T> {
         match r {
-            Ok(Some(v)) => Ok(v),
-            Ok(None) => Err(InvalidSeriesError::new_err(format!("row {i}: {}", none()))),
+            Ok(Ok(v)) => Ok(v),
+            Ok(Err(why)) => Err(InvalidSeriesError::new_err(format!("row {i}: {why}"))),
             Err(e) => Err(to_py(&e, Some(&format!("row {i}")))),
         }
     };
@@ -266,41 +242,22 @@ pub fn tunes<'py>(
     Bound<'py, PyArray1<f64>>,
     Bound<'py, PyArray1<f64>>,
 )> {
-    let len = match &x {
-        Series2::Real(a) => a.shape()[1],
-        Series2::Complex(a) => a.shape()[1],
-    };
+    let (_, len) = x.shape();
     let naff = builder(options)?.build(len).map_err(|e| to_py(&e, None))?;
-    let stop = std::sync::Mutex::new(String::new());
-    let lines = per_row(
-        py,
-        &x,
-        px.as_ref(),
-        n_threads,
-        |row| {
-            let d = match row {
-                Row::Real(s) => naff.decompose_real(s, 1.0, 0.0),
-                Row::Complex(s) => naff.decompose_complex(s, 1.0, 0.0),
-            }?;
-            Ok(match d.terms.first() {
-                Some(t) => Some([
-                    t.frequency_cycles(),
-                    t.frequency_sigma_cycles(),
-                    t.amplitude,
-                ]),
-                None => {
-                    *stop.lock().unwrap_or_else(|p| p.into_inner()) = d.stop_reason.to_string();
-                    None
-                }
-            })
-        },
-        || {
-            format!(
-                "no line ({})",
-                stop.lock().map(|s| s.clone()).unwrap_or_default()
-            )
-        },
-    )?;
+    let lines = per_row(py, &x, px.as_ref(), n_threads, |row| {
+        let d = match row {
+            Row::Real(s) => naff.decompose_real(s, 1.0, 0.0),
+            Row::Complex(s) => naff.decompose_complex(s, 1.0, 0.0),
+        }?;
+        Ok(match d.terms.first() {
+            Some(t) => Ok([
+                t.frequency_cycles(),
+                t.frequency_sigma_cycles(),
+                t.amplitude,
+            ]),
+            None => Err(format!("no line ({})", d.stop_reason)),
+        })
+    })?;
     let [q, sigma, amplitude] = collect_rows(lines, nan_on_error)?;
     Ok((
         PyArray1::from_vec(py, q),
@@ -326,28 +283,21 @@ pub fn fundamental<'py>(
     n_threads: Option<usize>,
     nan_on_error: bool,
 ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<Complex64>>)> {
-    let len = match &x {
-        Series2::Real(a) => a.shape()[1],
-        Series2::Complex(a) => a.shape()[1],
-    };
+    let (_, len) = x.shape();
     let plan = FundamentalPlan::new(len, window_order, padding).map_err(|e| to_py(&e, None))?;
-    let lines = per_row(
-        py,
-        &x,
-        px.as_ref(),
-        n_threads,
-        |row| {
-            let line = match row {
-                Row::Real(s) => plan.real(s, 1.0, 0.0),
-                Row::Complex(s) => plan.complex(s, 1.0, 0.0),
-            }?;
-            Ok(line.map(|l| {
+    let lines = per_row(py, &x, px.as_ref(), n_threads, |row| {
+        let line = match row {
+            Row::Real(s) => plan.real(s, 1.0, 0.0),
+            Row::Complex(s) => plan.complex(s, 1.0, 0.0),
+        }?;
+        Ok(match line {
+            Some(l) => {
                 let a = l.complex_amplitude();
-                [l.frequency_cycles(), a.re, a.im]
-            }))
-        },
-        || "every sample is zero: there is no line".to_string(),
-    )?;
+                Ok([l.frequency_cycles(), a.re, a.im])
+            }
+            None => Err("every sample is zero: there is no line".to_string()),
+        })
+    })?;
     let [q, re, im] = collect_rows(lines, nan_on_error)?;
     let amplitude: Vec<Complex64> = re
         .into_iter()

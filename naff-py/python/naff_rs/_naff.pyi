@@ -125,7 +125,9 @@ class AliasReport:
 class Identifier:
     def __init__(
         self,
-        modes: Union[dict[str, Union[float, Tuple[float, float]]], str, PathLike[str]],
+        modes: Union[
+            dict[str, Union[float, Tuple[float, float]]], list[dict[str, Any]], str, PathLike[str]
+        ],
         *,
         time_unit: Optional[str] = None,
         max_order: int = 8,

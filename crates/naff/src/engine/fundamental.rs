@@ -17,11 +17,11 @@
 //! them, removes that bias.
 
 use crate::engine::model::Component;
+use crate::engine::plan::Plan;
 use crate::engine::refine::{maximize, Bracket, Projector};
-use crate::engine::spectrum::SpectrumPlan;
-use crate::engine::window::HannWindow;
+use crate::engine::NaffBuilder;
 use crate::error::{Error, Result};
-use crate::series::{binary_exponent, ldexp, SeriesRef, MIN_SAMPLES};
+use crate::series::{binary_exponent, ldexp, SeriesRef};
 use crate::term::{phase_advance, wrap_phase};
 use num_complex::Complex64;
 use std::f64::consts::{PI, TAU};
@@ -64,51 +64,28 @@ impl Line {
 /// once, then [`real`](Self::real) and [`complex`](Self::complex) run on any number of
 /// series (from any number of threads).
 pub struct FundamentalPlan {
-    window: HannWindow,
-    spectrum: SpectrumPlan,
+    /// The decomposition's plan for the same length, window and padding: its validation,
+    /// window and FFT plans (the term search's other parts are not used).
+    plan: Plan,
 }
 
 impl FundamentalPlan {
     /// The plan for series of `n_samples` samples, a Hann window of order `window_order`
-    /// (0 is rectangular; at most 16) and a coarse FFT zero-padded by `padding` (1..=16).
+    /// (0 is rectangular; at most 16) and a coarse FFT zero-padded by `padding` (1..=16),
+    /// validated as [`NaffBuilder::build`] validates them.
     pub fn new(n_samples: usize, window_order: u32, padding: usize) -> Result<Self> {
-        if window_order > 16 {
-            return Err(Error::InvalidOption {
-                name: "window_order",
-                value: window_order.to_string(),
-                reason: "must be at most 16",
-            });
-        }
-        if !(1..=16).contains(&padding) {
-            return Err(Error::InvalidOption {
-                name: "padding",
-                value: padding.to_string(),
-                reason: "must be in 1..=16",
-            });
-        }
-        if n_samples < MIN_SAMPLES {
-            return Err(Error::SeriesTooShort {
-                len: n_samples,
-                min: MIN_SAMPLES,
-            });
-        }
-        let window_min = 2 * window_order as usize + 2;
-        if n_samples < window_min {
-            return Err(Error::WindowTooLong {
-                order: window_order,
-                len: n_samples,
-                min: window_min,
-            });
-        }
+        let options = NaffBuilder::default()
+            .window_order(window_order)
+            .padding(padding)
+            .options()?;
         Ok(Self {
-            window: HannWindow::new(window_order, n_samples),
-            spectrum: SpectrumPlan::new(n_samples, padding),
+            plan: Plan::new(options, n_samples)?,
         })
     }
 
     /// The number of samples planned for.
     pub fn n_samples(&self) -> usize {
-        self.window.len()
+        self.plan.n_samples()
     }
 
     /// The strongest cosine `A·cos(νt + φ)`, ν in [0, π/dt], of the real samples
@@ -124,7 +101,8 @@ impl FundamentalPlan {
     }
 
     fn run(&self, series: SeriesRef<'_>) -> Result<Option<Line>> {
-        let len = self.window.len();
+        let len = self.plan.n_samples();
+        let window = self.plan.window();
         if series.len() != len {
             return Err(Error::LengthMismatch {
                 planned: len,
@@ -154,14 +132,14 @@ impl FundamentalPlan {
                 ldexp(a, exponent)
             }
         };
-        let Some((start, padded)) = self.spectrum.strongest(&self.window, samples) else {
+        let Some((start, padded)) = self.plan.spectrum_plan().strongest(window, samples) else {
             return Ok(None);
         };
         let (lowest, highest) = if real { (0.0, PI) } else { (-PI, PI) };
-        let projector = Projector::new(self.window.weights(), samples);
+        let projector = Projector::new(window.weights(), samples);
         let refined = maximize(
             &projector,
-            &self.window,
+            window,
             &[],
             real,
             Bracket {
@@ -174,7 +152,7 @@ impl FundamentalPlan {
         let omega = refined.omega;
         let psi = refined.data_projection;
         let component = if real {
-            let g2 = self.window.overlap(2.0 * omega);
+            let g2 = window.overlap(2.0 * omega);
             let (cos_norm, sin_norm) = (0.5 * (1.0 + g2), 0.5 * (1.0 - g2));
             // At ν = 0 (or π) one of the two functions vanishes on the samples.
             let part = |value: f64, norm: f64| if norm > 1e-13 { value / norm } else { 0.0 };

@@ -456,14 +456,20 @@ def multiparticle_tunes(x, px=None, window_order=2, window_type="hann", processe
         xs, ps = as_samples(x, 2, "x"), as_samples(px, 2, "px")
         q, _ = _naff.fundamental(xs, ps, int(window_order), _PADDING, _threads(processes), True)
         q = _fold_complex(q)
-        z = xs + ps  # non-finite exactly where x − i·px is
         failed = np.flatnonzero(~np.isfinite(q))
+
+        def finite(r):
+            return np.isfinite(xs[r]).all() and np.isfinite(ps[r]).all()
     else:
         z, real = _rows(x, px)
         q, _, failed = _fundamental_rows(z, real, window_order, processes)
+
+        def finite(r):
+            return np.isfinite(z[r]).all()
     if failed.size:
-        lost = [r for r in failed if not np.isfinite(z[r]).all()]
-        zero = [r for r in failed if np.isfinite(z[r]).all()]
+        # Only the failed rows are looked at again, to say why each failed.
+        lost = [r for r in failed if not finite(r)]
+        zero = [r for r in failed if finite(r)]
         parts = []
         if lost:
             parts.append(f"rows {_named(lost)} have non-finite samples (lost particles?)")
